@@ -64,19 +64,37 @@ static char *put(char *p, double x, int dec, char sep)
     return p;
 }
 
-static void csv_row(FILE *f, const sim_plant_t *pl, const sim_sensors_t *se, const adcs_output_t *o, double att_err,
-                    double point_err)
+void sim_truth_of(const sim_plant_t *plant, const sim_sensors_t *sens, sim_truth_t *truth)
 {
-    adcs_euler321_t e = adcs_quat_to_euler321(pl->q_BN);
+    size_t i;
+
+    truth->t_s = plant->t_s;
+    truth->q_BN = plant->q_BN;
+    truth->omega_BN_B_radps = plant->omega_BN_B_radps;
+    for (i = 0U; i < SIM_WHEELS; i++) {
+        truth->wheel_radps[i] = plant->wheel_radps[i];
+    }
+    truth->mag_bias_B_nT = sens->p.mag_bias_nT;
+    truth->tilt_rad = sim_plant_tilt_rad(plant);
+    truth->r_cm_B_m = sim_plant_r_cm_B_m(plant);
+}
+
+void sim_csv_header(FILE *f)
+{
+    (void)fputs(CSV_HEADER, f);
+}
+
+void sim_csv_row(FILE *f, const sim_truth_t *tr, const adcs_output_t *o)
+{
+    adcs_euler321_t e = adcs_quat_to_euler321(tr->q_BN);
     adcs_euler321_t c = adcs_quat_to_euler321(o->q_target_RN);
-    adcs_vec3_t r = sim_plant_r_cm_B_m(pl);
-    const adcs_vec3_t *w = &pl->omega_BN_B_radps;
-    const adcs_vec3_t *b = &se->p.mag_bias_nT;
+    double att_err = adcs_quat_angle_between(tr->q_BN, o->q_BN) / DEG;
+    double point_err = adcs_quat_angle_between(tr->q_BN, o->q_target_RN) / DEG;
     char line[1024];
     char *p = line;
     size_t i;
 
-    p = put(p, pl->t_s, 2, ',');
+    p = put(p, tr->t_s, 2, ',');
     p = put(p, e.roll_rad / DEG, 5, ',');
     p = put(p, e.pitch_rad / DEG, 5, ',');
     p = put(p, e.yaw_rad / DEG, 5, ',');
@@ -87,10 +105,10 @@ static void csv_row(FILE *f, const sim_plant_t *pl, const sim_sensors_t *se, con
     p = put(p, c.pitch_rad / DEG, 5, ',');
     p = put(p, c.yaw_rad / DEG, 5, ',');
     for (i = 0U; i < 3U; i++) {
-        p = put(p, w->v[i], 8, ',');
+        p = put(p, tr->omega_BN_B_radps.v[i], 8, ',');
     }
     for (i = 0U; i < 3U; i++) {
-        p = put(p, pl->wheel_radps[i] / ADCS_RADPS_PER_RPM, 2, ',');
+        p = put(p, tr->wheel_radps[i] / ADCS_RADPS_PER_RPM, 2, ',');
     }
     for (i = 0U; i < 3U; i++) {
         p = put(p, o->wheel_torque_Nm[i], 8, ',');
@@ -99,19 +117,19 @@ static void csv_row(FILE *f, const sim_plant_t *pl, const sim_sensors_t *se, con
         p = put(p, o->mag_bias_B_nT.v[i], 2, ',');
     }
     for (i = 0U; i < 3U; i++) {
-        p = put(p, b->v[i], 2, ',');
+        p = put(p, tr->mag_bias_B_nT.v[i], 2, ',');
     }
     p = put(p, att_err, 5, ',');
     p = put(p, point_err, 5, ',');
     (void)strcpy(p, MODE_NAME[(int)o->mode & 3]);
     p += strlen(p);
     *p++ = ',';
-    p = put(p, sim_plant_tilt_rad(pl) / DEG, 4, ',');
+    p = put(p, tr->tilt_rad / DEG, 4, ',');
     for (i = 0U; i < 3U; i++) {
         p = put(p, o->com_B_m.v[i] * 1e6, 3, ',');
     }
     for (i = 0U; i < 3U; i++) {
-        p = put(p, r.v[i] * 1e6, 3, (i < 2U) ? ',' : '\n');
+        p = put(p, tr->r_cm_B_m.v[i] * 1e6, 3, (i < 2U) ? ',' : '\n');
     }
     (void)fwrite(line, 1U, (size_t)(p - line), f);
 }
@@ -148,171 +166,239 @@ static adcs_command_t event_command(const sim_event_t *ev, uint32_t id)
     return c;
 }
 
-static int run_one(const sim_scenario_t *sc, FILE *csv, sim_summary_t *s, sim_observer_t observer, void *ctx, char *err,
-                   size_t err_len)
+void sim_flight_config(const sim_scenario_t *sc, adcs_config_t *cfg)
 {
-    static sim_plant_t plant;
-    static sim_sensors_t sens;
-    static adcs_t adcs;
-    adcs_config_t cfg = sc->adcs;
-    adcs_config_field_t bad = ADCS_CFG_OK;
-    adcs_output_t out;
-    adcs_input_t in;
-    double jd0 = 0.0;
-    double dt = 1.0 / sc->control_rate_hz;
-    long steps = lround(sc->duration_s * sc->control_rate_hz);
-    long k;
-    uint32_t ev = 0U;
-    double t_target = -1.0;
-    double last_bad = -1.0;
-    double sq = 0.0;
-    double nees = 0.0;
-    long nsq = 0L;
-    double next_table = 10.0;
-    double clock_offset_s = 0.0;
-    unsigned refused_run = 0U;
-    bool last_ok = false;
+    *cfg = sc->adcs;
+    cfg->control_period_s = 1.0 / sc->control_rate_hz;
+    cfg->com.mass_kg = sc->plant.mass_kg;
+    cfg->com.balance_mass_kg = sc->plant.balance_mass_kg;
+}
 
-    (void)memset(s, 0, sizeof(*s));
-    (void)memset(&out, 0, sizeof(out));
-    s->touchdown_time_s = -1.0;
-    cfg.control_period_s = dt;
-    cfg.com.mass_kg = sc->plant.mass_kg;
-    cfg.com.balance_mass_kg = sc->plant.balance_mass_kg;
-    if (sim_plant_init(&plant, &sc->plant, adcs_euler321_to_quat(sc->initial_rad), sc->initial_rate_radps,
+int sim_obc_init(sim_obc_t *obc, const adcs_config_t *cfg, adcs_config_field_t *bad)
+{
+    (void)memset(&obc->out, 0, sizeof(obc->out));
+    obc->refused_run = 0U;
+    return (adcs_init(&obc->adcs, cfg, bad) == ADCS_OK) ? 0 : -1;
+}
+
+adcs_status_t sim_obc_step(sim_obc_t *obc, const adcs_input_t *in)
+{
+    adcs_status_t st = adcs_step(&obc->adcs, in, &obc->out);
+    size_t i;
+
+    if (st != ADCS_OK) {
+        /* a refused step leaves the executive unchanged: the OBC commands zero torque for
+         * it (doc/examples/obc_main.c) and, after SIM_RESYNC_AFTER_REFUSED in a row, re-synchronises */
+        for (i = 0U; i < ADCS_WHEELS_MAX; i++) {
+            obc->out.wheel_torque_Nm[i] = 0.0;
+        }
+        obc->refused_run++;
+        if (obc->refused_run >= SIM_RESYNC_AFTER_REFUSED) {
+            (void)adcs_resync_time(&obc->adcs);
+            obc->refused_run = 0U;
+        }
+    } else {
+        obc->refused_run = 0U;
+    }
+    return st;
+}
+
+int sim_table_init(sim_table_t *tab, const sim_scenario_t *sc, FILE *csv, char *err, size_t err_len)
+{
+    double jd0 = 0.0;
+
+    (void)memset(tab, 0, sizeof(*tab));
+    tab->sc = sc;
+    tab->csv = csv;
+    tab->dt_s = 1.0 / sc->control_rate_hz;
+    tab->steps = lround(sc->duration_s * sc->control_rate_hz);
+    tab->t_target_s = -1.0;
+    tab->last_bad_s = -1.0;
+    tab->next_table_s = 10.0;
+    tab->sum.touchdown_time_s = -1.0;
+    if (sim_plant_init(&tab->plant, &sc->plant, adcs_euler321_to_quat(sc->initial_rad), sc->initial_rate_radps,
                        sc->initial_wheel_radps) != 0) {
         (void)snprintf(err, err_len, "plant: singular inertia or bad step");
         return -1;
     }
     if ((adcs_time_jd_from_utc(&sc->start_utc, &jd0) != ADCS_OK) ||
-        (sim_sensors_init(&sens, &sc->sensors, cfg.site, (jd0 - ADCS_JD_J2000) * 86400.0, sc->seed) != 0)) {
+        (sim_sensors_init(&tab->sens, &sc->sensors, sc->adcs.site, (jd0 - ADCS_JD_J2000) * 86400.0, sc->seed) != 0)) {
         (void)snprintf(err, err_len, "sensors: the date or the site is outside IGRF-14");
         return -1;
     }
-    if (adcs_init(&adcs, &cfg, &bad) != ADCS_OK) {
+    tab->sum.com_initial_um = adcs_vec3_norm(sim_plant_r_cm_B_m(&tab->plant)) * 1e6;
+    return 0;
+}
+
+int sim_table_sample(sim_table_t *tab, adcs_input_t *in)
+{
+    const sim_scenario_t *sc = tab->sc;
+    double t = tab->plant.t_s;
+    uint32_t ev = tab->ev;
+
+    if (tab->done) {
+        return 1;
+    }
+    while ((ev < sc->n_events) && (sc->events[ev].kind == SIM_EV_FAULT) && (sc->events[ev].t_s <= t + 1e-9)) {
+        const sim_event_t *f = &sc->events[ev];
+        if (f->fault <= SIM_FAULT_TACH_OFF) {
+            sim_sensors_outage(&tab->sens, (unsigned)f->fault, t, f->duration_s);
+        } else if (f->fault == SIM_FAULT_GYRO_STUCK) {
+            sim_sensors_gyro_stuck(&tab->sens, f->axis, t, f->duration_s);
+        } else if (f->fault == SIM_FAULT_MAG_BIAS_JUMP) {
+            tab->sens.p.mag_bias_nT = adcs_vec3_add(tab->sens.p.mag_bias_nT, f->vec);
+        } else if (f->fault == SIM_FAULT_WHEEL_FAIL) {
+            tab->plant.wheel_failed[f->axis] = true;
+        } else {
+            tab->clock_offset_s += f->duration_s;
+        }
+        ev++;
+    }
+    sim_sensors_sample(&tab->sens, &tab->plant, in);
+    in->t_s += tab->clock_offset_s; /* the OBC's clock; the sensors stamp with it */
+    in->gyro_t_s += tab->clock_offset_s;
+    in->accel_t_s += tab->clock_offset_s;
+    in->mag_t_s += tab->clock_offset_s;
+    in->sun_t_s += tab->clock_offset_s;
+    in->wheel_t_s += tab->clock_offset_s;
+    if ((ev < sc->n_events) && (sc->events[ev].t_s <= t + 1e-9)) {
+        in->has_command = true;
+        in->command = event_command(&sc->events[ev], ev + 1U);
+        if ((sc->events[ev].kind == SIM_EV_BALANCE) || (sc->events[ev].kind == SIM_EV_MASSES)) {
+            /* the operator moves the masses (by the recommendation, or as given) and says so */
+            adcs_vec3_t d = (sc->events[ev].kind == SIM_EV_BALANCE) ? tab->out.balance_mm : sc->events[ev].masses_mm;
+            in->command.masses_moved_mm = d;
+            sim_plant_move_balance(&tab->plant, d);
+        }
+        if (sc->events[ev].kind == SIM_EV_TARGET) {
+            tab->t_target_s = t;
+            tab->last_bad_s = -1.0;
+        }
+        ev++;
+    }
+    tab->ev = ev;
+    return 0;
+}
+
+int sim_table_apply(sim_table_t *tab, adcs_status_t st, const adcs_output_t *out, char *err, size_t err_len)
+{
+    const sim_scenario_t *sc = tab->sc;
+    sim_summary_t *s = &tab->sum;
+    sim_plant_t *plant = &tab->plant;
+    double t = plant->t_s;
+    double att_err;
+    double point_err;
+    size_t i;
+
+    if (st != ADCS_OK) {
+        if (tab->clock_offset_s == 0.0) {
+            (void)snprintf(err, err_len, "adcs_step refused the step at t = %.3f s", t);
+            return -1;
+        }
+        s->refused_steps++; /* only after an injected clock jump */
+    }
+    tab->out = *out;
+    att_err = adcs_quat_angle_between(plant->q_BN, out->q_BN) / DEG;
+    point_err = adcs_quat_angle_between(plant->q_BN, out->q_target_RN) / DEG;
+    if (tab->csv != NULL) {
+        sim_truth_t tr;
+        sim_truth_of(plant, &tab->sens, &tr);
+        sim_csv_row(tab->csv, &tr, out);
+    }
+    for (i = 0U; i < SIM_WHEELS; i++) {
+        s->max_wheel_rpm = fmax(s->max_wheel_rpm, fabs(plant->wheel_radps[i]) / ADCS_RADPS_PER_RPM);
+    }
+    if ((tab->t_target_s >= 0.0) && (point_err > (sc->settle_tol_rad / DEG))) {
+        tab->last_bad_s = t;
+    }
+    tab->last_ok = (point_err <= (sc->settle_tol_rad / DEG));
+    if (t >= (sc->point_check_from_s - 1e-9)) {
+        s->max_point_err_deg = fmax(s->max_point_err_deg, point_err);
+    }
+    if (t >= (sc->rms_from_s - 1e-9)) {
+        adcs_vec3_t e = adcs_quat_to_rotvec(adcs_quat_error(out->q_BN, plant->q_BN));
+        tab->sq += att_err * att_err;
+        tab->nsq++;
+        for (i = 0U; i < 3U; i++) {
+            tab->nees += (e.v[i] * e.v[i]) / fmax(out->att_sigma_rad.v[i] * out->att_sigma_rad.v[i], 1e-30);
+        }
+    }
+    if ((s->bias_table_rows < 6) && (t >= (tab->next_table_s - 1e-9))) {
+        s->bias_table_t_s[s->bias_table_rows] = t;
+        for (i = 0U; i < 3U; i++) {
+            s->bias_table_err_nT[s->bias_table_rows][i] = out->mag_bias_B_nT.v[i] - tab->sens.p.mag_bias_nT.v[i];
+        }
+        s->bias_table_rows++;
+        tab->next_table_s += 10.0;
+    }
+    s->final_point_err_deg = point_err;
+    s->final_att_err_est_deg = att_err;
+    s->simulated_s = t;
+    if (tab->k < tab->steps) {
+        sim_plant_advance(plant, out->wheel_torque_Nm, tab->dt_s);
+        if (plant->touched_down) {
+            s->touched_down = 1;
+            s->touchdown_time_s = plant->t_s;
+            tab->done = true;
+        }
+    } else {
+        tab->done = true;
+    }
+    tab->k++;
+    return tab->done ? 1 : 0;
+}
+
+void sim_table_finish(sim_table_t *tab, sim_summary_t *sum)
+{
+    sim_summary_t *s = &tab->sum;
+    const adcs_output_t *out = &tab->out;
+    size_t k;
+
+    s->settle_time_s = ((tab->t_target_s >= 0.0) && tab->last_ok)
+                           ? ((tab->last_bad_s < 0.0) ? 0.0 : ((tab->last_bad_s + tab->dt_s) - tab->t_target_s))
+                           : -1.0;
+    s->rms_att_err_est_deg = (tab->nsq > 0L) ? sqrt(tab->sq / (double)tab->nsq) : 0.0;
+    s->nees_att_mean = (tab->nsq > 0L) ? (tab->nees / (double)tab->nsq) : 0.0;
+    for (k = 0U; k < 3U; k++) {
+        s->mag_bias_err_nT[k] = out->mag_bias_B_nT.v[k] - tab->sens.p.mag_bias_nT.v[k];
+        s->com_est_um[k] = out->com_B_m.v[k] * 1e6;
+    }
+    s->com_residual_um = adcs_vec3_norm(sim_plant_r_cm_B_m(&tab->plant)) * 1e6;
+    s->final_mode = (int)out->mode;
+    s->safe_entries = out->counters.safe_entries;
+    *sum = *s;
+}
+
+static int run_one(const sim_scenario_t *sc, FILE *csv, sim_summary_t *s, sim_observer_t observer, void *ctx, char *err,
+                   size_t err_len)
+{
+    static sim_table_t tab;
+    static sim_obc_t obc;
+    adcs_config_t cfg;
+    adcs_config_field_t bad = ADCS_CFG_OK;
+    adcs_input_t in;
+    int rc = 0;
+
+    sim_flight_config(sc, &cfg);
+    if (sim_table_init(&tab, sc, csv, err, err_len) != 0) {
+        return -1;
+    }
+    if (sim_obc_init(&obc, &cfg, &bad) != 0) {
         (void)snprintf(err, err_len, "the flight configuration is refused at %s", adcs_config_field_name(bad));
         return -1;
     }
-    s->com_initial_um = adcs_vec3_norm(sim_plant_r_cm_B_m(&plant)) * 1e6;
-    for (k = 0L; k <= steps; k++) {
-        double t = plant.t_s;
-        double att_err;
-        double point_err;
-        size_t i;
-
-        while ((ev < sc->n_events) && (sc->events[ev].kind == SIM_EV_FAULT) && (sc->events[ev].t_s <= t + 1e-9)) {
-            const sim_event_t *f = &sc->events[ev];
-            if (f->fault <= SIM_FAULT_TACH_OFF) {
-                sim_sensors_outage(&sens, (unsigned)f->fault, t, f->duration_s);
-            } else if (f->fault == SIM_FAULT_GYRO_STUCK) {
-                sim_sensors_gyro_stuck(&sens, f->axis, t, f->duration_s);
-            } else if (f->fault == SIM_FAULT_MAG_BIAS_JUMP) {
-                sens.p.mag_bias_nT = adcs_vec3_add(sens.p.mag_bias_nT, f->vec);
-            } else if (f->fault == SIM_FAULT_WHEEL_FAIL) {
-                plant.wheel_failed[f->axis] = true;
-            } else {
-                clock_offset_s += f->duration_s;
-            }
-            ev++;
-        }
-        sim_sensors_sample(&sens, &plant, &in);
-        in.t_s += clock_offset_s; /* the OBC's clock; the sensors stamp with it */
-        in.gyro_t_s += clock_offset_s;
-        in.accel_t_s += clock_offset_s;
-        in.mag_t_s += clock_offset_s;
-        in.sun_t_s += clock_offset_s;
-        in.wheel_t_s += clock_offset_s;
-        if ((ev < sc->n_events) && (sc->events[ev].t_s <= t + 1e-9)) {
-            in.has_command = true;
-            in.command = event_command(&sc->events[ev], ev + 1U);
-            if ((sc->events[ev].kind == SIM_EV_BALANCE) || (sc->events[ev].kind == SIM_EV_MASSES)) {
-                /* the operator moves the masses (by the recommendation, or as given) and says so */
-                adcs_vec3_t d = (sc->events[ev].kind == SIM_EV_BALANCE) ? out.balance_mm : sc->events[ev].masses_mm;
-                in.command.masses_moved_mm = d;
-                sim_plant_move_balance(&plant, d);
-            }
-            if (sc->events[ev].kind == SIM_EV_TARGET) {
-                t_target = t;
-                last_bad = -1.0;
-            }
-            ev++;
-        }
-        if (adcs_step(&adcs, &in, &out) != ADCS_OK) {
-            if (clock_offset_s == 0.0) {
-                (void)snprintf(err, err_len, "adcs_step refused the step at t = %.3f s", t);
-                return -1;
-            }
-            /* after a clock jump the executive may refuse steps (its state unchanged): the OBC
-             * commands zero torque for the step (doc/examples/obc_main.c) and the run goes on */
-            s->refused_steps++;
-            for (i = 0U; i < ADCS_WHEELS_MAX; i++) {
-                out.wheel_torque_Nm[i] = 0.0;
-            }
-            refused_run++;
-            if (refused_run >= SIM_RESYNC_AFTER_REFUSED) { /* the OBC re-synchronises, as obc_main.c does */
-                (void)adcs_resync_time(&adcs);
-                refused_run = 0U;
-            }
-        } else {
-            refused_run = 0U;
-        }
-        if ((observer != NULL) && (observer(ctx, &plant, &adcs, &out) != 0)) {
-            (void)snprintf(err, err_len, "the observer stopped the run at t = %.3f s", t);
+    while ((rc == 0) && (sim_table_sample(&tab, &in) == 0)) {
+        adcs_status_t st = sim_obc_step(&obc, &in);
+        if ((observer != NULL) && (observer(ctx, &tab.plant, &obc.adcs, &obc.out) != 0)) {
+            (void)snprintf(err, err_len, "the observer stopped the run at t = %.3f s", tab.plant.t_s);
             return -1;
         }
-        att_err = adcs_quat_angle_between(plant.q_BN, out.q_BN) / DEG;
-        point_err = adcs_quat_angle_between(plant.q_BN, out.q_target_RN) / DEG;
-        if (csv != NULL) {
-            csv_row(csv, &plant, &sens, &out, att_err, point_err);
-        }
-        for (i = 0U; i < SIM_WHEELS; i++) {
-            s->max_wheel_rpm = fmax(s->max_wheel_rpm, fabs(plant.wheel_radps[i]) / ADCS_RADPS_PER_RPM);
-        }
-        if ((t_target >= 0.0) && (point_err > (sc->settle_tol_rad / DEG))) {
-            last_bad = t;
-        }
-        last_ok = (point_err <= (sc->settle_tol_rad / DEG));
-        if (t >= (sc->point_check_from_s - 1e-9)) {
-            s->max_point_err_deg = fmax(s->max_point_err_deg, point_err);
-        }
-        if (t >= (sc->rms_from_s - 1e-9)) {
-            adcs_vec3_t e = adcs_quat_to_rotvec(adcs_quat_error(out.q_BN, plant.q_BN));
-            sq += att_err * att_err;
-            nsq++;
-            for (i = 0U; i < 3U; i++) {
-                nees += (e.v[i] * e.v[i]) / fmax(out.att_sigma_rad.v[i] * out.att_sigma_rad.v[i], 1e-30);
-            }
-        }
-        if ((s->bias_table_rows < 6) && (t >= (next_table - 1e-9))) {
-            s->bias_table_t_s[s->bias_table_rows] = t;
-            for (i = 0U; i < 3U; i++) {
-                s->bias_table_err_nT[s->bias_table_rows][i] = out.mag_bias_B_nT.v[i] - sens.p.mag_bias_nT.v[i];
-            }
-            s->bias_table_rows++;
-            next_table += 10.0;
-        }
-        s->final_point_err_deg = point_err;
-        s->final_att_err_est_deg = att_err;
-        s->simulated_s = t;
-        if (k < steps) {
-            sim_plant_advance(&plant, out.wheel_torque_Nm, dt);
-            if (plant.touched_down) {
-                s->touched_down = 1;
-                s->touchdown_time_s = plant.t_s;
-                break;
-            }
-        }
+        rc = sim_table_apply(&tab, st, &obc.out, err, err_len);
     }
-    s->settle_time_s = ((t_target >= 0.0) && last_ok) ? ((last_bad < 0.0) ? 0.0 : ((last_bad + dt) - t_target)) : -1.0;
-    s->rms_att_err_est_deg = (nsq > 0L) ? sqrt(sq / (double)nsq) : 0.0;
-    s->nees_att_mean = (nsq > 0L) ? (nees / (double)nsq) : 0.0;
-    for (k = 0L; k < 3L; k++) {
-        s->mag_bias_err_nT[k] = out.mag_bias_B_nT.v[k] - sens.p.mag_bias_nT.v[k];
-        s->com_est_um[k] = out.com_B_m.v[k] * 1e6;
+    if (rc < 0) {
+        return -1;
     }
-    s->com_residual_um = adcs_vec3_norm(sim_plant_r_cm_B_m(&plant)) * 1e6;
-    s->final_mode = (int)out.mode;
-    s->safe_entries = out.counters.safe_entries;
+    sim_table_finish(&tab, s);
     return 0;
 }
 
@@ -330,7 +416,7 @@ static FILE *open_csv(const char *dir, const char *name, int run, char *err, siz
     if (f == NULL) {
         (void)snprintf(err, err_len, "%s: cannot write", path);
     } else {
-        (void)fputs(CSV_HEADER, f);
+        sim_csv_header(f);
     }
     return f;
 }

@@ -10,7 +10,9 @@
 #include <stdint.h>
 #include <stdio.h>
 
+#include "sim_plant.h"
 #include "sim_scenario.h"
+#include "sim_sensors.h"
 
 /** The figures of one run (or, for Monte Carlo, of all runs). */
 typedef struct {
@@ -46,6 +48,99 @@ typedef struct {
     unsigned mc_failed;          /**< runs that failed */
     uint64_t mc_failed_seed[8];  /**< the seeds of the first of them (replay: --seed S --set monte_carlo_runs=1) */
 } sim_summary_t;
+
+/** The table's true state at a control step, as the CSV log shows it. */
+typedef struct {
+    double t_s;                     /**< [s] simulated time since the run's start */
+    adcs_quat_t q_BN;               /**< true attitude, body B from the local frame N, scalar last */
+    adcs_vec3_t omega_BN_B_radps;   /**< [rad/s] true body rate, in B */
+    double wheel_radps[SIM_WHEELS]; /**< [rad/s] true wheel speeds */
+    adcs_vec3_t mag_bias_B_nT;      /**< [nT] the magnetometer's true bias, in B */
+    double tilt_rad;                /**< [rad] the table's tilt from level */
+    adcs_vec3_t r_cm_B_m;           /**< [m] the true centre-of-mass offset from the bearing's centre, in B */
+} sim_truth_t;
+
+/** The truth of a plant and its sensors. */
+void sim_truth_of(const sim_plant_t *plant, const sim_sensors_t *sens, sim_truth_t *truth);
+
+/** The CSV log's header line (the columns are listed in sim/README.md). */
+void sim_csv_header(FILE *f);
+
+/** One CSV row: the truth and the flight software's output of the same control step. */
+void sim_csv_row(FILE *f, const sim_truth_t *truth, const adcs_output_t *out);
+
+/**
+ * The table's side of a run, one control step at a time: the plant, the sensors,
+ * the scenario's faults and commands, the CSV log and the run's figures. The
+ * in-process run (sim_run) and the LCM table node (sim_node.h) both drive it:
+ *
+ *     sim_table_init(); while (sim_table_sample(&in) == 0) { ...the OBC steps on in...;
+ *     if (sim_table_apply(status, &out) != 0) break; } sim_table_finish();
+ */
+typedef struct {
+    const sim_scenario_t *sc; /**< the scenario (not owned) */
+    sim_plant_t plant;        /**< the table */
+    sim_sensors_t sens;       /**< its sensors */
+    FILE *csv;                /**< the log, or NULL */
+    adcs_output_t out;        /**< the last step's output (the balancing recommendation comes from it) */
+    sim_summary_t sum;        /**< the figures so far */
+    long k;                   /**< control steps applied */
+    long steps;               /**< the run's last step */
+    double dt_s;              /**< [s] control period */
+    uint32_t ev;              /**< next scenario event */
+    double clock_offset_s;    /**< [s] the OBC clock's injected offset */
+    double t_target_s;        /**< [s] the last target command's time (-1: none) */
+    double last_bad_s;        /**< [s] the last time the pointing error exceeded the tolerance */
+    bool last_ok;             /**< the last step was within the tolerance */
+    double sq;                /**< [deg^2] sum of squared estimate errors */
+    double nees;              /**< sum of the NEES terms */
+    long nsq;                 /**< their count */
+    double next_table_s;      /**< [s] the bias report's next row */
+    bool done;                /**< the run is over */
+} sim_table_t;
+
+/** Set up a run's table. @return 0, or -1 (message in err) */
+int sim_table_init(sim_table_t *tab, const sim_scenario_t *sc, FILE *csv, char *err, size_t err_len);
+
+/**
+ * @brief The next control step's input: the faults due are applied, the sensors sampled
+ *        (time stamps on the OBC's clock) and the scenario's command due, if any, is set
+ *        (in->has_command; a balance event also moves the plant's masses).
+ * @return 0, or 1 when the run is over
+ */
+int sim_table_sample(sim_table_t *tab, adcs_input_t *in);
+
+/**
+ * @brief The OBC's answer to the step: log it, count it, advance the plant by one
+ *        control period under out->wheel_torque_Nm.
+ * @param[in] st  what adcs_step() returned (a refusal is an error unless a clock jump was injected)
+ * @return 0, 1 when the run is over (the last step, or a touch-down), -1 on error
+ */
+int sim_table_apply(sim_table_t *tab, adcs_status_t st, const adcs_output_t *out, char *err, size_t err_len);
+
+/** The run's figures. */
+void sim_table_finish(sim_table_t *tab, sim_summary_t *sum);
+
+/** The OBC's side: the executive, and the rule for refused steps. */
+typedef struct {
+    adcs_t adcs;          /**< the executive */
+    adcs_output_t out;    /**< the last output (torques zero after a refused step) */
+    unsigned refused_run; /**< refused steps in a row */
+} sim_obc_t;
+
+/** The scenario's flight configuration: its flight keys, the control period and the table's masses. */
+void sim_flight_config(const sim_scenario_t *sc, adcs_config_t *cfg);
+
+/** adcs_init() of the OBC. @return 0, or -1 (the first bad field in bad) */
+int sim_obc_init(sim_obc_t *obc, const adcs_config_t *cfg, adcs_config_field_t *bad);
+
+/**
+ * @brief One control step: adcs_step() into obc->out. A refused step (the executive
+ *        unchanged) commands zero torque, and after 10 refusals in a row the OBC calls
+ *        adcs_resync_time(), as doc/examples/obc_main.c does.
+ * @return what adcs_step() returned
+ */
+adcs_status_t sim_obc_step(sim_obc_t *obc, const adcs_input_t *in);
 
 /**
  * @brief Run a scenario. Monte Carlo scenarios run mc_runs variations, run r with
