@@ -57,7 +57,11 @@ LCM_TYPES   := $(sort $(wildcard sim/lcm/*.lcm))
 LCM_GEN_C   := $(patsubst sim/lcm/%.lcm,$(BUILD)/lcm/adcs_%.c,$(LCM_TYPES))
 LCM_GEN_H   := $(LCM_GEN_C:.c=.h)
 LCM_CFLAGS   = $(shell pkg-config --cflags lcm 2>/dev/null)
-LCM_LIBS     = $(shell pkg-config --libs lcm 2>/dev/null || echo -llcm)
+LCM_LIBS     = $(shell pkg-config --libs lcm 2>/dev/null || echo -llcm) -lsodium
+# the LCM glue: conversions, the command link's security, the table and OBC nodes
+LCM_SIM_SRC := sim/sim_lcm.c sim/sim_link.c sim/sim_node.c
+LCM_TESTS   := test_sim_lcm test_sim_node
+LCM_PROGS   := adcs-table adcs-obc adcs-ground adcs-log2csv
 
 # ---- host build: build/lib/libadcs.a, build/bin/*, build/test/* --------------
 
@@ -80,10 +84,11 @@ $(1)/obj/$(BUILD)/lcm/%.o: $(BUILD)/lcm/%.c $(BUILD)/lcm/%.h
 	@mkdir -p $$(@D)
 	$$(HOST_CC) -std=gnu99 -O2 -g $(2) $$(LCM_CFLAGS) -I$(BUILD)/lcm -c $$< -o $$@
 
-$(1)/obj/sim/sim_lcm.o $(1)/obj/test/test_sim_lcm.o: | $$(LCM_GEN_H)
+$$(LCM_SIM_SRC:%.c=$(1)/obj/%.o) $$(LCM_TESTS:%=$(1)/obj/test/%.o) \
+$(1)/obj/sim/adcs_table.o $(1)/obj/sim/adcs_obc.o $(1)/obj/tools/adcs_ground.o $(1)/obj/tools/adcs_log2csv.o: | $$(LCM_GEN_H)
 
-$(1)/test/test_sim_lcm: $(1)/obj/test/test_sim_lcm.o $$(SUPPORT_SRC:%.c=$(1)/obj/%.o) $(1)/obj/sim/sim_lcm.o \
-                        $$(LCM_GEN_C:%.c=$(1)/obj/%.o) $(1)/lib/libadcs.a
+$$(LCM_TESTS:%=$(1)/test/%): $(1)/test/test_%: $(1)/obj/test/test_%.o $$(SUPPORT_SRC:%.c=$(1)/obj/%.o) \
+                        $$(LCM_SIM_SRC:%.c=$(1)/obj/%.o) $$(LCM_GEN_C:%.c=$(1)/obj/%.o) $(1)/lib/libadcs.a
 	@mkdir -p $$(@D)
 	$$(HOST_CC) $(2) $$^ $$(CMOCKA_LIBS) $$(LCM_LIBS) -lm -o $$@
 
@@ -121,13 +126,21 @@ $(BUILD)/bin/example-replay-csv: $(BUILD)/obj/doc/examples/replay_csv.o $(BUILD)
 $(BUILD)/bin/adcs-sim: $(BUILD)/obj/sim/adcs_sim.o $(SIM_SRC:%.c=$(BUILD)/obj/%.o) $(BUILD)/lib/libadcs.a
 	@mkdir -p $(@D)
 	$(HOST_CC) $^ -lm -o $@
+# the LCM nodes and tools: build/bin/adcs-table, adcs-obc (sim/), adcs-ground, adcs-log2csv (tools/)
+LCM_PROG_OBJ = $(BUILD)/obj/$(if $(filter adcs-table adcs-obc,$(1)),sim,tools)/$(subst -,_,$(1)).o
+$(foreach p,$(LCM_PROGS),$(eval $(BUILD)/bin/$(p): $(call LCM_PROG_OBJ,$(p)) $(SIM_SRC:%.c=$(BUILD)/obj/%.o) \
+    $(LCM_SIM_SRC:%.c=$(BUILD)/obj/%.o) $(LCM_GEN_C:%.c=$(BUILD)/obj/%.o) $(BUILD)/lib/libadcs.a))
+$(LCM_PROGS:%=$(BUILD)/bin/%):
+	@mkdir -p $(@D)
+	$(HOST_CC) $^ $(LCM_LIBS) -lm -o $@
 $(eval $(call host_variant,$(BUILD)/asan,$(ASAN)))
 
 HOST_TESTS := $(TESTS:%=$(BUILD)/test/%)
 ASAN_TESTS := $(TESTS:%=$(BUILD)/asan/test/%)
 
 .PHONY: all lib tests asan-tests
-all: $(BUILD)/lib/libadcs.a $(HOST_PROGS:%=$(BUILD)/bin/%) $(HOST_TESTS) $(BUILD)/test/selfcheck \
+all: $(BUILD)/lib/libadcs.a $(HOST_PROGS:%=$(BUILD)/bin/%) $(LCM_PROGS:%=$(BUILD)/bin/%) $(HOST_TESTS) \
+     $(BUILD)/test/selfcheck \
      $(BUILD)/bin/example-replay-csv
 lib: $(BUILD)/lib/libadcs.a
 tests: $(HOST_TESTS) $(BUILD)/test/selfcheck

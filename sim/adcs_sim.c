@@ -47,12 +47,11 @@ static void usage(FILE *f)
 
 int main(int argc, char **argv)
 {
+    static const char *const FLAGS[] = {"--no-csv", "--help", "-h", NULL};
     static sim_scenario_t sc;
     sim_summary_t sum;
     const char *scenario = NULL;
     const char *out_dir = "out";
-    const char *seed = NULL;
-    const char *duration = NULL;
     int no_csv = 0;
     char err[512];
     char path[1024];
@@ -78,11 +77,8 @@ int main(int argc, char **argv)
             scenario = v;
         } else if (strcmp(a, "--out") == 0) {
             out_dir = v;
-        } else if (strcmp(a, "--seed") == 0) {
-            seed = v;
-        } else if (strcmp(a, "--duration") == 0) {
-            duration = v;
-        } else if ((strcmp(a, "--set") != 0) && (strcmp(a, "--runs") != 0) && (strcmp(a, "--jobs") != 0)) {
+        } else if ((strcmp(a, "--set") != 0) && (strcmp(a, "--runs") != 0) && (strcmp(a, "--jobs") != 0) &&
+                   (strcmp(a, "--seed") != 0) && (strcmp(a, "--duration") != 0)) {
             (void)fprintf(stderr, "adcs-sim: unknown option %s (--help)\n", a);
             return 2;
         }
@@ -92,43 +88,9 @@ int main(int argc, char **argv)
         (void)fprintf(stderr, "adcs-sim: --scenario FILE is required (--help)\n");
         return 2;
     }
-    sim_scenario_default(&sc);
-    if (sim_scenario_load(&sc, scenario, err, sizeof(err)) != 0) {
-        (void)fprintf(stderr, "adcs-sim: %s\n", err);
+    if (sim_scenario_args(&sc, argc, argv, FLAGS, "adcs-sim", err, sizeof(err)) != 0) {
+        (void)fprintf(stderr, "%s\n", err);
         return 2;
-    }
-    for (i = 1; i + 1 < argc; i++) { /* the overrides, in order, after the file */
-        char kv[512];
-        char *eq;
-        int rc = 0;
-        if (strcmp(argv[i], "--no-csv") == 0 || strcmp(argv[i], "--help") == 0) {
-            continue;
-        }
-        if (strcmp(argv[i], "--set") == 0) {
-            (void)snprintf(kv, sizeof(kv), "%s", argv[i + 1]);
-            eq = strchr(kv, '=');
-            if (eq == NULL) {
-                (void)fprintf(stderr, "adcs-sim: --set %s: expected key=value\n", argv[i + 1]);
-                return 2;
-            }
-            *eq = '\0';
-            rc = sim_scenario_set(&sc, kv, eq + 1, err, sizeof(err));
-        } else if (strcmp(argv[i], "--seed") == 0) {
-            rc = sim_scenario_set(&sc, "seed", seed, err, sizeof(err));
-        } else if (strcmp(argv[i], "--duration") == 0) {
-            rc = sim_scenario_set(&sc, "duration_s", duration, err, sizeof(err));
-        } else if (strcmp(argv[i], "--runs") == 0) {
-            rc = sim_scenario_set(&sc, "monte_carlo_runs", argv[i + 1], err, sizeof(err));
-        } else if (strcmp(argv[i], "--jobs") == 0) {
-            rc = sim_scenario_set(&sc, "mc_jobs", argv[i + 1], err, sizeof(err));
-        } else {
-            continue;
-        }
-        if (rc != 0) {
-            (void)fprintf(stderr, "adcs-sim: %s %s: %s\n", argv[i], argv[i + 1], err);
-            return 2;
-        }
-        i++;
     }
     if ((mkdir(out_dir, 0777) != 0) && (errno != EEXIST)) {
         (void)fprintf(stderr, "adcs-sim: cannot create %s: %s\n", out_dir, strerror(errno));

@@ -69,7 +69,8 @@ void sim_lcm_to_input(const adcs_sensor_sample_t *msg, adcs_input_t *in)
     in->wheel_valid = msg->wheel_valid != 0;
 }
 
-void sim_lcm_telemetry(const adcs_output_t *out, int64_t seq, double t_s, adcs_telemetry_t *msg)
+void sim_lcm_telemetry(const adcs_output_t *out, const sim_link_counters_t *link, int64_t seq, double t_s,
+                       adcs_telemetry_t *msg)
 {
     const adcs_counters_t *c = &out->counters;
     size_t i;
@@ -108,6 +109,111 @@ void sim_lcm_telemetry(const adcs_output_t *out, int64_t seq, double t_s, adcs_t
     msg->counters[8] = (int32_t)c->estimator_resets;
     msg->last_cmd_id = (int32_t)out->last_cmd_id;
     msg->last_cmd_result = (int8_t)out->last_cmd_result;
+    if (link != NULL) {
+        msg->link_cmd_passed = link->cmd_passed;
+        msg->link_cmd_no_key = link->cmd_no_key;
+        msg->link_cmd_bad_tag = link->cmd_bad_tag;
+        msg->link_cmd_replayed = link->cmd_replayed;
+        msg->link_cmd_malformed = link->cmd_malformed;
+        msg->link_cmd_busy = link->cmd_busy;
+        msg->link_samples_malformed = link->samples_malformed;
+        msg->link_samples_lost = link->samples_lost;
+        msg->link_samples_late = link->samples_late;
+        msg->link_steps_refused = link->steps_refused;
+    }
+}
+
+void sim_lcm_to_output(const adcs_telemetry_t *msg, adcs_output_t *out)
+{
+    adcs_counters_t *c = &out->counters;
+    size_t i;
+
+    (void)memset(out, 0, sizeof(*out));
+    out->mode = (adcs_mode_t)msg->mode;
+    out->estimator = (adcs_estimator_t)msg->estimator;
+    out->q_BN = adcs_quat(msg->q_BN[0], msg->q_BN[1], msg->q_BN[2], msg->q_BN[3]);
+    out->q_cmd_RN = adcs_quat(msg->q_cmd_RN[0], msg->q_cmd_RN[1], msg->q_cmd_RN[2], msg->q_cmd_RN[3]);
+    out->q_target_RN = adcs_quat(msg->q_target_RN[0], msg->q_target_RN[1], msg->q_target_RN[2], msg->q_target_RN[3]);
+    for (i = 0U; i < 4U; i++) {
+        out->wheel_torque_Nm[i] = msg->wheel_torque_Nm[i];
+    }
+    out->euler.roll_rad = msg->euler_rad[0];
+    out->euler.pitch_rad = msg->euler_rad[1];
+    out->euler.yaw_rad = msg->euler_rad[2];
+    out->omega_B_radps = get3(msg->omega_B_radps);
+    out->att_sigma_rad = get3(msg->att_sigma_rad);
+    out->rate_sigma_radps = get3(msg->rate_sigma_radps);
+    out->mag_bias_B_nT = get3(msg->mag_bias_B_nT);
+    out->mag_bias_sigma_nT = get3(msg->mag_bias_sigma_nT);
+    out->com_B_m = get3(msg->com_B_m);
+    out->com_sigma_m = get3(msg->com_sigma_m);
+    out->balance_mm = get3(msg->balance_mm);
+    out->health = (uint32_t)msg->health;
+    c->gyro = (uint32_t)msg->counters[0];
+    c->accel = (uint32_t)msg->counters[1];
+    c->mag = (uint32_t)msg->counters[2];
+    c->sun = (uint32_t)msg->counters[3];
+    c->wheel = (uint32_t)msg->counters[4];
+    c->commands = (uint32_t)msg->counters[5];
+    c->accepted = (uint32_t)msg->counters[6];
+    c->safe_entries = (uint32_t)msg->counters[7];
+    c->estimator_resets = (uint32_t)msg->counters[8];
+    out->last_cmd_id = (uint32_t)msg->last_cmd_id;
+    out->last_cmd_result = (adcs_cmd_result_t)msg->last_cmd_result;
+}
+
+void sim_lcm_from_truth(const sim_truth_t *truth, int64_t seq, adcs_table_truth_t *msg)
+{
+    size_t i;
+
+    (void)memset(msg, 0, sizeof(*msg));
+    msg->seq = seq;
+    msg->t_s = truth->t_s;
+    for (i = 0U; i < 4U; i++) {
+        msg->q_BN[i] = truth->q_BN.q[i];
+    }
+    put3(msg->omega_BN_B_radps, truth->omega_BN_B_radps);
+    for (i = 0U; i < SIM_WHEELS; i++) {
+        msg->wheel_radps[i] = truth->wheel_radps[i];
+    }
+    put3(msg->mag_bias_B_nT, truth->mag_bias_B_nT);
+    msg->tilt_rad = truth->tilt_rad;
+    put3(msg->r_cm_B_m, truth->r_cm_B_m);
+}
+
+void sim_lcm_to_truth(const adcs_table_truth_t *msg, sim_truth_t *truth)
+{
+    size_t i;
+
+    (void)memset(truth, 0, sizeof(*truth));
+    truth->t_s = msg->t_s;
+    truth->q_BN = adcs_quat(msg->q_BN[0], msg->q_BN[1], msg->q_BN[2], msg->q_BN[3]);
+    truth->omega_BN_B_radps = get3(msg->omega_BN_B_radps);
+    for (i = 0U; i < SIM_WHEELS; i++) {
+        truth->wheel_radps[i] = msg->wheel_radps[i];
+    }
+    truth->mag_bias_B_nT = get3(msg->mag_bias_B_nT);
+    truth->tilt_rad = msg->tilt_rad;
+    truth->r_cm_B_m = get3(msg->r_cm_B_m);
+}
+
+void sim_lcm_from_command(const adcs_command_t *cmd, int64_t seq, adcs_ground_cmd_t *msg)
+{
+    (void)memset(msg, 0, sizeof(*msg));
+    msg->seq = seq;
+    msg->kind = (int8_t)cmd->kind;
+    msg->id = (int32_t)cmd->id;
+    msg->mode = (int8_t)cmd->mode;
+    msg->q_target_RN[0] = cmd->q_target_RN.q[0];
+    msg->q_target_RN[1] = cmd->q_target_RN.q[1];
+    msg->q_target_RN[2] = cmd->q_target_RN.q[2];
+    msg->q_target_RN[3] = cmd->q_target_RN.q[3];
+    msg->euler_target_rad[0] = cmd->euler_target.roll_rad;
+    msg->euler_target_rad[1] = cmd->euler_target.pitch_rad;
+    msg->euler_target_rad[2] = cmd->euler_target.yaw_rad;
+    msg->slew_rate_radps = cmd->slew_rate_radps;
+    msg->estimator = (int8_t)cmd->estimator;
+    put3(msg->masses_moved_mm, cmd->masses_moved_mm);
 }
 
 void sim_lcm_to_command(const adcs_ground_cmd_t *msg, adcs_command_t *cmd)

@@ -8,7 +8,8 @@
  * Channels: ADCS_SENSORS (adcs_sensor_sample_t, table -> OBC), ADCS_ACTUATORS
  * (adcs_actuator_cmd_t, OBC -> table), ADCS_TELEMETRY (adcs_telemetry_t, OBC ->
  * ground), ADCS_COMMAND (adcs_ground_cmd_t, ground -> OBC), ADCS_COMMAND_ACK
- * (adcs_cmd_ack_t, OBC -> ground).
+ * (adcs_cmd_ack_t, OBC -> ground), ADCS_TRUTH (adcs_table_truth_t, the simulated
+ * table -> logs). The nodes take a prefix in place of ADCS.
  */
 #ifndef SIM_LCM_H
 #define SIM_LCM_H
@@ -20,13 +21,17 @@
 #include "adcs_cmd_ack_t.h"
 #include "adcs_ground_cmd_t.h"
 #include "adcs_sensor_sample_t.h"
+#include "adcs_table_truth_t.h"
 #include "adcs_telemetry_t.h"
+#include "sim_link.h"
+#include "sim_run.h"
 
 #define SIM_LCM_CH_SENSORS "ADCS_SENSORS"     /**< sensor samples */
 #define SIM_LCM_CH_ACTUATORS "ADCS_ACTUATORS" /**< wheel commands */
 #define SIM_LCM_CH_TELEMETRY "ADCS_TELEMETRY" /**< telemetry */
 #define SIM_LCM_CH_COMMAND "ADCS_COMMAND"     /**< ground commands */
 #define SIM_LCM_CH_ACK "ADCS_COMMAND_ACK"     /**< command acknowledgements */
+#define SIM_LCM_CH_TRUTH "ADCS_TRUTH"         /**< the simulated table's truth */
 
 /** A step's samples as a message. */
 void sim_lcm_from_input(const adcs_input_t *in, int64_t seq, adcs_sensor_sample_t *msg);
@@ -34,8 +39,21 @@ void sim_lcm_from_input(const adcs_input_t *in, int64_t seq, adcs_sensor_sample_
 /** A message's samples as the executive's input (no command). */
 void sim_lcm_to_input(const adcs_sensor_sample_t *msg, adcs_input_t *in);
 
-/** A step's output as telemetry. */
-void sim_lcm_telemetry(const adcs_output_t *out, int64_t seq, double t_s, adcs_telemetry_t *msg);
+/** A step's output as telemetry, with the OBC node's link counters (NULL: zero). */
+void sim_lcm_telemetry(const adcs_output_t *out, const sim_link_counters_t *link, int64_t seq, double t_s,
+                       adcs_telemetry_t *msg);
+
+/** Telemetry back as the output it was made from (every field telemetry carries; the rest zero). */
+void sim_lcm_to_output(const adcs_telemetry_t *msg, adcs_output_t *out);
+
+/** The table's truth as a message. */
+void sim_lcm_from_truth(const sim_truth_t *truth, int64_t seq, adcs_table_truth_t *msg);
+
+/** A truth message back as the truth. */
+void sim_lcm_to_truth(const adcs_table_truth_t *msg, sim_truth_t *truth);
+
+/** An executive command as a ground command message (seq set, tag zero: sign it after). */
+void sim_lcm_from_command(const adcs_command_t *cmd, int64_t seq, adcs_ground_cmd_t *msg);
 
 /**
  * @brief A ground command message as the executive's command. The executive's

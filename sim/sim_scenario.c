@@ -535,3 +535,73 @@ void sim_scenario_help(FILE *f)
                   "                           fault gyro_stuck x|y|z SECONDS | fault mag_bias_jump DX DY DZ [nT] |\n"
                   "                           fault wheel_fail x|y|z | fault clock_jump SECONDS");
 }
+
+int sim_scenario_option(sim_scenario_t *sc, const char *opt, const char *value, char *err, size_t err_len)
+{
+    static const char *const MAP[4][2] = {
+        {"--seed", "seed"}, {"--duration", "duration_s"}, {"--runs", "monte_carlo_runs"}, {"--jobs", "mc_jobs"}};
+    char kv[512];
+    char *eq;
+    size_t i;
+    int rc = 0;
+
+    if (strcmp(opt, "--set") == 0) {
+        (void)snprintf(kv, sizeof(kv), "%s", value);
+        eq = strchr(kv, '=');
+        if (eq == NULL) {
+            (void)snprintf(err, err_len, "expected key=value");
+            rc = -1;
+        } else {
+            *eq = '\0';
+            rc = (sim_scenario_set(sc, kv, eq + 1, err, err_len) == 0) ? 1 : -1;
+        }
+    } else {
+        for (i = 0U; i < 4U; i++) {
+            if (strcmp(opt, MAP[i][0]) == 0) {
+                rc = (sim_scenario_set(sc, MAP[i][1], value, err, err_len) == 0) ? 1 : -1;
+            }
+        }
+    }
+    return rc;
+}
+
+static bool is_flag(const char *a, const char *const *flags)
+{
+    bool r = false;
+    size_t i;
+    for (i = 0U; (flags != NULL) && (flags[i] != NULL); i++) {
+        r = r || (strcmp(a, flags[i]) == 0);
+    }
+    return r;
+}
+
+int sim_scenario_args(sim_scenario_t *sc, int argc, char **argv, const char *const *flags, const char *prog,
+                      char *err, size_t err_len)
+{
+    char e[480];
+    int i;
+    int rc = 0;
+
+    sim_scenario_default(sc);
+    for (i = 1; (rc == 0) && (i + 1 < argc); i++) {
+        if (is_flag(argv[i], flags)) {
+            continue;
+        }
+        if ((strcmp(argv[i], "--scenario") == 0) && (sim_scenario_load(sc, argv[i + 1], e, sizeof(e)) != 0)) {
+            (void)snprintf(err, err_len, "%s: %s", prog, e);
+            rc = -1;
+        }
+        i++;
+    }
+    for (i = 1; (rc == 0) && (i + 1 < argc); i++) { /* the overrides, in order, after the file */
+        if (is_flag(argv[i], flags)) {
+            continue;
+        }
+        if (sim_scenario_option(sc, argv[i], argv[i + 1], e, sizeof(e)) < 0) {
+            (void)snprintf(err, err_len, "%s: %s %s: %s", prog, argv[i], argv[i + 1], e);
+            rc = -1;
+        }
+        i++;
+    }
+    return rc;
+}

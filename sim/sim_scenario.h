@@ -132,6 +132,28 @@ int sim_scenario_load(sim_scenario_t *sc, const char *path, char *err, size_t er
  */
 int sim_scenario_read(sim_scenario_t *sc, FILE *f, const char *path, char *err, size_t err_len);
 
+/**
+ * @brief The scenario overrides the programs share: `--set key=value`, `--seed N`
+ *        (seed), `--duration S` (duration_s), `--runs N` (monte_carlo_runs), `--jobs J`
+ *        (mc_jobs). The caller applies them in command-line order after the file.
+ * @param[in] opt   the option
+ * @param[in] value its value
+ * @return 1 applied, 0 not one of these options, -1 a bad value (the reason in err)
+ */
+int sim_scenario_option(sim_scenario_t *sc, const char *opt, const char *value, char *err, size_t err_len);
+
+/**
+ * @brief A program's scenario from its command line: the defaults, then the file
+ *        of `--scenario FILE` (if given), then the overrides of sim_scenario_option()
+ *        in order. Every other option is taken to have a value, except those in flags.
+ * @param[in]  flags the program's options without a value (NULL-terminated), or NULL
+ * @param[in]  prog  the program's name, for messages
+ * @param[out] err   "PROG: reason" (a file's reason names FILE:LINE)
+ * @return 0, or -1
+ */
+int sim_scenario_args(sim_scenario_t *sc, int argc, char **argv, const char *const *flags, const char *prog,
+                      char *err, size_t err_len);
+
 /** Print every key with its unit and meaning. */
 void sim_scenario_help(FILE *f);
 

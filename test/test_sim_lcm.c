@@ -91,7 +91,7 @@ static void test_other_types_round_trip_and_refuse_truncation(void **state)
     out.com_B_m = adcs_vec3(28e-6, 22e-6, 17e-6);
     out.counters.safe_entries = 3U;
     out.health = 0x3FU;
-    sim_lcm_telemetry(&out, 7, 1.5, &tm);
+    sim_lcm_telemetry(&out, NULL, 7, 1.5, &tm);
     n = adcs_telemetry_t_encoded_size(&tm);
     assert_int_equal(adcs_telemetry_t_encode(buf, 0, (int)sizeof(buf), &tm), n);
     (void)memset(&tm2, 0, sizeof(tm2));

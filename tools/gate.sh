@@ -11,6 +11,9 @@ MAKE=${MAKE:-make}
 JOBS=${JOBS:-2}
 BUILD=${BUILD:-build}
 LOG=$BUILD/gate
+# nothing in the tests falls back to LCM's multicast by accident: the multi-process
+# tests name their udpm:// URL, inside a network namespace of their own
+export LCM_DEFAULT_URL=memq://
 mkdir -p "$LOG"
 passed=0
 failed=0

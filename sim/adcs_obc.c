@@ -1,0 +1,147 @@
+/**
+ * @file adcs_obc.c
+ * @brief adcs-obc: the flight node. Subscribes to sensor samples, runs
+ *        adcs_step() on each, publishes actuator commands and telemetry, takes
+ *        authenticated ground commands and acknowledges them (sim_node.h).
+ */
+#define _POSIX_C_SOURCE 200809L
+
+#include <signal.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "sim_node.h"
+#include "sim_scenario.h"
+
+static volatile sig_atomic_t g_stop = 0;
+
+static void on_signal(int sig)
+{
+    (void)sig;
+    g_stop = 1;
+}
+
+static void usage(FILE *f)
+{
+    (void)fprintf(f,
+                  "usage: adcs-obc [--scenario FILE] [--set key=value ...] [--key FILE] [--lcm-url URL]\n"
+                  "                [--prefix P] [--lockstep | --speed N]\n"
+                  "\n"
+                  "The OBC node: runs adcs_step() on each sensor sample from P_SENSORS and publishes the wheel\n"
+                  "torques on P_ACTUATORS and telemetry on P_TELEMETRY; takes ground commands on P_COMMAND and\n"
+                  "acknowledges each on P_COMMAND_ACK. Runs until SIGINT or SIGTERM.\n"
+                  "\n"
+                  "  --scenario FILE   the flight configuration: the file's flight keys, control rate and table\n"
+                  "                    masses (adcs-sim --help lists the keys; default: the built-in defaults)\n"
+                  "  --set key=value   a scenario key, after the file (repeatable)\n"
+                  "  --key FILE        the pre-shared key (64 hex digits; adcs-ground keygen FILE writes one).\n"
+                  "                    Without it every ground command is refused\n"
+                  "  --lcm-url URL     the LCM provider (default: $LCM_DEFAULT_URL, else LCM's default multicast)\n"
+                  "  --prefix P        channel prefix (default ADCS)\n"
+                  "  --lockstep        step on every sample only (the table waits for each answer)\n"
+                  "  --speed N         free-running at N times real time (default 1): with no sample 1.5 control\n"
+                  "                    periods after the last, step without one (its sensors stale)\n"
+                  "  --help            this text\n"
+                  "\n"
+                  "Exit status: 0 stopped by a signal; 1 LCM or the configuration failed; 2 bad command line.\n"
+                  "At exit it prints its steps and link counters on stderr.\n");
+}
+
+int main(int argc, char **argv)
+{
+    static const char *const FLAGS[] = {"--lockstep", "--help", "-h", NULL};
+    static sim_scenario_t sc;
+    static sim_obc_node_t node;
+    uint8_t key[SIM_LINK_KEY_BYTES];
+    const char *key_path = NULL;
+    const char *url = NULL;
+    const char *prefix = "ADCS";
+    bool lockstep = false;
+    double speed = 1.0;
+    adcs_config_t cfg;
+    char err[640];
+    lcm_t *lcm;
+    int rc = 0;
+    int i;
+
+    for (i = 1; i < argc; i++) {
+        const char *a = argv[i];
+        const char *v = (i + 1 < argc) ? argv[i + 1] : NULL;
+        if ((strcmp(a, "--help") == 0) || (strcmp(a, "-h") == 0)) {
+            usage(stdout);
+            return 0;
+        }
+        if (strcmp(a, "--lockstep") == 0) {
+            lockstep = true;
+            continue;
+        }
+        if (v == NULL) {
+            (void)fprintf(stderr, "adcs-obc: %s needs a value (--help)\n", a);
+            return 2;
+        }
+        if (strcmp(a, "--key") == 0) {
+            key_path = v;
+        } else if (strcmp(a, "--lcm-url") == 0) {
+            url = v;
+        } else if (strcmp(a, "--prefix") == 0) {
+            prefix = v;
+        } else if (strcmp(a, "--speed") == 0) {
+            char *end = NULL;
+            speed = strtod(v, &end);
+            if ((end == v) || (*end != '\0') || !(speed > 0.0) || !(speed <= 1e6)) {
+                (void)fprintf(stderr, "adcs-obc: --speed %s: a number in (0, 1e6]\n", v);
+                return 2;
+            }
+        } else if ((strcmp(a, "--scenario") != 0) && (strcmp(a, "--set") != 0)) {
+            (void)fprintf(stderr, "adcs-obc: unknown option %s (--help)\n", a);
+            return 2;
+        }
+        i++;
+    }
+    if (sim_scenario_args(&sc, argc, argv, FLAGS, "adcs-obc", err, sizeof(err)) != 0) {
+        (void)fprintf(stderr, "%s\n", err);
+        return 2;
+    }
+    if ((key_path != NULL) && (sim_link_key_load(key_path, key, err, sizeof(err)) != 0)) {
+        (void)fprintf(stderr, "adcs-obc: %s\n", err);
+        return 2;
+    }
+    lcm = lcm_create(url);
+    if (lcm == NULL) {
+        (void)fprintf(stderr, "adcs-obc: LCM: cannot open %s\n", (url != NULL) ? url : "the default provider");
+        return 1;
+    }
+    sim_flight_config(&sc, &cfg);
+    if (sim_obc_node_init(&node, lcm, prefix, &cfg, (key_path != NULL) ? key : NULL, lockstep, speed, err,
+                          sizeof(err)) != 0) {
+        (void)fprintf(stderr, "adcs-obc: %s\n", err);
+        lcm_destroy(lcm);
+        return (strstr(err, "prefix") != NULL) ? 2 : 1;
+    }
+    if (key_path == NULL) {
+        (void)fprintf(stderr, "adcs-obc: no key (--key): every ground command will be refused\n");
+    }
+    (void)fprintf(stderr, "adcs-obc: %s on %s_*, %s\n", (url != NULL) ? url : "LCM default", prefix,
+                  lockstep ? "lockstep" : "free-running");
+    (void)signal(SIGINT, on_signal);
+    (void)signal(SIGTERM, on_signal);
+    while ((g_stop == 0) && (rc == 0)) {
+        if ((sim_obc_node_poll(&node, 100) != 0) && (g_stop == 0)) { /* a signal interrupts the wait */
+            (void)fprintf(stderr, "adcs-obc: LCM failed\n");
+            rc = 1;
+        }
+    }
+    {
+        const sim_link_counters_t *c = &node.link;
+        (void)fprintf(stderr,
+                      "adcs-obc: %llu steps; commands passed %d, refused: no key %d, tag %d, replayed %d, "
+                      "malformed %d, busy %d; samples malformed %d, lost %d, late %d; steps refused %d\n",
+                      (unsigned long long)node.steps, (int)c->cmd_passed, (int)c->cmd_no_key, (int)c->cmd_bad_tag,
+                      (int)c->cmd_replayed, (int)c->cmd_malformed, (int)c->cmd_busy, (int)c->samples_malformed,
+                      (int)c->samples_lost, (int)c->samples_late, (int)c->steps_refused);
+    }
+    sim_obc_node_close(&node);
+    lcm_destroy(lcm);
+    return rc;
+}

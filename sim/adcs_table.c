@@ -1,0 +1,193 @@
+/**
+ * @file adcs_table.c
+ * @brief adcs-table: the simulated air-bearing table as an LCM node: the
+ *        plant, wheels and sensors of a scenario; publishes sensor samples and
+ *        truth, applies the OBC's actuator commands, plays the scenario's commands
+ *        as signed ground commands, writes the simulator's CSV and summary
+ *        (sim_node.h).
+ */
+#define _POSIX_C_SOURCE 200809L
+
+#include <errno.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/stat.h>
+
+#include "sim_node.h"
+#include "sim_scenario.h"
+
+static void usage(FILE *f)
+{
+    (void)fprintf(f,
+                  "usage: adcs-table --scenario FILE [--out DIR] [--no-csv] [--seed N] [--duration S]\n"
+                  "                  [--set key=value ...] [--key FILE] [--lcm-url URL] [--prefix P]\n"
+                  "                  [--lockstep | --speed N] [--timeout S] [--log FILE]\n"
+                  "\n"
+                  "The table node: simulates the scenario's table (as adcs-sim does), publishes each control\n"
+                  "step's sensor sample on P_SENSORS and the truth on P_TRUTH, applies the wheel torques from\n"
+                  "P_ACTUATORS and sends the scenario's commands, signed, on P_COMMAND. Needs adcs-obc running.\n"
+                  "Writes DIR/NAME.csv (adcs-sim's columns) and DIR/NAME.summary, and prints the summary.\n"
+                  "\n"
+                  "  --scenario FILE   scenario file (sim/scenarios/*.scn)\n"
+                  "  --out DIR         where the CSV and summary go (default out; created if missing)\n"
+                  "  --no-csv          no CSV\n"
+                  "  --seed N, --duration S, --set key=value   as adcs-sim\n"
+                  "  --key FILE        signs the scenario's commands (needed when it has any)\n"
+                  "  --lcm-url URL     the LCM provider (default: $LCM_DEFAULT_URL, else LCM's default multicast)\n"
+                  "  --prefix P        channel prefix (default ADCS)\n"
+                  "  --lockstep        wait for the OBC's answer to every step: the run is adcs-sim's, bit for bit\n"
+                  "  --speed N         free-running at N times real time (default 1), holding the last command\n"
+                  "  --timeout S       lockstep: seconds to wait for the OBC at the start and each step (default 5)\n"
+                  "  --log FILE        record every message seen to FILE, an LCM log (lcm-logplayer reads it;\n"
+                  "                    adcs-log2csv turns it into the CSV)\n"
+                  "  --help            this text\n"
+                  "\n"
+                  "Exit status: 0 the run completed; 1 it failed (no OBC, a lost message in lockstep, LCM, an\n"
+                  "unwritable file); 2 bad command line or scenario.\n");
+}
+
+int main(int argc, char **argv)
+{
+    static const char *const FLAGS[] = {"--lockstep", "--no-csv", "--help", "-h", NULL};
+    static sim_scenario_t sc;
+    uint8_t key[SIM_LINK_KEY_BYTES];
+    sim_table_node_opts_t o = {"ADCS", false, 1.0, 5.0, NULL, NULL};
+    sim_summary_t sum;
+    sim_node_stats_t stats;
+    const char *key_path = NULL;
+    const char *url = NULL;
+    const char *log_path = NULL;
+    const char *out_dir = "out";
+    const char *scenario = NULL;
+    bool no_csv = false;
+    char err[640];
+    char path[1200];
+    FILE *csv = NULL;
+    FILE *f;
+    lcm_t *lcm;
+    int rc = 0;
+    int i;
+
+    for (i = 1; i < argc; i++) {
+        const char *a = argv[i];
+        const char *v = (i + 1 < argc) ? argv[i + 1] : NULL;
+        char *end = NULL;
+        if ((strcmp(a, "--help") == 0) || (strcmp(a, "-h") == 0)) {
+            usage(stdout);
+            return 0;
+        }
+        if (strcmp(a, "--lockstep") == 0) {
+            o.lockstep = true;
+            continue;
+        }
+        if (strcmp(a, "--no-csv") == 0) {
+            no_csv = true;
+            continue;
+        }
+        if (v == NULL) {
+            (void)fprintf(stderr, "adcs-table: %s needs a value (--help)\n", a);
+            return 2;
+        }
+        if (strcmp(a, "--key") == 0) {
+            key_path = v;
+        } else if (strcmp(a, "--lcm-url") == 0) {
+            url = v;
+        } else if (strcmp(a, "--prefix") == 0) {
+            o.prefix = v;
+        } else if (strcmp(a, "--log") == 0) {
+            log_path = v;
+        } else if (strcmp(a, "--out") == 0) {
+            out_dir = v;
+        } else if (strcmp(a, "--scenario") == 0) {
+            scenario = v;
+        } else if ((strcmp(a, "--speed") == 0) || (strcmp(a, "--timeout") == 0)) {
+            double x = strtod(v, &end);
+            if ((end == v) || (*end != '\0') || !(x > 0.0) || !(x <= 1e6)) {
+                (void)fprintf(stderr, "adcs-table: %s %s: a number in (0, 1e6]\n", a, v);
+                return 2;
+            }
+            if (a[2] == 's') {
+                o.speed = x;
+            } else {
+                o.timeout_s = x;
+            }
+        } else if ((strcmp(a, "--set") != 0) && (strcmp(a, "--seed") != 0) && (strcmp(a, "--duration") != 0)) {
+            (void)fprintf(stderr, "adcs-table: unknown option %s (--help)\n", a);
+            return 2;
+        }
+        i++;
+    }
+    if (scenario == NULL) {
+        (void)fprintf(stderr, "adcs-table: --scenario FILE is required (--help)\n");
+        return 2;
+    }
+    if (sim_scenario_args(&sc, argc, argv, FLAGS, "adcs-table", err, sizeof(err)) != 0) {
+        (void)fprintf(stderr, "%s\n", err);
+        return 2;
+    }
+    if (sc.mc_runs > 0U) {
+        (void)fprintf(stderr, "adcs-table: a Monte Carlo scenario runs in adcs-sim only (monte_carlo_runs = 0 here)\n");
+        return 2;
+    }
+    if (key_path != NULL) {
+        if (sim_link_key_load(key_path, key, err, sizeof(err)) != 0) {
+            (void)fprintf(stderr, "adcs-table: %s\n", err);
+            return 2;
+        }
+        o.key = key;
+    }
+    if ((mkdir(out_dir, 0777) != 0) && (errno != EEXIST)) {
+        (void)fprintf(stderr, "adcs-table: cannot create %s: %s\n", out_dir, strerror(errno));
+        return 1;
+    }
+    if (!no_csv) {
+        (void)snprintf(path, sizeof(path), "%s/%s.csv", out_dir, sc.name);
+        csv = fopen(path, "w");
+        if (csv == NULL) {
+            (void)fprintf(stderr, "adcs-table: cannot write %s\n", path);
+            return 1;
+        }
+        sim_csv_header(csv);
+    }
+    if (log_path != NULL) {
+        (void)snprintf(path, sizeof(path), "file://%s?mode=w", log_path);
+        o.log = lcm_create(path);
+        if (o.log == NULL) {
+            (void)fprintf(stderr, "adcs-table: cannot write the log %s\n", log_path);
+            return 1;
+        }
+    }
+    lcm = lcm_create(url);
+    if (lcm == NULL) {
+        (void)fprintf(stderr, "adcs-table: LCM: cannot open %s\n", (url != NULL) ? url : "the default provider");
+        return 1;
+    }
+    if (sim_table_node_run(lcm, &sc, csv, &o, &sum, &stats, err, sizeof(err)) != 0) {
+        (void)fprintf(stderr, "adcs-table: %s: %s\n", sc.name, err);
+        rc = 1;
+    }
+    lcm_destroy(lcm);
+    if (o.log != NULL) {
+        lcm_destroy(o.log);
+    }
+    if ((csv != NULL) && (fclose(csv) != 0)) {
+        (void)fprintf(stderr, "adcs-table: write failed: %s/%s.csv\n", out_dir, sc.name);
+        rc = 1;
+    }
+    if (rc == 0) {
+        sim_summary_print(stdout, &sc, &sum);
+        sim_node_stats_print(stdout, &stats, o.lockstep);
+        (void)snprintf(path, sizeof(path), "%s/%s.summary", out_dir, sc.name);
+        f = fopen(path, "w");
+        if (f == NULL) {
+            (void)fprintf(stderr, "adcs-table: cannot write %s\n", path);
+            return 1;
+        }
+        sim_summary_print(f, &sc, &sum);
+        if (fclose(f) != 0) {
+            rc = 1;
+        }
+    }
+    return rc;
+}

@@ -1,0 +1,222 @@
+/**
+ * @file sim_link.c
+ * @brief The command link's key, tag and gate (see sim_link.h).
+ */
+#define _POSIX_C_SOURCE 200809L
+
+#include "sim_link.h"
+
+#include <errno.h>
+#include <fcntl.h>
+#include <sodium.h>
+#include <stdio.h>
+#include <string.h>
+#include <unistd.h>
+
+/* the largest encoding of adcs_ground_cmd_t (fixed size: no strings, no variable arrays) */
+#define SIM_LINK_MSG_MAX 256
+
+static int hex_digit(int c)
+{
+    int v = -1;
+    if ((c >= '0') && (c <= '9')) {
+        v = c - '0';
+    } else if ((c >= 'a') && (c <= 'f')) {
+        v = (c - 'a') + 10;
+    } else if ((c >= 'A') && (c <= 'F')) {
+        v = (c - 'A') + 10;
+    } else {
+        v = -1;
+    }
+    return v;
+}
+
+int sim_link_key_load(const char *path, uint8_t key[SIM_LINK_KEY_BYTES], char *err, size_t err_len)
+{
+    char text[2U * SIM_LINK_KEY_BYTES + 3U];
+    uint8_t k[SIM_LINK_KEY_BYTES];
+    size_t n;
+    size_t i;
+    FILE *f = fopen(path, "r");
+
+    if (f == NULL) {
+        (void)snprintf(err, err_len, "%s: %s", path, strerror(errno));
+        return -1;
+    }
+    n = fread(text, 1U, sizeof(text), f);
+    (void)fclose(f);
+    if ((n == (2U * SIM_LINK_KEY_BYTES) + 1U) && (text[n - 1U] == '\n')) {
+        n--;
+    }
+    if (n != (2U * SIM_LINK_KEY_BYTES)) {
+        (void)snprintf(err, err_len, "%s: a key file holds exactly %u hexadecimal digits", path,
+                       2U * SIM_LINK_KEY_BYTES);
+        return -1;
+    }
+    for (i = 0U; i < SIM_LINK_KEY_BYTES; i++) {
+        int hi = hex_digit((unsigned char)text[2U * i]);
+        int lo = hex_digit((unsigned char)text[(2U * i) + 1U]);
+        if ((hi < 0) || (lo < 0)) {
+            (void)snprintf(err, err_len, "%s: not a hexadecimal digit at offset %zu", path, 2U * i);
+            return -1;
+        }
+        k[i] = (uint8_t)((hi << 4) | lo);
+    }
+    (void)memcpy(key, k, sizeof(k));
+    sodium_memzero(k, sizeof(k));
+    return 0;
+}
+
+int sim_link_key_generate(const char *path, char *err, size_t err_len)
+{
+    uint8_t k[SIM_LINK_KEY_BYTES];
+    char text[2U * SIM_LINK_KEY_BYTES + 1U];
+    size_t i;
+    int fd;
+    int rc = 0;
+
+    if (sodium_init() < 0) {
+        (void)snprintf(err, err_len, "libsodium could not be initialised");
+        return -1;
+    }
+    fd = open(path, O_WRONLY | O_CREAT | O_EXCL, 0600);
+    if (fd < 0) {
+        (void)snprintf(err, err_len, "%s: %s", path, strerror(errno));
+        return -1;
+    }
+    crypto_auth_keygen(k);
+    for (i = 0U; i < SIM_LINK_KEY_BYTES; i++) {
+        (void)snprintf(&text[2U * i], 3U, "%02x", k[i]);
+    }
+    text[2U * SIM_LINK_KEY_BYTES] = '\n';
+    if (write(fd, text, sizeof(text)) != (ssize_t)sizeof(text)) {
+        (void)snprintf(err, err_len, "%s: write failed", path);
+        rc = -1;
+    }
+    if (close(fd) != 0) {
+        rc = -1;
+    }
+    sodium_memzero(k, sizeof(k));
+    sodium_memzero(text, sizeof(text));
+    return rc;
+}
+
+/* the message's encoding with the tag all zero, into buf; its length or -1 */
+static int untagged_encoding(const adcs_ground_cmd_t *msg, uint8_t *buf)
+{
+    adcs_ground_cmd_t m = *msg;
+    int len;
+
+    (void)memset(m.tag, 0, sizeof(m.tag));
+    len = adcs_ground_cmd_t_encoded_size(&m);
+    if ((len <= 0) || (len > SIM_LINK_MSG_MAX)) {
+        return -1;
+    }
+    return adcs_ground_cmd_t_encode(buf, 0, len, &m);
+}
+
+int sim_link_sign(adcs_ground_cmd_t *msg, const uint8_t key[SIM_LINK_KEY_BYTES])
+{
+    uint8_t buf[SIM_LINK_MSG_MAX];
+    uint8_t tag[crypto_auth_BYTES];
+    int len = untagged_encoding(msg, buf);
+
+    if (len < 0) {
+        return -1;
+    }
+    (void)crypto_auth(tag, buf, (unsigned long long)len, key);
+    (void)memcpy(msg->tag, tag, sizeof(msg->tag));
+    return 0;
+}
+
+void sim_link_init(sim_link_t *gate, const uint8_t *key)
+{
+    (void)memset(gate, 0, sizeof(*gate));
+    gate->have_key = (key != NULL);
+    if (key != NULL) {
+        (void)memcpy(gate->key, key, SIM_LINK_KEY_BYTES);
+    }
+    gate->last_seq = INT64_MIN;
+}
+
+sim_link_result_t sim_link_check(sim_link_t *gate, const adcs_ground_cmd_t *msg)
+{
+    uint8_t buf[SIM_LINK_MSG_MAX];
+    uint8_t tag[crypto_auth_BYTES];
+    sim_link_result_t r = SIM_LINK_PASSED;
+    int len;
+
+    if (!gate->have_key) {
+        r = SIM_LINK_NO_KEY;
+    } else {
+        len = untagged_encoding(msg, buf);
+        (void)memcpy(tag, msg->tag, sizeof(tag));
+        if ((len < 0) || (crypto_auth_verify(tag, buf, (unsigned long long)len, gate->key) != 0)) {
+            r = SIM_LINK_BAD_TAG;
+        } else if (msg->seq <= gate->last_seq) {
+            r = SIM_LINK_REPLAYED;
+        } else {
+            gate->last_seq = msg->seq;
+        }
+    }
+    return r;
+}
+
+void sim_link_count(sim_link_counters_t *c, sim_link_result_t r)
+{
+    switch (r) {
+    case SIM_LINK_PASSED:
+        c->cmd_passed++;
+        break;
+    case SIM_LINK_NO_KEY:
+        c->cmd_no_key++;
+        break;
+    case SIM_LINK_BAD_TAG:
+        c->cmd_bad_tag++;
+        break;
+    case SIM_LINK_REPLAYED:
+        c->cmd_replayed++;
+        break;
+    case SIM_LINK_MALFORMED:
+        c->cmd_malformed++;
+        break;
+    case SIM_LINK_BUSY:
+        c->cmd_busy++;
+        break;
+    case SIM_LINK_STEP_REFUSED:
+    default:
+        break; /* counted as steps_refused by the node */
+    }
+}
+
+const char *sim_link_reason(int result)
+{
+    static const char *const EXEC[10] = {
+        "accepted",
+        "unknown command kind",
+        "unknown mode, or SAFE (only the executive enters it)",
+        "a non-finite number",
+        "the target quaternion is not unit within 1e-6",
+        "Euler angles out of range (roll, yaw in (-180, 180], pitch in [-90, 90] deg)",
+        "the target tilts the table beyond its limit",
+        "slew rate outside (0, max_slew_rate]",
+        "unknown estimator",
+        "a mass displacement beyond 1000 mm"};
+    static const char *const LINK[6] = {
+        "the OBC has no key: it refuses every command",
+        "the authentication tag does not verify",
+        "replayed or old sequence number",
+        "malformed or truncated message",
+        "a command already waits for the next control step",
+        "the control step was refused (the OBC's clock), the command not applied"};
+    const char *s = "unknown result";
+
+    if ((result >= 0) && (result < 10)) {
+        s = EXEC[result];
+    } else if ((result < 0) && (result >= -6)) {
+        s = LINK[-result - 1];
+    } else {
+        s = "unknown result";
+    }
+    return s;
+}

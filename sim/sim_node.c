@@ -1,0 +1,483 @@
+/**
+ * @file sim_node.c
+ * @brief The table and OBC nodes over LCM (see sim_node.h).
+ */
+#define _POSIX_C_SOURCE 200809L
+
+#include "sim_node.h"
+
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <time.h>
+
+#define HELLO_PERIOD_S 0.2 /* [s] the OBC's announcement until its first sample */
+#define WATCHDOG_PERIODS 1.5 /* free-running: control periods without a sample before the OBC steps alone */
+
+static double now_s(void)
+{
+    struct timespec ts;
+    (void)clock_gettime(CLOCK_MONOTONIC, &ts);
+    return (double)ts.tv_sec + (1e-9 * (double)ts.tv_nsec);
+}
+
+int sim_channels_init(sim_channels_t *ch, const char *prefix)
+{
+    size_t n = strlen(prefix);
+    size_t i;
+
+    if ((n == 0U) || (n > 40U)) {
+        return -1;
+    }
+    for (i = 0U; i < n; i++) {
+        char c = prefix[i];
+        if (!(((c >= 'A') && (c <= 'Z')) || ((c >= 'a') && (c <= 'z')) || ((c >= '0') && (c <= '9')) || (c == '_'))) {
+            return -1;
+        }
+    }
+    (void)snprintf(ch->sensors, sizeof(ch->sensors), "%s_SENSORS", prefix);
+    (void)snprintf(ch->actuators, sizeof(ch->actuators), "%s_ACTUATORS", prefix);
+    (void)snprintf(ch->telemetry, sizeof(ch->telemetry), "%s_TELEMETRY", prefix);
+    (void)snprintf(ch->command, sizeof(ch->command), "%s_COMMAND", prefix);
+    (void)snprintf(ch->ack, sizeof(ch->ack), "%s_COMMAND_ACK", prefix);
+    (void)snprintf(ch->truth, sizeof(ch->truth), "%s_TRUTH", prefix);
+    return 0;
+}
+
+/* ---- the OBC node ------------------------------------------------------------ */
+
+static void obc_ack(sim_obc_node_t *n, int64_t seq, int32_t id, int result)
+{
+    adcs_cmd_ack_t a;
+    char text[160];
+
+    (void)snprintf(text, sizeof(text), "%s", sim_link_reason(result));
+    a.seq = seq;
+    a.id = id;
+    a.accepted = (result == 0) ? 1 : 0;
+    a.result = (int8_t)result;
+    a.text = text;
+    (void)adcs_cmd_ack_t_publish(n->lcm, n->ch.ack, &a);
+}
+
+static void obc_publish_telemetry(sim_obc_node_t *n, int64_t seq, double t_s)
+{
+    adcs_telemetry_t tm;
+    sim_lcm_telemetry(&n->obc.out, &n->link, seq, t_s, &tm);
+    (void)adcs_telemetry_t_publish(n->lcm, n->ch.telemetry, &tm);
+}
+
+/* one control step on in: the waiting command, adcs_step, telemetry, actuators, the ack */
+static void obc_step(sim_obc_node_t *n, adcs_input_t *in, int64_t seq)
+{
+    adcs_actuator_cmd_t act;
+    adcs_status_t st;
+    size_t i;
+
+    in->has_command = n->pending;
+    if (n->pending) {
+        in->command = n->cmd;
+    }
+    st = sim_obc_step(&n->obc, in);
+    if (st != ADCS_OK) {
+        n->link.steps_refused++;
+    }
+    n->last_in = *in;
+    n->last_in.has_command = false;
+    n->last_seq = seq;
+    n->started = true;
+    n->steps++;
+    obc_publish_telemetry(n, seq, in->t_s);
+    act.seq = seq;
+    act.t_s = in->t_s;
+    for (i = 0U; i < ADCS_WHEELS_MAX; i++) {
+        act.wheel_torque_Nm[i] = n->obc.out.wheel_torque_Nm[i];
+    }
+    act.status = (int32_t)st;
+    (void)adcs_actuator_cmd_t_publish(n->lcm, n->ch.actuators, &act);
+    if (n->pending) {
+        n->pending = false;
+        obc_ack(n, n->cmd_seq, (int32_t)n->cmd.id,
+                (st == ADCS_OK) ? (int)n->obc.out.last_cmd_result : (int)SIM_LINK_STEP_REFUSED);
+    }
+    n->deadline_wall_s = now_s() + (WATCHDOG_PERIODS * n->period_wall_s);
+}
+
+static void on_sample(const lcm_recv_buf_t *rbuf, const char *channel, void *user)
+{
+    sim_obc_node_t *n = user;
+    adcs_sensor_sample_t msg;
+    adcs_input_t in;
+
+    (void)channel;
+    if (adcs_sensor_sample_t_decode(rbuf->data, 0, (int)rbuf->data_size, &msg) < 0) {
+        n->link.samples_malformed++;
+        return;
+    }
+    if (n->started && (msg.seq <= n->last_seq)) {
+        n->link.samples_late++; /* its step was taken without it, or a duplicate */
+        return;
+    }
+    if (n->started && (msg.seq > (n->last_seq + 1))) {
+        int64_t gap = msg.seq - n->last_seq - 1;
+        n->link.samples_lost += (gap > (int64_t)INT32_MAX) ? INT32_MAX : (int32_t)gap;
+    }
+    sim_lcm_to_input(&msg, &in);
+    obc_step(n, &in, msg.seq);
+}
+
+static void on_command(const lcm_recv_buf_t *rbuf, const char *channel, void *user)
+{
+    sim_obc_node_t *n = user;
+    adcs_ground_cmd_t msg;
+    sim_link_result_t r;
+
+    (void)channel;
+    if (adcs_ground_cmd_t_decode(rbuf->data, 0, (int)rbuf->data_size, &msg) < 0) {
+        sim_link_count(&n->link, SIM_LINK_MALFORMED);
+        obc_ack(n, -1, -1, (int)SIM_LINK_MALFORMED);
+        return;
+    }
+    r = sim_link_check(&n->gate, &msg);
+    if ((r == SIM_LINK_PASSED) && n->pending) {
+        r = SIM_LINK_BUSY; /* its seq is spent: the sender sends it again with a new one */
+    }
+    sim_link_count(&n->link, r);
+    if (r != SIM_LINK_PASSED) {
+        obc_ack(n, msg.seq, msg.id, (int)r);
+        return;
+    }
+    sim_lcm_to_command(&msg, &n->cmd); /* the executive's gate judges the values in the next step */
+    n->cmd_seq = msg.seq;
+    n->pending = true;
+}
+
+int sim_obc_node_init(sim_obc_node_t *n, lcm_t *lcm, const char *prefix, const adcs_config_t *cfg,
+                      const uint8_t *key, bool lockstep, double speed, char *err, size_t err_len)
+{
+    adcs_config_field_t bad = ADCS_CFG_OK;
+
+    (void)memset(n, 0, sizeof(*n));
+    n->lcm = lcm;
+    n->lockstep = lockstep;
+    n->dt_s = cfg->control_period_s;
+    n->period_wall_s = (speed > 0.0) ? (cfg->control_period_s / speed) : cfg->control_period_s;
+    n->last_seq = -1;
+    if (sim_channels_init(&n->ch, prefix) != 0) {
+        (void)snprintf(err, err_len, "bad channel prefix '%s' (letters, digits, _; at most 40)", prefix);
+        return -1;
+    }
+    if (sim_obc_init(&n->obc, cfg, &bad) != 0) {
+        (void)snprintf(err, err_len, "the flight configuration is refused at %s", adcs_config_field_name(bad));
+        return -1;
+    }
+    sim_link_init(&n->gate, key);
+    n->sub_sensors = lcm_subscribe(lcm, n->ch.sensors, on_sample, n);
+    n->sub_command = lcm_subscribe(lcm, n->ch.command, on_command, n);
+    if ((n->sub_sensors == NULL) || (n->sub_command == NULL)) {
+        (void)snprintf(err, err_len, "LCM: cannot subscribe");
+        return -1;
+    }
+    n->hello_wall_s = 0.0;
+    return 0;
+}
+
+int sim_obc_node_poll(sim_obc_node_t *n, int timeout_ms)
+{
+    double t = now_s();
+    int wait_ms = timeout_ms;
+
+    if (!n->started && (t >= n->hello_wall_s)) {
+        obc_publish_telemetry(n, -1, 0.0); /* here, and not stepping yet */
+        n->hello_wall_s = t + HELLO_PERIOD_S;
+    }
+    if (!n->lockstep && n->started) {
+        double left_ms = (n->deadline_wall_s - t) * 1e3;
+        if (left_ms <= 0.0) { /* no sample in time: step on the last one, its sensors now stale */
+            adcs_input_t in = n->last_in;
+            in.t_s += n->dt_s;
+            n->link.samples_lost++;
+            obc_step(n, &in, n->last_seq + 1);
+            return 0;
+        }
+        if (left_ms < (double)wait_ms) {
+            wait_ms = (int)ceil(left_ms);
+        }
+    }
+    if (!n->started) {
+        double left_ms = (n->hello_wall_s - t) * 1e3;
+        if (left_ms < (double)wait_ms) {
+            wait_ms = (int)ceil(fmax(left_ms, 0.0));
+        }
+    }
+    return (lcm_handle_timeout(n->lcm, wait_ms) < 0) ? -1 : 0;
+}
+
+void sim_obc_node_close(sim_obc_node_t *n)
+{
+    if (n->sub_sensors != NULL) {
+        (void)lcm_unsubscribe(n->lcm, n->sub_sensors);
+    }
+    if (n->sub_command != NULL) {
+        (void)lcm_unsubscribe(n->lcm, n->sub_command);
+    }
+    n->sub_sensors = NULL;
+    n->sub_command = NULL;
+}
+
+/* ---- the table node ------------------------------------------------------------- */
+
+typedef struct {
+    sim_table_t tab;
+    sim_channels_t ch;
+    lcm_t *lcm;
+    lcm_t *log;
+    int64_t want_seq;
+    bool obc_seen;
+    bool got_act;
+    bool got_tel;
+    adcs_actuator_cmd_t act;
+    adcs_telemetry_t tel;
+    sim_node_stats_t *stats;
+} table_node_t;
+
+static void on_actuators(const lcm_recv_buf_t *rbuf, const char *channel, void *user)
+{
+    table_node_t *t = user;
+    adcs_actuator_cmd_t m;
+
+    (void)channel;
+    if ((adcs_actuator_cmd_t_decode(rbuf->data, 0, (int)rbuf->data_size, &m) >= 0) && (m.seq >= t->act.seq)) {
+        t->act = m; /* the newest (free-running holds it) */
+        t->got_act = t->got_act || (m.seq == t->want_seq);
+    }
+}
+
+static void on_telemetry(const lcm_recv_buf_t *rbuf, const char *channel, void *user)
+{
+    table_node_t *t = user;
+    adcs_telemetry_t m;
+
+    (void)channel;
+    if (adcs_telemetry_t_decode(rbuf->data, 0, (int)rbuf->data_size, &m) >= 0) {
+        t->obc_seen = true;
+        if (m.seq >= t->tel.seq) {
+            t->tel = m;
+            t->got_tel = t->got_tel || (m.seq == t->want_seq);
+        }
+    }
+}
+
+static void on_ack(const lcm_recv_buf_t *rbuf, const char *channel, void *user)
+{
+    table_node_t *t = user;
+    adcs_cmd_ack_t m;
+
+    (void)channel;
+    if (sim_lcm_decode_ack(rbuf->data, (int)rbuf->data_size, &m) >= 0) {
+        t->stats->cmds_acked++;
+        if (!m.accepted) {
+            t->stats->cmds_rejected++;
+            (void)fprintf(stderr, "adcs-table: command %d (seq %lld) rejected: %s\n", (int)m.id, (long long)m.seq,
+                          sim_link_reason(m.result));
+        }
+        adcs_cmd_ack_t_decode_cleanup(&m);
+    }
+}
+
+static void on_any(const lcm_recv_buf_t *rbuf, const char *channel, void *user)
+{
+    table_node_t *t = user;
+    (void)lcm_publish(t->log, channel, rbuf->data, (unsigned int)rbuf->data_size);
+}
+
+static int cmp_double(const void *a, const void *b)
+{
+    double x = *(const double *)a;
+    double y = *(const double *)b;
+    return (x < y) ? -1 : ((x > y) ? 1 : 0);
+}
+
+/* publish step k: the scenario's command (signed), the truth, the sample */
+static int table_publish(table_node_t *t, const sim_table_node_opts_t *o, adcs_input_t *in, int64_t k,
+                         int64_t *cmd_seq)
+{
+    adcs_sensor_sample_t s;
+    adcs_table_truth_t tr;
+    sim_truth_t truth;
+
+    if (in->has_command) {
+        adcs_ground_cmd_t c;
+        sim_lcm_from_command(&in->command, ++(*cmd_seq), &c);
+        if ((sim_link_sign(&c, o->key) != 0) || (adcs_ground_cmd_t_publish(t->lcm, t->ch.command, &c) != 0)) {
+            return -1;
+        }
+        t->stats->cmds_sent++;
+        in->has_command = false;
+    }
+    sim_truth_of(&t->tab.plant, &t->tab.sens, &truth);
+    sim_lcm_from_truth(&truth, k, &tr);
+    sim_lcm_from_input(in, k, &s);
+    return ((adcs_table_truth_t_publish(t->lcm, t->ch.truth, &tr) == 0) &&
+            (adcs_sensor_sample_t_publish(t->lcm, t->ch.sensors, &s) == 0))
+               ? 0
+               : -1;
+}
+
+/* handle messages until *done or the deadline; -1 on an LCM failure */
+static int handle_until(lcm_t *lcm, const bool *a, const bool *b, double deadline)
+{
+    while (!(*a && *b)) {
+        double left_ms = (deadline - now_s()) * 1e3;
+        if (left_ms <= 0.0) {
+            return 0;
+        }
+        if (lcm_handle_timeout(lcm, (int)ceil(left_ms)) < 0) {
+            return -1;
+        }
+    }
+    return 1;
+}
+
+int sim_table_node_run(lcm_t *lcm, const sim_scenario_t *sc, FILE *csv, const sim_table_node_opts_t *o,
+                       sim_summary_t *sum, sim_node_stats_t *stats, char *err, size_t err_len)
+{
+    table_node_t *t = calloc(1U, sizeof(*t));
+    lcm_subscription_t *subs[4] = {NULL, NULL, NULL, NULL};
+    double *rtt = NULL;
+    double t_start;
+    double next_wall;
+    double period_wall;
+    adcs_input_t in;
+    bool always = true;
+    int64_t k = 0;
+    int64_t cmd_seq = 0;
+    int rc = 0;
+    size_t i;
+
+    (void)memset(stats, 0, sizeof(*stats));
+    if (t == NULL) {
+        (void)snprintf(err, err_len, "out of memory");
+        return -1;
+    }
+    t->lcm = lcm;
+    t->log = o->log;
+    t->act.seq = -1;
+    t->tel.seq = -2;
+    t->stats = stats;
+    if (sim_channels_init(&t->ch, o->prefix) != 0) {
+        (void)snprintf(err, err_len, "bad channel prefix '%s' (letters, digits, _; at most 40)", o->prefix);
+        rc = -1;
+    }
+    for (i = 0U; (rc == 0) && (i < sc->n_events); i++) {
+        if ((sc->events[i].kind != SIM_EV_FAULT) && (o->key == NULL)) {
+            (void)snprintf(err, err_len, "the scenario sends commands: the table needs the key to sign them (--key)");
+            rc = -1;
+        }
+    }
+    if ((rc == 0) && (sim_table_init(&t->tab, sc, csv, err, err_len) != 0)) {
+        rc = -1;
+    }
+    if (rc == 0) {
+        rtt = calloc((size_t)t->tab.steps + 1U, sizeof(double));
+        subs[0] = lcm_subscribe(lcm, t->ch.actuators, on_actuators, t);
+        subs[1] = lcm_subscribe(lcm, t->ch.telemetry, on_telemetry, t);
+        subs[2] = lcm_subscribe(lcm, t->ch.ack, on_ack, t);
+        subs[3] = (o->log != NULL) ? lcm_subscribe(lcm, ".*", on_any, t) : subs[2];
+        if ((rtt == NULL) || (subs[0] == NULL) || (subs[1] == NULL) || (subs[2] == NULL) || (subs[3] == NULL)) {
+            (void)snprintf(err, err_len, "LCM: cannot subscribe");
+            rc = -1;
+        }
+    }
+    /* wait for the OBC's announcement */
+    t->want_seq = -1;
+    if ((rc == 0) && (handle_until(lcm, &t->obc_seen, &always, now_s() + o->timeout_s) != 1)) {
+        (void)snprintf(err, err_len, "no OBC on %s within %.1f s", t->ch.telemetry, o->timeout_s);
+        rc = -1;
+    }
+    t_start = now_s();
+    period_wall = t->tab.dt_s / ((o->speed > 0.0) ? o->speed : 1.0);
+    next_wall = t_start;
+    while ((rc == 0) && (sim_table_sample(&t->tab, &in) == 0)) {
+        adcs_output_t out;
+        adcs_status_t st = ADCS_OK;
+        double t0;
+        t->want_seq = k;
+        t->got_act = false;
+        t->got_tel = false;
+        t0 = now_s();
+        if (table_publish(t, o, &in, k, &cmd_seq) != 0) {
+            (void)snprintf(err, err_len, "LCM: publish failed at step %lld", (long long)k);
+            rc = -1;
+            break;
+        }
+        if (o->lockstep) {
+            int h = handle_until(lcm, &t->got_act, &t->got_tel, t0 + o->timeout_s);
+            if (h != 1) {
+                (void)snprintf(err, err_len, "%s at step %lld (t = %.2f s): %s", (h < 0) ? "LCM failed" : "no answer",
+                               (long long)k, t->tab.plant.t_s,
+                               t->got_act ? "no telemetry" : "no actuator command within the timeout");
+                rc = -1;
+                break;
+            }
+            rtt[k] = (now_s() - t0) * 1e6;
+            st = (adcs_status_t)t->act.status;
+        } else { /* free-running: whatever has come by the next tick */
+            bool never = false;
+            next_wall += period_wall;
+            if (handle_until(lcm, &never, &always, next_wall) < 0) {
+                (void)snprintf(err, err_len, "LCM failed at step %lld", (long long)k);
+                rc = -1;
+                break;
+            }
+            if (!t->got_act) {
+                stats->actuators_missed++;
+            }
+            st = (t->got_act && (t->act.status != 0)) ? (adcs_status_t)t->act.status : ADCS_OK;
+        }
+        sim_lcm_to_output(&t->tel, &out);
+        for (i = 0U; i < ADCS_WHEELS_MAX; i++) {
+            out.wheel_torque_Nm[i] = t->act.wheel_torque_Nm[i];
+        }
+        k++;
+        if (sim_table_apply(&t->tab, st, &out, err, err_len) < 0) {
+            rc = -1;
+        }
+    }
+    stats->steps = (uint64_t)k;
+    stats->wall_s = now_s() - t_start;
+    if ((rc == 0) && o->lockstep && (k > 0)) {
+        qsort(rtt, (size_t)k, sizeof(double), cmp_double);
+        stats->rtt_us[0] = ((k % 2) == 1) ? rtt[k / 2] : (0.5 * (rtt[(k / 2) - 1] + rtt[k / 2]));
+        stats->rtt_us[1] = rtt[(size_t)ceil(0.9 * (double)k) - 1U];
+        stats->rtt_us[2] = rtt[k - 1];
+    }
+    if (rc == 0) {
+        /* the acknowledgement of a last-step command may still be on its way */
+        bool never = false;
+        (void)handle_until(lcm, &never, &always, now_s() + (o->lockstep ? 0.05 : 0.2));
+        sim_table_finish(&t->tab, sum);
+    }
+    for (i = 0U; i < 4U; i++) {
+        if ((subs[i] != NULL) && ((i < 3U) || (subs[3] != subs[2]))) {
+            (void)lcm_unsubscribe(lcm, subs[i]);
+        }
+    }
+    free(rtt);
+    free(t);
+    return rc;
+}
+
+void sim_node_stats_print(FILE *f, const sim_node_stats_t *s, bool lockstep)
+{
+    (void)fprintf(f, "node_steps: %llu\n", (unsigned long long)s->steps);
+    (void)fprintf(f, "node_wall_s: %.3f\n", s->wall_s);
+    if (lockstep) {
+        (void)fprintf(f, "lockstep_rtt_us_p50_p90_max: %.1f %.1f %.1f\n", s->rtt_us[0], s->rtt_us[1], s->rtt_us[2]);
+    } else {
+        (void)fprintf(f, "actuators_missed: %u\n", s->actuators_missed);
+    }
+    (void)fprintf(f, "commands_sent: %u\ncommands_acked: %u\ncommands_rejected: %u\n", s->cmds_sent, s->cmds_acked,
+                  s->cmds_rejected);
+}

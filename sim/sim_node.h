@@ -1,0 +1,129 @@
+/**
+ * @file sim_node.h
+ * @brief The LCM nodes of the distributed table: the table node (plant,
+ *        wheels, sensors: publishes sensor samples and truth, applies actuator
+ *        commands) and the OBC node (adcs_step() on each sample: publishes
+ *        actuator commands and telemetry, takes authenticated ground commands and
+ *        acknowledges them). Host only. The programs adcs-table and adcs-obc are
+ *        thin command lines over these; a test can run both nodes on one memq://
+ *        instance in one thread.
+ *
+ * Lockstep: the table publishes step k's sample and waits for the OBC's actuator
+ * command and telemetry of step k before it advances the plant, so a distributed
+ * run is the in-process run (sim_run), bit for bit: the same CSV. The OBC
+ * announces itself with telemetry of seq -1 every 0.2 s until its first sample,
+ * and the table starts when it has heard it. A message lost in lockstep stops
+ * the run with an error naming the step (there is no retransmission).
+ *
+ * Free-running: the table steps on its own clock at `speed` times real time and
+ * holds the last actuator command received; the OBC steps on each sample and,
+ * when none has come 1.5 control periods after the last, steps without one (the
+ * previous sample again, its sensor times not advancing, so the executive marks
+ * the sensors stale). Samples never received and samples older than the last
+ * step are counted (telemetry's link_ fields).
+ *
+ * The scenario's commands are the run's script: the table node signs them with
+ * the key and publishes them on the command channel just before the sample of
+ * their step. LCM delivers one sender's messages in order (one socket for every
+ * channel), so the OBC holds the command when that sample arrives and applies
+ * it in that step, as the in-process run does.
+ */
+#ifndef SIM_NODE_H
+#define SIM_NODE_H
+
+#include <lcm/lcm.h>
+#include <stdbool.h>
+#include <stdint.h>
+
+#include "sim_lcm.h"
+#include "sim_link.h"
+#include "sim_run.h"
+
+#define SIM_NODE_CH_LEN 64U /**< longest channel name, NUL included */
+
+/** The channels of a run: PREFIX_SENSORS, PREFIX_ACTUATORS, ... (sim_lcm.h names them for ADCS). */
+typedef struct {
+    char sensors[SIM_NODE_CH_LEN];   /**< sensor samples */
+    char actuators[SIM_NODE_CH_LEN]; /**< actuator commands */
+    char telemetry[SIM_NODE_CH_LEN]; /**< telemetry */
+    char command[SIM_NODE_CH_LEN];   /**< ground commands */
+    char ack[SIM_NODE_CH_LEN];       /**< acknowledgements */
+    char truth[SIM_NODE_CH_LEN];     /**< the simulated table's truth */
+} sim_channels_t;
+
+/** The channel names under a prefix (letters, digits and _ only, at most 40 characters). @return 0, or -1 */
+int sim_channels_init(sim_channels_t *ch, const char *prefix);
+
+/** The OBC node. Caller-owned; set up by sim_obc_node_init(). */
+typedef struct {
+    lcm_t *lcm;                  /**< its LCM instance (not owned) */
+    sim_channels_t ch;           /**< its channels */
+    sim_obc_t obc;               /**< the executive */
+    sim_link_t gate;             /**< the command gate */
+    sim_link_counters_t link;    /**< the link counters */
+    bool lockstep;               /**< step on every sample, never on the watchdog */
+    double period_wall_s;        /**< [s] free-running: the control period over the speed-up */
+    double dt_s;                 /**< [s] the control period */
+    bool pending;                /**< a command waits for the next step */
+    adcs_command_t cmd;          /**< it */
+    int64_t cmd_seq;             /**< its seq */
+    bool started;                /**< a sample has arrived */
+    int64_t last_seq;            /**< the last step's seq */
+    adcs_input_t last_in;        /**< the last step's input */
+    double deadline_wall_s;      /**< [s] free-running: the watchdog's next deadline (monotonic clock) */
+    double hello_wall_s;         /**< [s] when the next announcement is due */
+    uint64_t steps;              /**< steps taken */
+    lcm_subscription_t *sub_sensors; /**< subscription */
+    lcm_subscription_t *sub_command; /**< subscription */
+} sim_obc_node_t;
+
+/**
+ * @brief Set up the OBC node and subscribe.
+ * @param[in] key      the pre-shared key, or NULL: every command is refused (SIM_LINK_NO_KEY)
+ * @param[in] speed    free-running: the speed-up over real time (ignored in lockstep)
+ * @return 0, or -1 with the reason in err
+ */
+int sim_obc_node_init(sim_obc_node_t *n, lcm_t *lcm, const char *prefix, const adcs_config_t *cfg,
+                      const uint8_t *key, bool lockstep, double speed, char *err, size_t err_len);
+
+/** Handle messages for up to timeout_ms; the announcement and the free-running watchdog. @return 0, or -1 (LCM failed) */
+int sim_obc_node_poll(sim_obc_node_t *n, int timeout_ms);
+
+/** Unsubscribe. */
+void sim_obc_node_close(sim_obc_node_t *n);
+
+/** The table node's figures beyond the run's summary. */
+typedef struct {
+    uint64_t steps;            /**< control steps */
+    double wall_s;             /**< [s] the run's wall time */
+    double rtt_us[3];          /**< [us] lockstep: sample published to actuator command received, median, 90th percentile, max */
+    uint32_t cmds_sent;        /**< scenario commands published */
+    uint32_t cmds_acked;       /**< acknowledged */
+    uint32_t cmds_rejected;    /**< acknowledged as rejected */
+    uint32_t actuators_missed; /**< free-running: steps with no fresh actuator command */
+} sim_node_stats_t;
+
+/** The table node's options. */
+typedef struct {
+    const char *prefix;  /**< channel prefix ("ADCS") */
+    bool lockstep;       /**< lockstep, else free-running */
+    double speed;        /**< free-running: times real time (> 0) */
+    double timeout_s;    /**< lockstep: how long to wait for the OBC at each step (and at the start) */
+    const uint8_t *key;  /**< signs the scenario's commands; NULL: a scenario with commands is refused */
+    lcm_t *log;          /**< every message seen is also written here (a file:// instance), or NULL */
+} sim_table_node_opts_t;
+
+/**
+ * @brief Run a scenario as the table node, to its end.
+ * @param[in]  csv   the log (sim_csv_header already written), or NULL
+ * @param[out] sum   the run's figures (as sim_run's)
+ * @param[out] stats the node's figures
+ * @return 0, or -1 with the reason in err (no OBC, a lost message in lockstep, LCM failed)
+ */
+int sim_table_node_run(lcm_t *lcm, const sim_scenario_t *sc, FILE *csv, const sim_table_node_opts_t *o,
+                       sim_summary_t *sum, sim_node_stats_t *stats, char *err, size_t err_len);
+
+/** Print the node's figures as `key: value` lines. */
+void sim_node_stats_print(FILE *f, const sim_node_stats_t *s, bool lockstep);
+
+#endif /* SIM_NODE_H */

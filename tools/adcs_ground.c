@@ -1,0 +1,376 @@
+/**
+ * @file adcs_ground.c
+ * @brief adcs-ground: the ground station's command line. Sends one
+ *        authenticated command to the OBC node and reports its acknowledgement
+ *        (by exit status and message), watches telemetry as a live view, or
+ *        writes a new key file.
+ */
+#define _POSIX_C_SOURCE 200809L
+
+#include <math.h>
+#include <signal.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <time.h>
+
+#include "sim_lcm.h"
+#include "sim_link.h"
+#include "sim_node.h"
+
+#define DEG (ADCS_PI / 180.0)
+
+static volatile sig_atomic_t g_stop = 0;
+
+static void on_signal(int sig)
+{
+    (void)sig;
+    g_stop = 1;
+}
+
+static void usage(FILE *f)
+{
+    (void)fprintf(f,
+                  "usage: adcs-ground [--lcm-url URL] [--prefix P] [--key FILE] [--timeout S] [--seq N] [--id N]\n"
+                  "                   COMMAND [ARGS]\n"
+                  "\n"
+                  "Commands to the OBC node (signed with --key; the answer is its acknowledgement):\n"
+                  "  mode standby|rate_damp|point        switch mode (SAFE is the executive's own)\n"
+                  "  target ROLL PITCH YAW               point at Euler 3-2-1 angles [deg]\n"
+                  "  quat Q1 Q2 Q3 Q4                    point at q_RN, scalar last (unit within 1e-6)\n"
+                  "  slew RATE                           slew rate limit [deg/s]\n"
+                  "  estimator svd|conv|mekf             switch estimator (it is re-initialised)\n"
+                  "  masses DX DY DZ                     the balance masses were moved [mm]\n"
+                  "Other commands:\n"
+                  "  watch [COUNT]                       live view: a line per telemetry message (every 10th\n"
+                  "                                      with --every 10), COUNT lines or until Ctrl-C\n"
+                  "  keygen FILE                         write a new random key (mode 0600; not over a file)\n"
+                  "\n"
+                  "  --lcm-url URL   the LCM provider (default: $LCM_DEFAULT_URL, else LCM's default multicast)\n"
+                  "  --prefix P      channel prefix (default ADCS)\n"
+                  "  --key FILE      the pre-shared key (64 hex digits)\n"
+                  "  --timeout S     seconds to wait for the acknowledgement, or for telemetry (default 2)\n"
+                  "  --seq N         the command's sequence number (default: microseconds since 1970, so that\n"
+                  "                  each command is newer than the last); the OBC refuses one not above its last\n"
+                  "  --id N          the command's id, echoed in telemetry (default: seq's low 31 bits)\n"
+                  "  --every K       watch: print every K-th message (default 1)\n"
+                  "  --help          this text\n"
+                  "\n"
+                  "Exit status: 0 accepted (watch: COUNT lines seen; keygen: written); 1 rejected (the reason\n"
+                  "is printed); 2 bad command line or key file; 3 no acknowledgement or telemetry in time, or\n"
+                  "LCM failed.\n");
+}
+
+typedef struct {
+    int64_t seq;
+    bool got;
+    adcs_cmd_ack_t ack;
+    char text[160];
+} ack_wait_t;
+
+static void on_ack(const lcm_recv_buf_t *rbuf, const char *channel, void *user)
+{
+    ack_wait_t *w = user;
+    adcs_cmd_ack_t m;
+
+    (void)channel;
+    if (sim_lcm_decode_ack(rbuf->data, (int)rbuf->data_size, &m) < 0) {
+        return;
+    }
+    if (m.seq == w->seq) {
+        w->got = true;
+        w->ack = m;
+        (void)snprintf(w->text, sizeof(w->text), "%s", m.text);
+        w->ack.text = w->text;
+    }
+    adcs_cmd_ack_t_decode_cleanup(&m);
+}
+
+typedef struct {
+    long count;
+    long every;
+    long seen;
+    long printed;
+} watch_t;
+
+static const char *mode_name(int m)
+{
+    static const char *const N[4] = {"standby", "rate_damp", "point", "safe"};
+    return ((m >= 0) && (m < 4)) ? N[m] : "?";
+}
+
+static void on_telemetry(const lcm_recv_buf_t *rbuf, const char *channel, void *user)
+{
+    watch_t *w = user;
+    adcs_telemetry_t m;
+
+    (void)channel;
+    if ((adcs_telemetry_t_decode(rbuf->data, 0, (int)rbuf->data_size, &m) < 0) || (m.seq < 0)) {
+        return;
+    }
+    if ((w->seen++ % w->every) != 0) {
+        return;
+    }
+    if (w->printed == 0) {
+        (void)printf("%8s %9s %-9s %8s %8s %8s %9s %9s %9s %8s %6s %5s %5s %5s\n", "seq", "t_s", "mode", "roll",
+                     "pitch", "yaw", "wx_dps", "wy_dps", "wz_dps", "sig_deg", "health", "cmdok", "rej", "lost");
+    }
+    (void)printf("%8lld %9.2f %-9s %8.3f %8.3f %8.3f %9.4f %9.4f %9.4f %8.4f %6x %5d %5d %5d\n", (long long)m.seq,
+                 fmod(m.t_s, 1e5), mode_name(m.mode), m.euler_rad[0] / DEG, m.euler_rad[1] / DEG,
+                 m.euler_rad[2] / DEG, m.omega_B_radps[0] / DEG, m.omega_B_radps[1] / DEG, m.omega_B_radps[2] / DEG,
+                 fmax(fmax(m.att_sigma_rad[0], m.att_sigma_rad[1]), m.att_sigma_rad[2]) / DEG, (unsigned)m.health,
+                 (int)m.counters[6],
+                 (int)(m.link_cmd_no_key + m.link_cmd_bad_tag + m.link_cmd_replayed + m.link_cmd_malformed +
+                       m.link_cmd_busy + (m.counters[5] - m.counters[6])),
+                 (int)m.link_samples_lost);
+    (void)fflush(stdout);
+    w->printed++;
+}
+
+static int parse_num(const char *s, double *x)
+{
+    char *end = NULL;
+    *x = strtod(s, &end);
+    return ((end != s) && (*end == '\0')) ? 0 : -1;
+}
+
+/* the command from the words after COMMAND; 0, or -1 (message printed) */
+static int build_command(int argc, char **argv, adcs_command_t *c)
+{
+    static const char *const MODES[3] = {"standby", "rate_damp", "point"};
+    static const char *const EST[3] = {"svd", "conv", "mekf"};
+    const char *w = argv[0];
+    double x[4] = {0.0, 0.0, 0.0, 0.0};
+    int need = 0;
+    int i;
+
+    (void)memset(c, 0, sizeof(*c));
+    if ((strcmp(w, "mode") == 0) || (strcmp(w, "estimator") == 0)) {
+        bool mode = (w[0] == 'm');
+        if (argc != 2) {
+            (void)fprintf(stderr, "adcs-ground: %s takes one word (--help)\n", w);
+            return -1;
+        }
+        for (i = 0; i < 3; i++) {
+            if (strcmp(argv[1], mode ? MODES[i] : EST[i]) == 0) {
+                c->kind = mode ? ADCS_CMD_SET_MODE : ADCS_CMD_ESTIMATOR;
+                c->mode = (adcs_mode_t)i;
+                c->estimator = (adcs_estimator_t)i;
+            }
+        }
+        if (c->kind == ADCS_CMD_NONE) {
+            (void)fprintf(stderr, "adcs-ground: %s %s: not one of %s\n", w, argv[1],
+                          mode ? "standby, rate_damp, point" : "svd, conv, mekf");
+            return -1;
+        }
+        return 0;
+    }
+    if (strcmp(w, "target") == 0) {
+        c->kind = ADCS_CMD_TARGET_EULER;
+        need = 3;
+    } else if (strcmp(w, "quat") == 0) {
+        c->kind = ADCS_CMD_TARGET_QUAT;
+        need = 4;
+    } else if (strcmp(w, "slew") == 0) {
+        c->kind = ADCS_CMD_SLEW_RATE;
+        need = 1;
+    } else if (strcmp(w, "masses") == 0) {
+        c->kind = ADCS_CMD_MASSES_MOVED;
+        need = 3;
+    } else {
+        (void)fprintf(stderr, "adcs-ground: unknown command %s (--help)\n", w);
+        return -1;
+    }
+    if (argc != (need + 1)) {
+        (void)fprintf(stderr, "adcs-ground: %s takes %d numbers (--help)\n", w, need);
+        return -1;
+    }
+    for (i = 0; i < need; i++) {
+        if (parse_num(argv[i + 1], &x[i]) != 0) {
+            (void)fprintf(stderr, "adcs-ground: %s: '%s' is not a number\n", w, argv[i + 1]);
+            return -1;
+        }
+    }
+    c->euler_target = (adcs_euler321_t){x[0] * DEG, x[1] * DEG, x[2] * DEG};
+    c->q_target_RN = adcs_quat(x[0], x[1], x[2], x[3]);
+    c->slew_rate_radps = x[0] * DEG;
+    c->masses_moved_mm = adcs_vec3(x[0], x[1], x[2]);
+    return 0;
+}
+
+int main(int argc, char **argv)
+{
+    uint8_t key[SIM_LINK_KEY_BYTES];
+    const char *key_path = NULL;
+    const char *url = NULL;
+    const char *prefix = "ADCS";
+    double timeout_s = 2.0;
+    double seq_d = -1.0;
+    double id_d = -1.0;
+    double every = 1.0;
+    sim_channels_t ch;
+    char err[640];
+    lcm_t *lcm;
+    int i;
+
+    for (i = 1; (i < argc) && (strncmp(argv[i], "--", 2) == 0); i += 2) {
+        const char *a = argv[i];
+        const char *v = (i + 1 < argc) ? argv[i + 1] : NULL;
+        double x = 0.0;
+        if (strcmp(a, "--help") == 0) {
+            usage(stdout);
+            return 0;
+        }
+        if (v == NULL) {
+            (void)fprintf(stderr, "adcs-ground: %s needs a value (--help)\n", a);
+            return 2;
+        }
+        if (strcmp(a, "--key") == 0) {
+            key_path = v;
+        } else if (strcmp(a, "--lcm-url") == 0) {
+            url = v;
+        } else if (strcmp(a, "--prefix") == 0) {
+            prefix = v;
+        } else if ((strcmp(a, "--timeout") == 0) || (strcmp(a, "--seq") == 0) || (strcmp(a, "--id") == 0) ||
+                   (strcmp(a, "--every") == 0)) {
+            if ((parse_num(v, &x) != 0) || !(x >= 0.0) || !(x <= 9e15) ||
+                ((a[2] != 't') && (x != floor(x))) || ((a[2] == 'e') && (x < 1.0)) || ((a[2] == 'i') && (x > 2147483647.0))) {
+                (void)fprintf(stderr, "adcs-ground: %s %s: out of range\n", a, v);
+                return 2;
+            }
+            if (a[2] == 't') {
+                timeout_s = x;
+            } else if (a[2] == 's') {
+                seq_d = x;
+            } else if (a[2] == 'i') {
+                id_d = x;
+            } else {
+                every = x;
+            }
+        } else {
+            (void)fprintf(stderr, "adcs-ground: unknown option %s (--help)\n", a);
+            return 2;
+        }
+    }
+    if (i >= argc) {
+        (void)fprintf(stderr, "adcs-ground: a command is needed (--help)\n");
+        return 2;
+    }
+    if (strcmp(argv[i], "keygen") == 0) {
+        if ((argc - i) != 2) {
+            (void)fprintf(stderr, "adcs-ground: keygen FILE\n");
+            return 2;
+        }
+        if (sim_link_key_generate(argv[i + 1], err, sizeof(err)) != 0) {
+            (void)fprintf(stderr, "adcs-ground: %s\n", err);
+            return 2;
+        }
+        (void)printf("adcs-ground: wrote a new key to %s\n", argv[i + 1]);
+        return 0;
+    }
+    if (sim_channels_init(&ch, prefix) != 0) {
+        (void)fprintf(stderr, "adcs-ground: bad channel prefix '%s'\n", prefix);
+        return 2;
+    }
+    if (strcmp(argv[i], "watch") == 0) {
+        watch_t w = {0, (long)every, 0, 0};
+        double end;
+        if ((argc - i) > 2) {
+            (void)fprintf(stderr, "adcs-ground: watch [COUNT]\n");
+            return 2;
+        }
+        if ((argc - i) == 2) {
+            double n = 0.0;
+            if ((parse_num(argv[i + 1], &n) != 0) || !(n >= 1.0) || (n != floor(n)) || (n > 1e9)) {
+                (void)fprintf(stderr, "adcs-ground: watch %s: COUNT is a whole number >= 1\n", argv[i + 1]);
+                return 2;
+            }
+            w.count = (long)n;
+        }
+        lcm = lcm_create(url);
+        if ((lcm == NULL) || (lcm_subscribe(lcm, ch.telemetry, on_telemetry, &w) == NULL)) {
+            (void)fprintf(stderr, "adcs-ground: LCM: cannot open %s\n", (url != NULL) ? url : "the default");
+            return 3;
+        }
+        (void)signal(SIGINT, on_signal);
+        (void)signal(SIGTERM, on_signal);
+        end = (double)time(NULL) + timeout_s + 1.0;
+        while ((g_stop == 0) && ((w.count == 0) || (w.printed < w.count))) {
+            int r = lcm_handle_timeout(lcm, 200);
+            if (r < 0) {
+                break;
+            }
+            if (w.printed > 0) {
+                end = (double)time(NULL) + timeout_s + 1.0;
+            } else if ((double)time(NULL) > end) {
+                break; /* no telemetry at all */
+            }
+        }
+        lcm_destroy(lcm);
+        if (w.printed == 0) {
+            (void)fprintf(stderr, "adcs-ground: no telemetry on %s within %.1f s\n", ch.telemetry, timeout_s);
+            return 3;
+        }
+        return ((w.count == 0) || (w.printed >= w.count)) ? 0 : 3;
+    }
+    {
+        adcs_command_t c;
+        adcs_ground_cmd_t msg;
+        ack_wait_t w;
+        struct timespec ts;
+        double t_end;
+        int rc = 3;
+
+        if (build_command(argc - i, &argv[i], &c) != 0) {
+            return 2;
+        }
+        if (key_path == NULL) {
+            (void)fprintf(stderr, "adcs-ground: --key FILE is needed to sign the command\n");
+            return 2;
+        }
+        if (sim_link_key_load(key_path, key, err, sizeof(err)) != 0) {
+            (void)fprintf(stderr, "adcs-ground: %s\n", err);
+            return 2;
+        }
+        (void)clock_gettime(CLOCK_REALTIME, &ts);
+        (void)memset(&w, 0, sizeof(w));
+        w.seq = (seq_d >= 0.0) ? (int64_t)seq_d : (((int64_t)ts.tv_sec * 1000000) + (ts.tv_nsec / 1000));
+        c.id = (id_d >= 0.0) ? (uint32_t)id_d : (uint32_t)(w.seq & 0x7FFFFFFF);
+        sim_lcm_from_command(&c, w.seq, &msg);
+        if (sim_link_sign(&msg, key) != 0) {
+            (void)fprintf(stderr, "adcs-ground: the command does not encode\n");
+            return 2;
+        }
+        lcm = lcm_create(url);
+        if ((lcm == NULL) || (lcm_subscribe(lcm, ch.ack, on_ack, &w) == NULL) ||
+            (adcs_ground_cmd_t_publish(lcm, ch.command, &msg) != 0)) {
+            (void)fprintf(stderr, "adcs-ground: LCM: cannot open %s\n", (url != NULL) ? url : "the default");
+            return 3;
+        }
+        (void)clock_gettime(CLOCK_MONOTONIC, &ts);
+        t_end = (double)ts.tv_sec + (1e-9 * (double)ts.tv_nsec) + timeout_s;
+        while (!w.got) {
+            double now;
+            (void)clock_gettime(CLOCK_MONOTONIC, &ts);
+            now = (double)ts.tv_sec + (1e-9 * (double)ts.tv_nsec);
+            if ((now >= t_end) || (lcm_handle_timeout(lcm, (int)ceil((t_end - now) * 1e3)) < 0)) {
+                break;
+            }
+        }
+        lcm_destroy(lcm);
+        if (!w.got) {
+            (void)fprintf(stderr,
+                          "adcs-ground: no acknowledgement of seq %lld within %.1f s (is adcs-obc running, and the "
+                          "table sending samples?)\n",
+                          (long long)w.seq, timeout_s);
+        } else if (w.ack.accepted) {
+            (void)printf("accepted: seq %lld id %d\n", (long long)w.seq, (int)w.ack.id);
+            rc = 0;
+        } else {
+            (void)printf("rejected: seq %lld id %d: %s (%d)\n", (long long)w.seq, (int)w.ack.id, w.text,
+                         (int)w.ack.result);
+            rc = 1;
+        }
+        return rc;
+    }
+}
