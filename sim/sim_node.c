@@ -179,7 +179,8 @@ int sim_obc_node_init(sim_obc_node_t *n, lcm_t *lcm, const char *prefix, const a
         (void)snprintf(err, err_len, "LCM: cannot subscribe");
         return -1;
     }
-    n->hello_wall_s = 0.0;
+    obc_publish_telemetry(n, -1, 0.0); /* the first announcement */
+    n->hello_wall_s = now_s() + HELLO_PERIOD_S;
     return 0;
 }
 

@@ -1,0 +1,111 @@
+#!/bin/sh
+# Multi-process tests of the LCM nodes over udpm://239.255.76.67:7667?ttl=0, only
+# inside a fresh network namespace that has nothing but loopback (unshare -n): the
+# machine's own interfaces never see a packet. Skipped, with a message, where
+# unshare is not permitted.
+#   - tools/hil-run in lockstep: the CSV and summary are adcs-sim's, byte for byte;
+#     its LCM log converts (adcs-log2csv) to the same CSV; the round trip is reported
+#   - free-running table and OBC at 20x real time, with adcs-ground: an accepted
+#     command; a wrong key, a replayed seq and an out-of-range value rejected with
+#     their reasons (exit 1); the live view (watch); no OBC (exit 3); an OBC with no
+#     key refuses everything and says so at start-up
+# Usage: test/cli/hil_run.sh BUILD_DIR
+set -u
+build=$1
+if [ "${2:-}" != "--inside" ]; then
+    if ! unshare -n true 2> /dev/null; then
+        echo "skip  hil-run: unshare -n is not permitted here; the multi-process LCM tests did not run"
+        exit 0
+    fi
+    exec unshare -n sh "$0" "$build" --inside
+fi
+ip link set lo up && ip link set lo multicast on && ip route add 224.0.0.0/4 dev lo || {
+    echo "FAIL  hil-run netns: loopback multicast could not be set up"
+    exit 1
+}
+url='udpm://239.255.76.67:7667?ttl=0'
+export LCM_DEFAULT_URL="$url" # inside the namespace only
+bin=$build/bin
+tmp=$(mktemp -d)
+pids=
+trap 'for p in $pids; do kill $p 2>/dev/null; done; rm -rf "$tmp"' EXIT
+ok() { echo "pass  hil-run $1"; }
+bad() { echo "FAIL  hil-run $1: $2"; }
+
+# ---- lockstep: the distributed run is the in-process run
+"$bin/adcs-sim" --scenario sim/scenarios/maneuver.scn --out "$tmp/sim" > /dev/null
+if timeout 120 tools/hil-run --scenario sim/scenarios/maneuver.scn --out "$tmp/hil" --lcm-url "$url" \
+    --log "$tmp/run.lcmlog" > "$tmp/hil.out" 2> "$tmp/hil.err"; then
+    if cmp -s "$tmp/sim/maneuver.csv" "$tmp/hil/maneuver.csv" && cmp -s "$tmp/sim/maneuver.summary" "$tmp/hil/maneuver.summary"; then
+        ok lockstep-csv-identical
+    else
+        bad lockstep-csv-identical "$(cmp "$tmp/sim/maneuver.csv" "$tmp/hil/maneuver.csv")"
+    fi
+    if grep -q '^lockstep_rtt_us_p50_p90_max: [0-9.]* ' "$tmp/hil.out" && grep -q '^commands_rejected: 0$' "$tmp/hil.out"; then
+        ok lockstep-round-trip-reported
+    else
+        bad lockstep-round-trip-reported "$(tail -3 "$tmp/hil.out")"
+    fi
+    if "$bin/adcs-log2csv" "$tmp/run.lcmlog" "$tmp/log.csv" 2> /dev/null && cmp -s "$tmp/log.csv" "$tmp/sim/maneuver.csv"; then
+        ok log-to-csv-identical
+    else
+        bad log-to-csv-identical "the CSV from the log differs"
+    fi
+else
+    bad lockstep "hil-run failed: $(cat "$tmp/hil.err")"
+fi
+tools/hil-run --scenario sim/scenarios/maneuver.scn --out "$tmp/x" --lcm-url memq:// > /dev/null 2> "$tmp/err"
+if [ $? -eq 2 ] && grep -q 'in-process only' "$tmp/err"; then ok memq-refused; else bad memq-refused "$(cat "$tmp/err")"; fi
+
+# ---- free-running at 20x with the ground station
+"$bin/adcs-ground" keygen "$tmp/key" > /dev/null
+"$bin/adcs-ground" keygen "$tmp/other" > /dev/null
+"$bin/adcs-obc" --key "$tmp/key" --speed 20 --scenario sim/scenarios/maneuver.scn 2> "$tmp/obc.err" &
+pids="$pids $!"
+obc=$!
+"$bin/adcs-table" --key "$tmp/key" --speed 20 --scenario sim/scenarios/maneuver.scn --set duration_s=60 \
+    --out "$tmp/free" > "$tmp/free.out" 2> "$tmp/free.err" &
+table=$!
+pids="$pids $table"
+sleep 0.5
+g() { timeout 10 "$bin/adcs-ground" "$@" > "$tmp/g.out" 2>&1; echo $?; }
+
+rc=$(g --key "$tmp/key" mode rate_damp)
+if [ "$rc" -eq 0 ] && grep -q '^accepted: seq' "$tmp/g.out"; then ok ground-accepted; else bad ground-accepted "exit $rc: $(cat "$tmp/g.out")"; fi
+rc=$(g --key "$tmp/other" mode point)
+if [ "$rc" -eq 1 ] && grep -q 'rejected: .*authentication tag does not verify' "$tmp/g.out"; then ok ground-wrong-key; else bad ground-wrong-key "exit $rc: $(cat "$tmp/g.out")"; fi
+rc=$(g --key "$tmp/key" --seq 5 mode point)
+if [ "$rc" -eq 1 ] && grep -q 'replayed or old sequence number' "$tmp/g.out"; then ok ground-replayed; else bad ground-replayed "exit $rc: $(cat "$tmp/g.out")"; fi
+rc=$(g --key "$tmp/key" target 0 120 0)
+if [ "$rc" -eq 1 ] && grep -q 'Euler angles out of range' "$tmp/g.out"; then ok ground-out-of-range; else bad ground-out-of-range "exit $rc: $(cat "$tmp/g.out")"; fi
+rc=$(g --key "$tmp/key" mode point)
+if [ "$rc" -eq 0 ]; then ok ground-accepted-again; else bad ground-accepted-again "exit $rc: $(cat "$tmp/g.out")"; fi
+rc=$(g watch 5)
+rows=$(grep -c '^ *[0-9]' "$tmp/g.out")
+if [ "$rc" -eq 0 ] && [ "$rows" -eq 5 ] && grep -q 'mode' "$tmp/g.out" && grep -q ' point ' "$tmp/g.out"; then
+    ok ground-watch; else bad ground-watch "exit $rc, $rows rows: $(cat "$tmp/g.out")"; fi
+rc=$(g --key "$tmp/key" --prefix NOBODY --timeout 0.5 mode point)
+if [ "$rc" -eq 3 ] && grep -q 'no acknowledgement' "$tmp/g.out"; then ok ground-no-obc; else bad ground-no-obc "exit $rc"; fi
+rc=$(g mode point)
+if [ "$rc" -eq 2 ] && grep -q -- '--key FILE is needed' "$tmp/g.out"; then ok ground-needs-key; else bad ground-needs-key "exit $rc"; fi
+
+# an OBC with no key (and a table for it to step on)
+"$bin/adcs-obc" --prefix NOKEY --speed 20 2> "$tmp/nokey.err" &
+pids="$pids $!"
+"$bin/adcs-table" --prefix NOKEY --speed 20 --scenario sim/scenarios/maneuver.scn --set duration_s=20 --no-csv \
+    --out "$tmp/nk" > /dev/null 2>&1 &
+pids="$pids $!"
+sleep 0.5
+rc=$(g --key "$tmp/key" --prefix NOKEY mode point)
+if [ "$rc" -eq 1 ] && grep -q 'no key' "$tmp/g.out" && grep -q 'no key (--key): every ground command will be refused' "$tmp/nokey.err"; then
+    ok obc-without-key; else bad obc-without-key "exit $rc: $(cat "$tmp/g.out")"; fi
+
+if wait "$table"; then
+    if grep -q '^actuators_missed: ' "$tmp/free.out" && [ "$(wc -l < "$tmp/free/maneuver.csv")" -eq 602 ]; then
+        ok free-running-run; else bad free-running-run "$(tail -5 "$tmp/free.out")"; fi
+else
+    bad free-running-run "the table failed: $(cat "$tmp/free.err")"
+fi
+kill "$obc" 2>/dev/null
+wait "$obc" 2>/dev/null
+if grep -q 'commands passed [1-9].*tag 1, replayed 1' "$tmp/obc.err"; then ok obc-counters; else bad obc-counters "$(tail -1 "$tmp/obc.err")"; fi
