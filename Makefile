@@ -203,8 +203,12 @@ FUZZ_EXTRA_fuzz_env_row := -std=gnu99
 
 $(BUILD)/fuzz/%: test/fuzz/%.c test/fuzz/fuzz_util.h $(LIB_SRC) $(SIM_SRC) $(LIB_HDR)
 	@mkdir -p $(@D)
-	$(FUZZ_CC) $(FUZZ_FLAGS) $(FUZZ_EXTRA_$*) $(INC) -Isrc -Isim -Itest/fuzz $< $(LIB_SRC) $(SIM_SRC) -lm -o $@
+	$(FUZZ_CC) $(FUZZ_FLAGS) $(FUZZ_EXTRA_$*) $(INC) -Isrc -Isim -Itest/fuzz $< $(LIB_SRC) $(SIM_SRC) $(FUZZ_LIBS_$*) -lm -o $@
 $(BUILD)/fuzz/fuzz_env_row: tools/adcs_env.c
+# the LCM harness: the node, the link and lcm-gen's C, linked with LCM and libsodium
+FUZZ_EXTRA_fuzz_lcm = -std=gnu99 -I$(BUILD)/lcm $(LCM_CFLAGS)
+FUZZ_LIBS_fuzz_lcm = $(LCM_SIM_SRC) $(LCM_GEN_C) $(LCM_LIBS)
+$(BUILD)/fuzz/fuzz_lcm: $(LCM_SIM_SRC) $(LCM_GEN_C) $(LCM_GEN_H)
 
 .PHONY: soak
 # the soak for a full simulated day (make test runs an hour of it)
@@ -254,12 +258,14 @@ doc:
 .PHONY: bench size sim
 # instructions per call (callgrind, deterministic) and ns per call (this machine),
 # and the simulator's speed over a simulated hour
-bench: $(BUILD)/bin/adcs-bench $(BUILD)/bin/adcs-sim cross
+bench: $(BUILD)/bin/adcs-bench $(BUILD)/bin/adcs-sim $(LCM_PROGS:%=$(BUILD)/bin/%) cross
 	@mkdir -p $(BUILD)/bench
 	@$(BUILD)/bin/adcs-bench | tee $(BUILD)/bench/bench.log
 	@tools/sim_bench.sh $(BUILD) | tee $(BUILD)/bench/sim.log
+	@tools/lcm_bench.sh $(BUILD) | tee $(BUILD)/bench/lcm.log
 	@$(MAKE) -s size > $(BUILD)/bench/size.log
-	@$(PYTHON) tools/perf_report.py $(BUILD)/bench/bench.log $(BUILD)/bench/sim.log $(BUILD)/bench/size.log doc/performance.md
+	@$(PYTHON) tools/perf_report.py $(BUILD)/bench/bench.log $(BUILD)/bench/sim.log $(BUILD)/bench/size.log \
+	    doc/performance.md $(BUILD)/bench/lcm.log
 
 # the simulator's scenario suite: CSV logs, summaries, plots and a table under out/
 sim: $(BUILD)/bin/adcs-sim
@@ -324,7 +330,8 @@ help:
 	@echo "make sim         run every scenario in sim/scenarios: CSV logs, summaries, PNG plots"
 	@echo "                 and a summary table under out/ (build/bin/adcs-sim --help)"
 	@echo "make bench       instructions (callgrind) and ns per call of the hot functions, the"
-	@echo "                 simulator's speed (a simulated hour of the maneuver), and the summary"
+	@echo "                 simulator's speed (a simulated hour of the maneuver), the LCM lockstep"
+	@echo "                 round trip (in a private network namespace), and the summary"
 	@echo "                 table of doc/performance.md rewritten with every figure"
 	@echo "make lint        cppcheck with the MISRA C:2012 addon, and clang-tidy-14"
 	@echo "make target-test run the self-checks on QEMU (mps2-an500, mps2-an386) and compare with the host"

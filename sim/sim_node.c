@@ -47,6 +47,12 @@ int sim_channels_init(sim_channels_t *ch, const char *prefix)
 
 /* ---- the OBC node ------------------------------------------------------------ */
 
+/* a counter that saturates instead of overflowing (hostile input can drive it) */
+static void count(int32_t *c, int64_t by)
+{
+    *c = ((by < 0) || (by > ((int64_t)INT32_MAX - (int64_t)*c))) ? INT32_MAX : (int32_t)(*c + by);
+}
+
 static void obc_ack(sim_obc_node_t *n, int64_t seq, int32_t id, int result)
 {
     adcs_cmd_ack_t a;
@@ -81,7 +87,7 @@ static void obc_step(sim_obc_node_t *n, adcs_input_t *in, int64_t seq)
     }
     st = sim_obc_step(&n->obc, in);
     if (st != ADCS_OK) {
-        n->link.steps_refused++;
+        count(&n->link.steps_refused, 1);
     }
     n->last_in = *in;
     n->last_in.has_command = false;
@@ -111,17 +117,16 @@ static void on_sample(const lcm_recv_buf_t *rbuf, const char *channel, void *use
     adcs_input_t in;
 
     (void)channel;
-    if (adcs_sensor_sample_t_decode(rbuf->data, 0, (int)rbuf->data_size, &msg) < 0) {
-        n->link.samples_malformed++;
+    if ((adcs_sensor_sample_t_decode(rbuf->data, 0, (int)rbuf->data_size, &msg) < 0) || (msg.seq < 0)) {
+        count(&n->link.samples_malformed, 1); /* seq counts control steps from 0 */
         return;
     }
     if (n->started && (msg.seq <= n->last_seq)) {
-        n->link.samples_late++; /* its step was taken without it, or a duplicate */
+        count(&n->link.samples_late, 1); /* its step was taken without it, or a duplicate */
         return;
     }
-    if (n->started && (msg.seq > (n->last_seq + 1))) {
-        int64_t gap = msg.seq - n->last_seq - 1;
-        n->link.samples_lost += (gap > (int64_t)INT32_MAX) ? INT32_MAX : (int32_t)gap;
+    if (n->started && ((msg.seq - n->last_seq) > 1)) { /* both >= 0: no overflow */
+        count(&n->link.samples_lost, msg.seq - n->last_seq - 1);
     }
     sim_lcm_to_input(&msg, &in);
     obc_step(n, &in, msg.seq);
@@ -195,10 +200,10 @@ int sim_obc_node_poll(sim_obc_node_t *n, int timeout_ms)
     }
     if (!n->lockstep && n->started) {
         double left_ms = (n->deadline_wall_s - t) * 1e3;
-        if (left_ms <= 0.0) { /* no sample in time: step on the last one, its sensors now stale */
+        if ((left_ms <= 0.0) && (n->last_seq < INT64_MAX)) { /* no sample in time: step on the last one, stale */
             adcs_input_t in = n->last_in;
             in.t_s += n->dt_s;
-            n->link.samples_lost++;
+            count(&n->link.samples_lost, 1);
             obc_step(n, &in, n->last_seq + 1);
             return 0;
         }

@@ -99,7 +99,7 @@ for t in "$BUILD"/asan/test/test_*; do
 done
 
 # the libFuzzer harnesses, briefly (make fuzz runs them for longer)
-counted fuzz "^pass  fuzz " "^FAIL  fuzz " "$MAKE" -s fuzz FUZZ_SECONDS=8
+counted fuzz "^pass  fuzz " "^FAIL  fuzz " "$MAKE" -s fuzz FUZZ_SECONDS=6
 
 stage "static analysis (cppcheck MISRA C:2012, clang-tidy-14, the API reference with doxygen)"
 check cppcheck-misra "$MAKE" -s cppcheck

@@ -1,7 +1,7 @@
 #!/usr/bin/env python3
 """Write the summary table of doc/performance.md from the outputs of `make bench` and `make size`.
 
-Usage: perf_report.py BENCH_LOG SIM_BENCH_LOG SIZE_LOG DOC
+Usage: perf_report.py BENCH_LOG SIM_BENCH_LOG SIZE_LOG DOC [LCM_BENCH_LOG]
 Replaces everything between the lines '<!-- bench:begin -->' and '<!-- bench:end -->' in DOC with a
 table of every figure (instructions and ns per call, the simulator's speed, flash, RAM, stack and the
 executive's size per target), the commit and the compilers, beside the published anchors.
@@ -20,6 +20,7 @@ def sh(cmd):
 
 def main():
     bench, simb, size, doc = sys.argv[1:5]
+    lcmb = sys.argv[5] if len(sys.argv) > 5 else None
     rows = []
     budgets = {"igrf_geodetic (cached time)": "≤ 6,000 instructions",
                "adcs_step (estimator cycle, SVD-aided EKF, POINT)": "≤ 25,000 instructions"}
@@ -43,7 +44,23 @@ def main():
         m = re.match(r"adcs-sim maneuver, 3600 s simulated: ([\d.e+]+) instructions", line)
         if m:
             rows.append(("simulator, 1 h of the maneuver (callgrind)", f"{float(m.group(1)):.3g} instructions", "", ""))
-    rows.append(("LCM control-step round trip", "not measured: there is no LCM link yet", "< 1 ms median", "—"))
+    lcm_rows = []
+    for line in (open(lcmb, encoding="utf-8") if lcmb else []):
+        m = re.match(r"lcm lockstep round trip over udpm loopback: median of 5 runs p50 ([\d.]+) us, p90 ([\d.]+) us", line)
+        if m:
+            p50 = float(m.group(1))
+            lcm_rows.append(("LCM lockstep control-step round trip, udpm loopback (median of 5 runs)",
+                             f"p50 {p50:.0f} µs, p90 {float(m.group(2)):.0f} µs", "< 1 ms median",
+                             "yes" if p50 < 1000.0 else "**no**"))
+        m = re.match(r"lcm lockstep maneuver .*: best ([\d.]+) s \((\d+)x real time\), median ([\d.]+) s \((\d+)x\)", line)
+        if m:
+            med = int(m.group(4))
+            lcm_rows.append(("LCM lockstep 90-s maneuver, two processes (median of 5; best)",
+                             f"{float(m.group(3)):.3f} s = {med:,}× real time; best {m.group(1)} s", "≥ 100× real time",
+                             "yes" if med >= 100 else "**no**"))
+        if line.startswith("lcm: not measured"):
+            lcm_rows.append(("LCM control-step round trip", line.strip()[5:], "< 1 ms median", "—"))
+    rows += lcm_rows or [("LCM control-step round trip", "not measured (no LCM log given)", "< 1 ms median", "—")]
     for line in open(size, encoding="utf-8"):
         line = line.strip()
         m = re.match(r"(M7|M4) image: flash (\d+) B .*RAM (\d+) B", line)
