@@ -226,7 +226,7 @@ VERSION ?= 0.1.0
 PREFIX  ?= /usr/local
 DESTDIR ?=
 INSTALL_ROOT := $(DESTDIR)$(PREFIX)
-INSTALL_BINS := adcs-sim adcs-env
+INSTALL_BINS := adcs-sim adcs-env $(LCM_PROGS)
 # everything `make install` writes, relative to the prefix; `make uninstall` removes exactly these
 INSTALLED := $(LIB_HDR:inc/%=include/%) lib/libadcs.a lib/arm-none-eabi/cortex-m7/libadcs.a \
              lib/arm-none-eabi/cortex-m4f/libadcs.a lib/pkgconfig/adcs.pc $(INSTALL_BINS:%=bin/%)
@@ -337,7 +337,8 @@ help:
 	@echo "make target-test run the self-checks on QEMU (mps2-an500, mps2-an386) and compare with the host"
 	@echo "make igrf-table  regenerate src/adcs_igrf_table.[ch] from tools/igrf/igrf14coeffs.txt"
 	@echo "make install     headers, libadcs.a (host, and the M7/M4F archives under lib/arm-none-eabi/),"
-	@echo "                 adcs-sim, adcs-env and adcs.pc into PREFIX (/usr/local) under DESTDIR"
+	@echo "                 the programs (adcs-sim, adcs-env, the LCM nodes) and adcs.pc into PREFIX"
+	@echo "                 (/usr/local) under DESTDIR"
 	@echo "make uninstall   remove exactly what make install wrote"
 	@echo "make doc         the API reference (doxygen) in build/doc/html; warnings are errors"
 	@echo "make soak        the soak test for 24 simulated hours (make test runs one hour)"

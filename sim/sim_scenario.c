@@ -44,6 +44,8 @@ static const scn_key_t KEYS[] = {
     {"ekf_svd_paper_R", K_BOOL, OFF(adcs.ekf_svd.r_att_is_p_svd), 1.0, 0.0, 0.0,
      "on: the paper's R_att = P_SVD; off: M P_SVD M^T"},
     {"slew_rate_degps", K_DOUBLE, OFF(adcs.slew_rate_radps), DEG, 0.01, 10.0, "slew rate limit at start [deg/s]"},
+    {"slew_accel_degps2", K_DOUBLE, OFF(adcs.slew_accel_radps2), DEG, 0.0, 10.0,
+     "the set point's acceleration limit, rate and acceleration fed forward [deg/s^2] (0: the paper's set point)"},
     {"com_feedforward", K_BOOL, OFF(adcs.com_feedforward), 1.0, 0.0, 0.0, "feed the estimated CoM torque forward"},
     {"biaskf_sigma_nT", K_DOUBLE, OFF(adcs.biaskf.sigma_meas_nT), 1.0, 1e-3, 1e5, "bias KF measurement sigma [nT]"},
     {"biaskf_p0_nT2", K_DOUBLE, OFF(adcs.biaskf.p0_nT2), 1.0, 1e-6, 1e12, "bias KF initial variance P0 per axis [nT^2]"},

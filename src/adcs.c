@@ -35,6 +35,7 @@ void adcs_config_defaults(adcs_config_t *config)
         c.sigma_sun_dir_rad = 0.005;
         c.sigma_grav_dir_rad = 0.002;
         c.slew_rate_radps = 1.0 * DEG;
+        c.slew_accel_radps2 = 0.5 * DEG;
         c.com_feedforward = true;
         c.wahba = adcs_wahba_config_default;
         c.biaskf = adcs_biaskf_config_default;
@@ -122,7 +123,8 @@ static adcs_status_t check_own(const adcs_config_t *c, adcs_config_field_t *bad)
                (l->safe_after_invalid_estimates < 1U)) {
         st = ADCS_ERR_RANGE;
         *bad = ADCS_CFG_LIMITS;
-    } else if (!(c->slew_rate_radps > 0.0) || !(c->slew_rate_radps <= l->max_slew_rate_radps)) {
+    } else if (!(c->slew_rate_radps > 0.0) || !(c->slew_rate_radps <= l->max_slew_rate_radps) ||
+               !(c->slew_accel_radps2 >= 0.0) || !adcs_isfinite(c->slew_accel_radps2)) {
         st = ADCS_ERR_RANGE;
         *bad = ADCS_CFG_SLEW_RATE;
     } else {
@@ -337,7 +339,8 @@ static adcs_cmd_result_t gate_mode(adcs_t *s, adcs_mode_t mode)
         r = ADCS_CMD_REJ_MODE; /* SAFE is the executive's to enter */
     } else {
         if ((mode == ADCS_MODE_POINT) && (s->mode != ADCS_MODE_POINT)) {
-            s->q_cmd_RN = s->q_est_BN; /* the slew starts where the table is */
+            s->q_cmd_RN = s->q_est_BN; /* the slew starts where the table is, from rest */
+            s->slew_w_radps = 0.0;
         }
         s->mode = mode;
     }
@@ -553,7 +556,16 @@ static bool run_mekf(adcs_t *s, const adcs_input_t *in, const bool *valid, const
             measured = true;
         }
     } else {
-        if (valid[S_GYRO]) {
+        adcs_quat_t q_now;
+        if (valid[S_GYRO] && s->estimate_ok && (in->t_s > s->t_last_s) &&
+            (adcs_quat_propagate(s->q_est_BN, adcs_vec3_sub(in->gyro_B_radps, s->mekf.bias_gyro_radps),
+                                 in->t_s - s->t_last_s, &q_now) == ADCS_OK)) {
+            /* the mean rate over the interval, from the estimate carried forward at the control rate
+             * with every gyro sample since the last estimator step (a single sample held for the whole
+             * interval turns the table's angular acceleration into a false gyro bias) */
+            adcs_vec3_t rate = adcs_vec3_scale(adcs_quat_to_rotvec(adcs_quat_error(q_now, s->mekf.q_BN)), 1.0 / dt);
+            (void)adcs_mekf_predict(&s->mekf, adcs_vec3_add(rate, s->mekf.bias_gyro_radps), dt);
+        } else if (valid[S_GYRO]) {
             (void)adcs_mekf_predict(&s->mekf, in->gyro_B_radps, dt);
         } else {
             /* without the gyro, hold the last rate through the step */
@@ -631,6 +643,10 @@ static void estimate(adcs_t *s, const adcs_input_t *in, const bool *valid, doubl
         measured = run_euler_filter(s, in, valid, have_svd ? &svd : NULL, torque, h_w, dt);
     }
     s->att_invalid_run = measured ? 0U : (s->att_invalid_run + 1U);
+    if (s->slew_accelerated) {
+        adcs_com_skip(&s->com); /* the inertia's error would enter as a false gravity torque */
+        s->slew_accelerated = false;
+    }
     if (s->estimate_ok && valid[S_GYRO] && valid[S_WHEEL]) {
         /* cppcheck-suppress misra-c2012-9.3 ; deviation D-01: whole-struct initialisation */
         adcs_vec3_t u = adcs_mat3_mul_vec(adcs_quat_to_dcm(s->q_est_BN), adcs_vec3(0.0, 0.0, 1.0));
@@ -677,25 +693,50 @@ static void safe_logic(adcs_t *s, bool estimator_started)
     }
 }
 
-/** The slew: move the set point toward the target by at most rate dt. */
-static void slew(adcs_t *s, double dt)
+/**
+ * The slew: move the set point toward the target along the eigenaxis of the rotation
+ * between them. With an acceleration limit a > 0 the set point's rate w follows a
+ * trapezoidal profile: w = min(w_prev + a dt, slew rate, sqrt(2 a angle)), the last the
+ * braking curve that stops it on the target (so the final drop in w is at most 2 a dt);
+ * its rate w n and acceleration (w - w_prev)/dt n, in set-point (R) components, are
+ * returned for the feed-forward. With a = 0 it moves at the slew rate and returns zeros.
+ */
+static void slew(adcs_t *s, double dt, adcs_vec3_t *omega_RN_R, adcs_vec3_t *alpha_RN_R)
 {
     /* cppcheck-suppress misra-c2012-9.3 ; deviation D-01: whole-struct initialisation */
     adcs_quat_t dq = adcs_quat_error(s->q_target_RN, s->q_cmd_RN); /* target relative to set point */
     adcs_vec3_t axis;
     double angle;
-    double step = s->slew_rate_radps * dt;
+    double a = s->config.slew_accel_radps2;
+    double w_prev = s->slew_w_radps;
+    double w = s->slew_rate_radps;
 
-    if ((adcs_quat_to_axis_angle(dq, &axis, &angle) == ADCS_OK) && (angle > step)) {
+    *omega_RN_R = adcs_vec3(0.0, 0.0, 0.0);
+    *alpha_RN_R = adcs_vec3(0.0, 0.0, 0.0);
+    if (adcs_quat_to_axis_angle(dq, &axis, &angle) != ADCS_OK) {
+        angle = 0.0;
+    }
+    if (a > 0.0) {
+        w = fmin(fmin(w_prev + (a * dt), s->slew_rate_radps), sqrt(2.0 * a * angle));
+    }
+    if (angle > (w * dt)) {
         adcs_quat_t turn;
         adcs_quat_t q;
-        if ((adcs_quat_from_axis_angle(axis, step, &turn) == ADCS_OK) &&
+        if ((adcs_quat_from_axis_angle(axis, w * dt, &turn) == ADCS_OK) &&
             (adcs_quat_normalise(adcs_quat_mul(turn, s->q_cmd_RN), &q) == ADCS_OK)) {
             s->q_cmd_RN = q;
         }
+        if (a > 0.0) {
+            *omega_RN_R = adcs_vec3_scale(axis, w);
+            *alpha_RN_R = adcs_vec3_scale(axis, (w - w_prev) / dt);
+        }
+        s->slew_accelerated = s->slew_accelerated || (w != w_prev);
     } else {
         s->q_cmd_RN = s->q_target_RN;
+        w = 0.0;
+        s->slew_accelerated = s->slew_accelerated || (w_prev != 0.0);
     }
+    s->slew_w_radps = w;
 }
 
 /** The body torque the mode asks for. */
@@ -714,14 +755,20 @@ static adcs_vec3_t control(adcs_t *s, const bool *valid, double dt)
 
     if (pointing) {
         adcs_vec3_t ff = zero;
-        slew(s, dt);
+        adcs_vec3_t omega_RN_R;
+        adcs_vec3_t alpha_RN_R;
+        adcs_mat3_t A_BR;
+        slew(s, dt, &omega_RN_R, &alpha_RN_R);
+        /* the set point's rate and acceleration in body components; J alpha fed forward */
+        A_BR = adcs_quat_to_dcm(adcs_quat_error(s->q_est_BN, s->q_cmd_RN));
+        ff = adcs_mat3_mul_vec(s->config.J_B_kgm2, adcs_mat3_mul_vec(A_BR, alpha_RN_R));
         if (s->config.com_feedforward) {
             /* cppcheck-suppress misra-c2012-9.3 ; deviation D-01: whole-struct initialisation */
             adcs_vec3_t u = adcs_mat3_mul_vec(adcs_quat_to_dcm(s->q_est_BN), adcs_vec3(0.0, 0.0, 1.0));
-            ff = adcs_vec3_scale(adcs_com_torque(&s->com, u), -1.0);
+            ff = adcs_vec3_sub(ff, adcs_com_torque(&s->com, u));
         }
-        (void)adcs_pd_torque(&s->config.pd, s->q_est_BN, s->q_cmd_RN, s->omega_est_B, zero, s->config.J_B_kgm2, h_w,
-                             ff, &t);
+        (void)adcs_pd_torque(&s->config.pd, s->q_est_BN, s->q_cmd_RN, s->omega_est_B,
+                             adcs_mat3_mul_vec(A_BR, omega_RN_R), s->config.J_B_kgm2, h_w, ff, &t);
     } else if (damping) {
         /* cppcheck-suppress misra-c2012-9.3 ; deviation D-01: whole-struct initialisation */
         adcs_pd_config_t d = s->config.pd;

@@ -120,6 +120,13 @@ adcs_status_t adcs_com_update(adcs_com_t *self, adcs_vec3_t omega_BN_B, adcs_vec
     return st;
 }
 
+void adcs_com_skip(adcs_com_t *self)
+{
+    if (self != NULL) {
+        self->have_prev = false;
+    }
+}
+
 adcs_vec3_t adcs_com_torque(const adcs_com_t *self, adcs_vec3_t u_down_B)
 {
     /* cppcheck-suppress misra-c2012-9.3 ; deviation D-01: whole-struct initialisation */

@@ -172,6 +172,13 @@ static void test_config_validation(void **state)
     c.estimator = (adcs_estimator_t)9;
     assert_status(adcs_init(&a, &c, &bad), ADCS_ERR_RANGE);
     assert_int_equal(bad, ADCS_CFG_ESTIMATOR);
+    adcs_config_defaults(&c);
+    c.slew_accel_radps2 = -1e-3;
+    assert_status(adcs_init(&a, &c, &bad), ADCS_ERR_RANGE);
+    assert_int_equal(bad, ADCS_CFG_SLEW_RATE);
+    c.slew_accel_radps2 = INFINITY;
+    assert_status(adcs_init(&a, &c, &bad), ADCS_ERR_RANGE);
+    assert_int_equal(bad, ADCS_CFG_SLEW_RATE);
     /* a failed init leaves the state it had */
     assert_memory_equal(&a, &before, sizeof(a));
     assert_status(adcs_init(NULL, NULL, &bad), ADCS_ERR_NULL);
@@ -555,6 +562,82 @@ static void test_paper_maneuver_with_every_estimator(void **state)
     }
 }
 
+/* ---- the slew's set point ------------------------------------------------------------ */
+
+/*
+ * The trapezoidal profile, from the set point the executive reports each step (the
+ * table at rest, level, sensors exact enough for the SVD-aided EKF): its rate never
+ * exceeds the slew rate, its rate changes by at most the acceleration limit per step,
+ * it stops on the target, and the slew takes the time the profile says. With the
+ * limit 0, the paper's set point: constant rate to the target.
+ */
+static void slew_profile(double accel_degps2, double *t_done_s, double *max_rate_degps, double *max_jump_degps)
+{
+    static adcs_t a;
+    adcs_config_t cfg;
+    world_t w;
+    adcs_command_t c;
+    adcs_output_t out;
+    adcs_quat_t prev;
+    double rate_prev = 0.0;
+    int k;
+
+    adcs_config_defaults(&cfg);
+    cfg.slew_rate_radps = 2.0 * DEG;
+    cfg.slew_accel_radps2 = accel_degps2 * DEG;
+    world_init(&w, adcs_vec3(0.0, 0.0, 0.0), 11U);
+    assert_status(adcs_init(&a, &cfg, NULL), ADCS_OK);
+    for (k = 0; k < 20; k++) {
+        (void)loop_step(&w, &a, NULL);
+    }
+    c = target_cmd(0.0, 0.0, 20.0 * DEG, 1U);
+    (void)loop_step(&w, &a, &c);
+    c = mode_cmd(ADCS_MODE_POINT, 2U);
+    out = loop_step(&w, &a, &c);
+    prev = out.q_cmd_RN;
+    *t_done_s = -1.0;
+    *max_rate_degps = 0.0;
+    *max_jump_degps = 0.0;
+    for (k = 1; k <= 400; k++) {
+        double rate;
+        out = loop_step(&w, &a, NULL);
+        rate = (adcs_quat_angle_between(out.q_cmd_RN, prev) / DEG) / 0.1;
+        *max_rate_degps = fmax(*max_rate_degps, rate);
+        if (*t_done_s < 0.0) {
+            *max_jump_degps = fmax(*max_jump_degps, fabs(rate - rate_prev));
+        }
+        if ((*t_done_s < 0.0) && (adcs_quat_angle_between(out.q_cmd_RN, out.q_target_RN) == 0.0)) {
+            *t_done_s = 0.1 * (double)k;
+        }
+        rate_prev = rate;
+        prev = out.q_cmd_RN;
+    }
+}
+
+static void test_slew_profile(void **state)
+{
+    double t_done;
+    double max_rate;
+    double max_jump;
+    (void)state;
+
+    /* 0.5 deg/s^2 to 2 deg/s: 4 s up (4 deg), 6 s at 2 deg/s (12 deg), 4 s down (4 deg): 14 s for
+     * 20 deg, within a few steps (the set point starts at the estimate, and steps are 0.1 s) */
+    slew_profile(0.5, &t_done, &max_rate, &max_jump);
+    print_message("profile: 20 deg in %.1f s, rate <= %.4f deg/s, rate steps <= %.4f deg/s\n", t_done, max_rate,
+                  max_jump);
+    assert_true(max_rate <= 2.0 * (1.0 + 1e-9));
+    assert_true(max_rate >= 1.99);
+    /* a step's change of rate at most a dt (0.05 deg/s), and at the very end at most 2 a dt */
+    assert_true(max_jump <= (2.0 * 0.05) + 1e-9);
+    assert_true((t_done >= 13.5) && (t_done <= 14.3));
+    /* the paper's set point: 2 deg/s from the first step, 10 s for 20 deg */
+    slew_profile(0.0, &t_done, &max_rate, &max_jump);
+    assert_true(max_rate <= 2.0 * (1.0 + 1e-9));
+    assert_true(max_jump >= 1.99); /* it starts at full rate */
+    assert_true((t_done >= 9.9) && (t_done <= 10.2));
+}
+
 /* ---- CoM estimation in the loop ------------------------------------------------------ */
 
 static void test_com_estimated_in_the_loop(void **state)
@@ -706,6 +789,7 @@ int main(void)
         cmocka_unit_test(test_modes_and_transitions),
         cmocka_unit_test(test_every_transition),
         cmocka_unit_test(test_paper_maneuver_with_every_estimator),
+        cmocka_unit_test(test_slew_profile),
         cmocka_unit_test(test_com_estimated_in_the_loop),
         cmocka_unit_test(test_garbage_in_bounded_torque_out),
         cmocka_unit_test(test_deterministic),

@@ -156,9 +156,33 @@ static void test_com_statuses(void **state)
     assert_status(adcs_com_init(&com, &c), ADCS_ERR_NANINF);
 }
 
+/* a skipped interval gives no measurement: the sample after it only starts the next interval */
+static void test_skip_drops_the_interval(void **state)
+{
+    adcs_com_t com;
+    adcs_com_t before;
+    adcs_mat3_t j = adcs_mat3_identity();
+    adcs_vec3_t down = adcs_vec3(0.0, 0.0, 1.0);
+    (void)state;
+    assert_status(adcs_com_init(&com, NULL), ADCS_OK);
+    assert_status(adcs_com_update(&com, adcs_vec3(0.0, 0.0, 0.0), adcs_vec3(0.0, 0.0, 0.0), j, down, 1.0), ADCS_OK);
+    adcs_com_skip(&com);
+    before = com;
+    /* a large change of rate over the interval (a slew's acceleration): not measured */
+    assert_status(adcs_com_update(&com, adcs_vec3(0.01, 0.0, 0.0), adcs_vec3(0.0, 0.0, 0.0), j, down, 1.0), ADCS_OK);
+    assert_vec3_close(com.r_cm_B_m, before.r_cm_B_m, 0.0);
+    assert_memory_equal(&com.P_m2, &before.P_m2, sizeof(com.P_m2));
+    assert_true(com.have_prev);
+    /* the next interval is measured again: the same change of rate now moves the estimate */
+    assert_status(adcs_com_update(&com, adcs_vec3(0.02, 0.0, 0.0), adcs_vec3(0.0, 0.0, 0.0), j, down, 1.0), ADCS_OK);
+    assert_true(adcs_vec3_norm(com.r_cm_B_m) > 0.0);
+    adcs_com_skip(NULL);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_skip_drops_the_interval),
         cmocka_unit_test(test_paper_offset_estimated_while_tilting),
         cmocka_unit_test(test_level_table_cannot_see_the_vertical_offset),
         cmocka_unit_test(test_com_statuses),

@@ -134,6 +134,11 @@ typedef struct {
     double sigma_sun_dir_rad;       /**< [rad] Sun-sensor direction noise, for the Wahba weights */
     double sigma_grav_dir_rad;      /**< [rad] accelerometer (gravity) direction noise, for the calibration attitude */
     double slew_rate_radps;         /**< [rad/s] the slew rate limit at start */
+    double slew_accel_radps2;       /**< [rad/s^2] the set point's angular acceleration limit, >= 0: the set point
+                                         follows a trapezoidal rate profile along the eigenaxis (up to the slew rate,
+                                         braking to stop on the target) and its rate and acceleration are fed
+                                         forward to the PD, so that the table tracks it. 0: the paper's set point,
+                                         moved at the slew rate with no feed-forward (the PD lags it) */
     bool com_feedforward;           /**< feed the estimated CoM torque forward */
     adcs_wahba_config_t wahba;      /**< the SVD's gate */
     adcs_biaskf_config_t biaskf;    /**< magnetometer bias KF */
@@ -259,6 +264,9 @@ typedef struct {
     double slew_rate_radps;        /**< [rad/s] current slew rate limit */
     adcs_quat_t q_target_RN;       /**< commanded target */
     adcs_quat_t q_cmd_RN;          /**< slew set point */
+    double slew_w_radps;           /**< [rad/s] the set point's rate along its eigenaxis (the profile's state) */
+    bool slew_accelerated;         /**< the set point's rate changed since the last estimator step (the CoM
+                                        estimator skips that interval: adcs_com_skip) */
     adcs_quat_t q_est_BN;          /**< attitude estimate at the control rate */
     adcs_vec3_t omega_est_B;       /**< [rad/s] rate estimate at the control rate */
     bool estimate_ok;              /**< an estimate exists and is finite */

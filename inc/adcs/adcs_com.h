@@ -65,6 +65,16 @@ typedef struct {
 adcs_status_t adcs_com_init(adcs_com_t *self, const adcs_com_config_t *config);
 
 /**
+ * @brief Drop the interval since the last sample: the next sample starts a new one and
+ *        gives no measurement. For an interval in which the table was driven to
+ *        accelerate (a slew's acceleration or braking): an inertia error dJ enters the
+ *        measurement as dJ domega/dt, a false gravity torque, and fed forward, 1 um of
+ *        r_cm error is about 2e-4 N m on the paper's table (1.8 deg against its PD).
+ * @param[in,out] self estimator (nothing happens for NULL)
+ */
+void adcs_com_skip(adcs_com_t *self);
+
+/**
  * @brief One sample: the measurement from this and the previous sample, then the KF update.
  * @param[in,out] self        estimator; untouched on failure
  * @param[in]     omega_BN_B  body rate [rad/s]
