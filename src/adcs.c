@@ -319,6 +319,19 @@ static void reset_estimators(adcs_t *s)
 }
 
 /** A target attitude: within the table's tilt limit? */
+/** The unit eigenaxis from the set point to a target, in set-point components (zero when they coincide). */
+static adcs_vec3_t slew_axis(adcs_quat_t q_target_RN, adcs_quat_t q_cmd_RN)
+{
+    /* cppcheck-suppress misra-c2012-9.3 ; deviation D-01: whole-struct initialisation */
+    adcs_vec3_t axis = adcs_vec3(0.0, 0.0, 0.0);
+    double angle = 0.0;
+
+    if (adcs_quat_to_axis_angle(adcs_quat_error(q_target_RN, q_cmd_RN), &axis, &angle) != ADCS_OK) {
+        axis = adcs_vec3(0.0, 0.0, 0.0);
+    }
+    return axis;
+}
+
 static adcs_cmd_result_t set_target(adcs_t *s, adcs_quat_t q)
 {
     adcs_cmd_result_t r = ADCS_CMD_ACCEPTED;
@@ -326,6 +339,9 @@ static adcs_cmd_result_t set_target(adcs_t *s, adcs_quat_t q)
     if (!(tilt_of(q) <= s->config.limits.max_target_tilt_rad)) {
         r = ADCS_CMD_REJ_TILT;
     } else {
+        /* a new target mid-slew: the set point keeps the part of its rate that points to it */
+        double along = adcs_vec3_dot(slew_axis(s->q_target_RN, s->q_cmd_RN), slew_axis(q, s->q_cmd_RN));
+        s->slew_w_radps = fmax(0.0, s->slew_w_radps * along);
         s->q_target_RN = q;
     }
     return r;
@@ -339,8 +355,11 @@ static adcs_cmd_result_t gate_mode(adcs_t *s, adcs_mode_t mode)
         r = ADCS_CMD_REJ_MODE; /* SAFE is the executive's to enter */
     } else {
         if ((mode == ADCS_MODE_POINT) && (s->mode != ADCS_MODE_POINT)) {
-            s->q_cmd_RN = s->q_est_BN; /* the slew starts where the table is, from rest */
-            s->slew_w_radps = 0.0;
+            /* the slew starts where the table is, at its rate toward the target (from rest if it
+             * turns away): a set point started at rest behind a turning table would let it run past */
+            s->q_cmd_RN = s->q_est_BN;
+            s->slew_w_radps = fmin(s->slew_rate_radps,
+                                   fmax(0.0, adcs_vec3_dot(slew_axis(s->q_target_RN, s->q_cmd_RN), s->omega_est_B)));
         }
         s->mode = mode;
     }
@@ -563,6 +582,7 @@ static bool run_mekf(adcs_t *s, const adcs_input_t *in, const bool *valid, const
             /* the mean rate over the interval, from the estimate carried forward at the control rate
              * with every gyro sample since the last estimator step (a single sample held for the whole
              * interval turns the table's angular acceleration into a false gyro bias) */
+            /* cppcheck-suppress misra-c2012-9.3 ; deviation D-01: whole-struct initialisation */
             adcs_vec3_t rate = adcs_vec3_scale(adcs_quat_to_rotvec(adcs_quat_error(q_now, s->mekf.q_BN)), 1.0 / dt);
             (void)adcs_mekf_predict(&s->mekf, adcs_vec3_add(rate, s->mekf.bias_gyro_radps), dt);
         } else if (valid[S_GYRO]) {
@@ -754,7 +774,7 @@ static adcs_vec3_t control(adcs_t *s, const bool *valid, double dt)
                    valid[S_GYRO];
 
     if (pointing) {
-        adcs_vec3_t ff = zero;
+        adcs_vec3_t ff;
         adcs_vec3_t omega_RN_R;
         adcs_vec3_t alpha_RN_R;
         adcs_mat3_t A_BR;

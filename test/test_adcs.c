@@ -638,6 +638,54 @@ static void test_slew_profile(void **state)
     assert_true((t_done >= 9.9) && (t_done <= 10.2));
 }
 
+/*
+ * POINT again while the table still turns (RATE_DAMP for 1 s in the middle of a 3 deg/s slew to
+ * 30/30 deg, whose tilt of 41.4 deg is 3.6 deg short of the bearing's limit): the set point starts
+ * at the table's rate toward the target, so the table does not run past it. Started from rest
+ * behind the turning table, it ran 3.6 deg past and touched down.
+ */
+static void test_point_again_while_turning(void **state)
+{
+    static adcs_t a;
+    adcs_config_t cfg;
+    world_t w;
+    adcs_command_t c;
+    adcs_output_t out;
+    double max_tilt = 0.0;
+    double worst = 0.0;
+    int k;
+    (void)state;
+
+    adcs_config_defaults(&cfg);
+    cfg.slew_rate_radps = 3.0 * DEG;
+    world_init(&w, adcs_vec3(0.0, 0.0, 0.0), 17U);
+    assert_status(adcs_init(&a, &cfg, NULL), ADCS_OK);
+    for (k = 0; k < 20; k++) {
+        (void)loop_step(&w, &a, NULL);
+    }
+    c = target_cmd(30.0 * DEG, 30.0 * DEG, 0.0, 1U);
+    (void)loop_step(&w, &a, &c);
+    c = mode_cmd(ADCS_MODE_POINT, 2U);
+    (void)loop_step(&w, &a, &c);
+    for (k = 0; k < 900; k++) {
+        if ((k == 100) || (k == 110)) {
+            c = mode_cmd((k == 100) ? ADCS_MODE_RATE_DAMP : ADCS_MODE_POINT, 3U + (uint32_t)k);
+            out = loop_step(&w, &a, &c);
+        } else {
+            out = loop_step(&w, &a, NULL);
+        }
+        max_tilt = fmax(max_tilt, sim_plant_tilt_rad(&w.plant) / DEG);
+        if (k >= 600) {
+            worst = fmax(worst, adcs_quat_angle_between(w.plant.q_BN, out.q_target_RN) / DEG);
+        }
+    }
+    print_message("POINT again while turning: tilt <= %.2f deg (target 41.41), then <= %.2f deg off\n", max_tilt,
+                  worst);
+    assert_false(w.plant.touched_down);
+    assert_true(max_tilt < 41.41 + 1.0);
+    assert_true(worst < 0.5);
+}
+
 /* ---- CoM estimation in the loop ------------------------------------------------------ */
 
 static void test_com_estimated_in_the_loop(void **state)
@@ -790,6 +838,7 @@ int main(void)
         cmocka_unit_test(test_every_transition),
         cmocka_unit_test(test_paper_maneuver_with_every_estimator),
         cmocka_unit_test(test_slew_profile),
+        cmocka_unit_test(test_point_again_while_turning),
         cmocka_unit_test(test_com_estimated_in_the_loop),
         cmocka_unit_test(test_garbage_in_bounded_torque_out),
         cmocka_unit_test(test_deterministic),

@@ -172,20 +172,19 @@ static void test_monte_carlo(void **state)
     assert_memory_equal(&one_job, &two_jobs, sizeof(one_job));
     assert_int_equal(one_job.mc_runs, 20U);
     assert_int_equal(one_job.mc_pass + one_job.mc_failed, 20U);
-    /* 18 of these 20 seeds pass (0.879 over 1000 runs, doc/validation.md): the PD settles
-     * after 60 s when the random initial attitude lengthens the slew */
-    assert_true(one_job.mc_pass >= 18U);
+    /* all 20 of these seeds pass (0.999 over 1000 runs, doc/validation.md) */
+    assert_int_equal(one_job.mc_pass, 20U);
     assert_true(one_job.mc_wheel_rpm[2] < 1000.0);
     assert_true((one_job.mc_point_deg[0] <= one_job.mc_point_deg[1]) &&
                 (one_job.mc_point_deg[1] <= one_job.mc_point_deg[2]));
-    /* a failed run replays from its seed alone */
-    if (one_job.mc_failed > 0U) {
-        sc.seed = one_job.mc_failed_seed[0];
-        sc.mc_runs = 1U;
-        assert_int_equal(sim_run(&sc, NULL, &replay, err, sizeof(err)), 0);
-        assert_int_equal(replay.mc_pass, 0U);
-        assert_true(replay.max_point_err_deg > 0.5);
-    }
+    /* a failed run replays from its seed alone: seed 51 is the one run of the 1000 that fails
+     * (run 50 of `--runs 1000`, its pointing error 0.5092 deg in NAME_runs.csv) */
+    sc.seed = 51U;
+    sc.mc_runs = 1U;
+    assert_int_equal(sim_run(&sc, NULL, &replay, err, sizeof(err)), 0);
+    assert_int_equal(replay.mc_pass, 0U);
+    assert_int_equal(replay.mc_failed_seed[0], 51U);
+    assert_true((replay.max_point_err_deg > 0.5) && (replay.max_point_err_deg < 0.52));
 }
 
 static void test_deterministic_and_seeded(void **state)
