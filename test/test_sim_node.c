@@ -382,7 +382,8 @@ static void test_out_of_range_value_refused_by_the_executive(void **state)
     drain(r.l);
     assert_int_equal(r.h.last.result, (int)ADCS_CMD_REJ_KIND);
     assert_memory_equal(&target, &r.n.obc.out.q_target_RN, sizeof(target));
-    assert_int_equal(r.h.tel.counters[5] - r.h.tel.counters[6], 3); /* commands - accepted */
+    assert_int_equal(r.h.tel.counters[5], 3); /* the executive's rejected commands */
+    assert_int_equal(r.h.tel.counters[6], 0); /* and accepted ones: none since the rig's start */
     rig_down(&r);
 }
 

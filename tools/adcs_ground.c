@@ -22,6 +22,13 @@
 
 static volatile sig_atomic_t g_stop = 0;
 
+static double now_s(void)
+{
+    struct timespec ts;
+    (void)clock_gettime(CLOCK_MONOTONIC, &ts);
+    return (double)ts.tv_sec + (1e-9 * (double)ts.tv_nsec);
+}
+
 static void on_signal(int sig)
 {
     (void)sig;
@@ -43,7 +50,8 @@ static void usage(FILE *f)
                   "  masses DX DY DZ                     the balance masses were moved [mm]\n"
                   "Other commands:\n"
                   "  watch [COUNT]                       live view: a line per telemetry message (every 10th\n"
-                  "                                      with --every 10), COUNT lines or until Ctrl-C\n"
+                  "                                      with --every 10), COUNT lines (exit 3 if the telemetry\n"
+                  "                                      stops for --timeout first) or until Ctrl-C\n"
                   "  keygen FILE                         write a new random key (mode 0600; not over a file)\n"
                   "\n"
                   "  --lcm-url URL   the LCM provider (default: $LCM_DEFAULT_URL, else LCM's default multicast)\n"
@@ -121,7 +129,7 @@ static void on_telemetry(const lcm_recv_buf_t *rbuf, const char *channel, void *
                  fmax(fmax(m.att_sigma_rad[0], m.att_sigma_rad[1]), m.att_sigma_rad[2]) / DEG, (unsigned)m.health,
                  (int)m.counters[6],
                  (int)(m.link_cmd_no_key + m.link_cmd_bad_tag + m.link_cmd_replayed + m.link_cmd_malformed +
-                       m.link_cmd_busy + (m.counters[5] - m.counters[6])),
+                       m.link_cmd_busy + m.counters[5]),
                  (int)m.link_samples_lost);
     (void)fflush(stdout);
     w->printed++;
@@ -294,22 +302,28 @@ int main(int argc, char **argv)
         }
         (void)signal(SIGINT, on_signal);
         (void)signal(SIGTERM, on_signal);
-        end = (double)time(NULL) + timeout_s + 1.0;
+        end = now_s() + timeout_s;
         while ((g_stop == 0) && ((w.count == 0) || (w.printed < w.count))) {
-            int r = lcm_handle_timeout(lcm, 200);
-            if (r < 0) {
+            long seen = w.seen;
+            if (lcm_handle_timeout(lcm, 200) < 0) {
                 break;
             }
-            if (w.printed > 0) {
-                end = (double)time(NULL) + timeout_s + 1.0;
-            } else if ((double)time(NULL) > end) {
-                break; /* no telemetry at all */
+            if (w.seen != seen) {
+                end = now_s() + timeout_s;
+            } else if ((now_s() > end) && ((w.seen == 0) || (w.count > 0))) {
+                break; /* none at all, or COUNT asked for and the telemetry stopped */
+            } else {
+                /* waiting: a live view without COUNT waits for the table to come back */
             }
         }
         lcm_destroy(lcm);
-        if (w.printed == 0) {
+        if (w.seen == 0) {
             (void)fprintf(stderr, "adcs-ground: no telemetry on %s within %.1f s\n", ch.telemetry, timeout_s);
             return 3;
+        }
+        if ((w.count > 0) && (w.printed < w.count) && (g_stop == 0)) {
+            (void)fprintf(stderr, "adcs-ground: the telemetry stopped after %ld lines (no message for %.1f s)\n",
+                          w.printed, timeout_s);
         }
         return ((w.count == 0) || (w.printed >= w.count)) ? 0 : 3;
     }
@@ -347,12 +361,9 @@ int main(int argc, char **argv)
             (void)fprintf(stderr, "adcs-ground: LCM: cannot open %s\n", (url != NULL) ? url : "the default");
             return 3;
         }
-        (void)clock_gettime(CLOCK_MONOTONIC, &ts);
-        t_end = (double)ts.tv_sec + (1e-9 * (double)ts.tv_nsec) + timeout_s;
+        t_end = now_s() + timeout_s;
         while (!w.got) {
-            double now;
-            (void)clock_gettime(CLOCK_MONOTONIC, &ts);
-            now = (double)ts.tv_sec + (1e-9 * (double)ts.tv_nsec);
+            double now = now_s();
             if ((now >= t_end) || (lcm_handle_timeout(lcm, (int)ceil((t_end - now) * 1e3)) < 0)) {
                 break;
             }
