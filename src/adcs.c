@@ -318,7 +318,6 @@ static void reset_estimators(adcs_t *s)
     s->att_invalid_run = 0U;
 }
 
-/** A target attitude: within the table's tilt limit? */
 /** The unit eigenaxis from the set point to a target, in set-point components (zero when they coincide). */
 static adcs_vec3_t slew_axis(adcs_quat_t q_target_RN, adcs_quat_t q_cmd_RN)
 {
@@ -332,6 +331,7 @@ static adcs_vec3_t slew_axis(adcs_quat_t q_target_RN, adcs_quat_t q_cmd_RN)
     return axis;
 }
 
+/** A target attitude: within the table's tilt limit? */
 static adcs_cmd_result_t set_target(adcs_t *s, adcs_quat_t q)
 {
     adcs_cmd_result_t r = ADCS_CMD_ACCEPTED;
