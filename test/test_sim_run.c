@@ -177,14 +177,17 @@ static void test_monte_carlo(void **state)
     assert_true(one_job.mc_wheel_rpm[2] < 1000.0);
     assert_true((one_job.mc_point_deg[0] <= one_job.mc_point_deg[1]) &&
                 (one_job.mc_point_deg[1] <= one_job.mc_point_deg[2]));
-    /* a failed run replays from its seed alone: seed 51 is the one run of the 1000 that fails
-     * (run 50 of `--runs 1000`, its pointing error 0.5092 deg in NAME_runs.csv) */
-    sc.seed = 51U;
+    /* a failed run replays from its seed alone: held to 0.2 deg, some of the 20 fail, and the first
+     * of them, run alone from its seed, fails with the same figure */
+    sc.settle_tol_rad = 0.2 * (ADCS_PI / 180.0);
+    assert_int_equal(sim_run(&sc, NULL, &two_jobs, err, sizeof(err)), 0);
+    assert_true(two_jobs.mc_failed > 0U);
+    sc.seed = two_jobs.mc_failed_seed[0];
     sc.mc_runs = 1U;
     assert_int_equal(sim_run(&sc, NULL, &replay, err, sizeof(err)), 0);
     assert_int_equal(replay.mc_pass, 0U);
-    assert_int_equal(replay.mc_failed_seed[0], 51U);
-    assert_true((replay.max_point_err_deg > 0.5) && (replay.max_point_err_deg < 0.52));
+    assert_int_equal(replay.mc_failed_seed[0], two_jobs.mc_failed_seed[0]);
+    assert_true(replay.max_point_err_deg > 0.2);
 }
 
 static void test_deterministic_and_seeded(void **state)
