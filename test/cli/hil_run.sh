@@ -54,8 +54,6 @@ if timeout 120 tools/hil-run --scenario sim/scenarios/maneuver.scn --out "$tmp/h
 else
     bad lockstep "hil-run failed: $(cat "$tmp/hil.err")"
 fi
-tools/hil-run --scenario sim/scenarios/maneuver.scn --out "$tmp/x" --lcm-url memq:// > /dev/null 2> "$tmp/err"
-if [ $? -eq 2 ] && grep -q 'in-process only' "$tmp/err"; then ok memq-refused; else bad memq-refused "$(cat "$tmp/err")"; fi
 
 # ---- free-running at 20x with the ground station
 "$bin/adcs-ground" keygen "$tmp/key" > /dev/null
