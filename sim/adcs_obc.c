@@ -87,9 +87,7 @@ int main(int argc, char **argv)
         } else if (strcmp(a, "--prefix") == 0) {
             prefix = v;
         } else if (strcmp(a, "--speed") == 0) {
-            char *end = NULL;
-            speed = strtod(v, &end);
-            if ((end == v) || (*end != '\0') || !(speed > 0.0) || !(speed <= 1e6)) {
+            if ((sim_node_parse_number(v, &speed) != 0) || !(speed > 0.0) || !(speed <= 1e6)) {
                 (void)fprintf(stderr, "adcs-obc: --speed %s: a number in (0, 1e6]\n", v);
                 return 2;
             }

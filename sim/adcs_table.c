@@ -72,7 +72,6 @@ int main(int argc, char **argv)
     for (i = 1; i < argc; i++) {
         const char *a = argv[i];
         const char *v = (i + 1 < argc) ? argv[i + 1] : NULL;
-        char *end = NULL;
         if ((strcmp(a, "--help") == 0) || (strcmp(a, "-h") == 0)) {
             usage(stdout);
             return 0;
@@ -102,8 +101,8 @@ int main(int argc, char **argv)
         } else if (strcmp(a, "--scenario") == 0) {
             scenario = v;
         } else if ((strcmp(a, "--speed") == 0) || (strcmp(a, "--timeout") == 0)) {
-            double x = strtod(v, &end);
-            if ((end == v) || (*end != '\0') || !(x > 0.0) || !(x <= 1e6)) {
+            double x = 0.0;
+            if ((sim_node_parse_number(v, &x) != 0) || !(x > 0.0) || !(x <= 1e6)) {
                 (void)fprintf(stderr, "adcs-table: %s %s: a number in (0, 1e6]\n", a, v);
                 return 2;
             }

@@ -162,26 +162,31 @@ sim_link_result_t sim_link_check(sim_link_t *gate, const adcs_ground_cmd_t *msg)
     return r;
 }
 
+void sim_link_add(int32_t *c, int64_t by)
+{
+    *c = ((by < 0) || (by > ((int64_t)INT32_MAX - (int64_t)*c))) ? INT32_MAX : (int32_t)(*c + by);
+}
+
 void sim_link_count(sim_link_counters_t *c, sim_link_result_t r)
 {
     switch (r) {
     case SIM_LINK_PASSED:
-        c->cmd_passed = (c->cmd_passed < INT32_MAX) ? (c->cmd_passed + 1) : INT32_MAX;
+        sim_link_add(&c->cmd_passed, 1);
         break;
     case SIM_LINK_NO_KEY:
-        c->cmd_no_key = (c->cmd_no_key < INT32_MAX) ? (c->cmd_no_key + 1) : INT32_MAX;
+        sim_link_add(&c->cmd_no_key, 1);
         break;
     case SIM_LINK_BAD_TAG:
-        c->cmd_bad_tag = (c->cmd_bad_tag < INT32_MAX) ? (c->cmd_bad_tag + 1) : INT32_MAX;
+        sim_link_add(&c->cmd_bad_tag, 1);
         break;
     case SIM_LINK_REPLAYED:
-        c->cmd_replayed = (c->cmd_replayed < INT32_MAX) ? (c->cmd_replayed + 1) : INT32_MAX;
+        sim_link_add(&c->cmd_replayed, 1);
         break;
     case SIM_LINK_MALFORMED:
-        c->cmd_malformed = (c->cmd_malformed < INT32_MAX) ? (c->cmd_malformed + 1) : INT32_MAX;
+        sim_link_add(&c->cmd_malformed, 1);
         break;
     case SIM_LINK_BUSY:
-        c->cmd_busy = (c->cmd_busy < INT32_MAX) ? (c->cmd_busy + 1) : INT32_MAX;
+        sim_link_add(&c->cmd_busy, 1);
         break;
     case SIM_LINK_STEP_REFUSED:
     default:

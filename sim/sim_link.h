@@ -80,6 +80,9 @@ void sim_link_init(sim_link_t *gate, const uint8_t *key);
  */
 sim_link_result_t sim_link_check(sim_link_t *gate, const adcs_ground_cmd_t *msg);
 
+/** Add by >= 0 to a counter that saturates at INT32_MAX instead of overflowing (hostile input drives them). */
+void sim_link_add(int32_t *c, int64_t by);
+
 /** Count a refusal (or a pass) in the counters. */
 void sim_link_count(sim_link_counters_t *c, sim_link_result_t r);
 

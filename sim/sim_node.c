@@ -15,7 +15,7 @@
 #define HELLO_PERIOD_S 0.2 /* [s] the OBC's announcement until its first sample */
 #define WATCHDOG_PERIODS 1.5 /* free-running: control periods without a sample before the OBC steps alone */
 
-static double now_s(void)
+double sim_node_now_s(void)
 {
     struct timespec ts;
     (void)clock_gettime(CLOCK_MONOTONIC, &ts);
@@ -47,11 +47,6 @@ int sim_channels_init(sim_channels_t *ch, const char *prefix)
 
 /* ---- the OBC node ------------------------------------------------------------ */
 
-/* a counter that saturates instead of overflowing (hostile input can drive it) */
-static void count(int32_t *c, int64_t by)
-{
-    *c = ((by < 0) || (by > ((int64_t)INT32_MAX - (int64_t)*c))) ? INT32_MAX : (int32_t)(*c + by);
-}
 
 static void obc_ack(sim_obc_node_t *n, int64_t seq, int32_t id, int result)
 {
@@ -87,7 +82,7 @@ static void obc_step(sim_obc_node_t *n, adcs_input_t *in, int64_t seq)
     }
     st = sim_obc_step(&n->obc, in);
     if (st != ADCS_OK) {
-        count(&n->link.steps_refused, 1);
+        sim_link_add(&n->link.steps_refused, 1);
     }
     n->last_in = *in;
     n->last_in.has_command = false;
@@ -107,7 +102,7 @@ static void obc_step(sim_obc_node_t *n, adcs_input_t *in, int64_t seq)
         obc_ack(n, n->cmd_seq, (int32_t)n->cmd.id,
                 (st == ADCS_OK) ? (int)n->obc.out.last_cmd_result : (int)SIM_LINK_STEP_REFUSED);
     }
-    n->deadline_wall_s = now_s() + (WATCHDOG_PERIODS * n->period_wall_s);
+    n->deadline_wall_s = sim_node_now_s() + (WATCHDOG_PERIODS * n->period_wall_s);
 }
 
 static void on_sample(const lcm_recv_buf_t *rbuf, const char *channel, void *user)
@@ -118,15 +113,15 @@ static void on_sample(const lcm_recv_buf_t *rbuf, const char *channel, void *use
 
     (void)channel;
     if ((adcs_sensor_sample_t_decode(rbuf->data, 0, (int)rbuf->data_size, &msg) < 0) || (msg.seq < 0)) {
-        count(&n->link.samples_malformed, 1); /* seq counts control steps from 0 */
+        sim_link_add(&n->link.samples_malformed, 1); /* seq counts control steps from 0 */
         return;
     }
     if (n->started && (msg.seq <= n->last_seq)) {
-        count(&n->link.samples_late, 1); /* its step was taken without it, or a duplicate */
+        sim_link_add(&n->link.samples_late, 1); /* its step was taken without it, or a duplicate */
         return;
     }
     if (n->started && ((msg.seq - n->last_seq) > 1)) { /* both >= 0: no overflow */
-        count(&n->link.samples_lost, msg.seq - n->last_seq - 1);
+        sim_link_add(&n->link.samples_lost, msg.seq - n->last_seq - 1);
     }
     sim_lcm_to_input(&msg, &in);
     obc_step(n, &in, msg.seq);
@@ -185,13 +180,13 @@ int sim_obc_node_init(sim_obc_node_t *n, lcm_t *lcm, const char *prefix, const a
         return -1;
     }
     obc_publish_telemetry(n, -1, 0.0); /* the first announcement */
-    n->hello_wall_s = now_s() + HELLO_PERIOD_S;
+    n->hello_wall_s = sim_node_now_s() + HELLO_PERIOD_S;
     return 0;
 }
 
 int sim_obc_node_poll(sim_obc_node_t *n, int timeout_ms)
 {
-    double t = now_s();
+    double t = sim_node_now_s();
     int wait_ms = timeout_ms;
 
     if (!n->started && (t >= n->hello_wall_s)) {
@@ -203,7 +198,7 @@ int sim_obc_node_poll(sim_obc_node_t *n, int timeout_ms)
         if ((left_ms <= 0.0) && (n->last_seq < INT64_MAX)) { /* no sample in time: step on the last one, stale */
             adcs_input_t in = n->last_in;
             in.t_s += n->dt_s;
-            count(&n->link.samples_lost, 1);
+            sim_link_add(&n->link.samples_lost, 1);
             obc_step(n, &in, n->last_seq + 1);
             return 0;
         }
@@ -243,6 +238,7 @@ typedef struct {
     bool obc_seen;
     bool got_act;
     bool got_tel;
+    bool answered; /* got_act && got_tel: the step's answer is complete */
     adcs_actuator_cmd_t act;
     adcs_telemetry_t tel;
     sim_node_stats_t *stats;
@@ -257,6 +253,7 @@ static void on_actuators(const lcm_recv_buf_t *rbuf, const char *channel, void *
     if ((adcs_actuator_cmd_t_decode(rbuf->data, 0, (int)rbuf->data_size, &m) >= 0) && (m.seq >= t->act.seq)) {
         t->act = m; /* the newest (free-running holds it) */
         t->got_act = t->got_act || (m.seq == t->want_seq);
+        t->answered = t->got_act && t->got_tel;
     }
 }
 
@@ -271,6 +268,7 @@ static void on_telemetry(const lcm_recv_buf_t *rbuf, const char *channel, void *
         if (m.seq >= t->tel.seq) {
             t->tel = m;
             t->got_tel = t->got_tel || (m.seq == t->want_seq);
+            t->answered = t->got_act && t->got_tel;
         }
     }
 }
@@ -298,11 +296,17 @@ static void on_any(const lcm_recv_buf_t *rbuf, const char *channel, void *user)
     (void)lcm_publish(t->log, channel, rbuf->data, (unsigned int)rbuf->data_size);
 }
 
-static int cmp_double(const void *a, const void *b)
+int sim_node_parse_number(const char *s, double *x)
 {
-    double x = *(const double *)a;
-    double y = *(const double *)b;
-    return (x < y) ? -1 : ((x > y) ? 1 : 0);
+    char *end = NULL;
+    double v = strtod(s, &end);
+    int rc = -1;
+
+    if ((end != s) && (*end == '\0') && isfinite(v)) {
+        *x = v;
+        rc = 0;
+    }
+    return rc;
 }
 
 /* publish step k: the scenario's command (signed), the truth, the sample */
@@ -331,11 +335,11 @@ static int table_publish(table_node_t *t, const sim_table_node_opts_t *o, adcs_i
                : -1;
 }
 
-/* handle messages until *done or the deadline; -1 on an LCM failure */
-static int handle_until(lcm_t *lcm, const bool *a, const bool *b, double deadline)
+/* handle messages until *done (NULL: never) or the deadline; 1 done, 0 the deadline, -1 an LCM failure */
+static int handle_until(lcm_t *lcm, const bool *done, double deadline)
 {
-    while (!(*a && *b)) {
-        double left_ms = (deadline - now_s()) * 1e3;
+    while ((done == NULL) || !*done) {
+        double left_ms = (deadline - sim_node_now_s()) * 1e3;
         if (left_ms <= 0.0) {
             return 0;
         }
@@ -356,7 +360,6 @@ int sim_table_node_run(lcm_t *lcm, const sim_scenario_t *sc, FILE *csv, const si
     double next_wall;
     double period_wall;
     adcs_input_t in;
-    bool always = true;
     int64_t k = 0;
     int64_t cmd_seq = 0;
     int rc = 0;
@@ -390,19 +393,20 @@ int sim_table_node_run(lcm_t *lcm, const sim_scenario_t *sc, FILE *csv, const si
         subs[0] = lcm_subscribe(lcm, t->ch.actuators, on_actuators, t);
         subs[1] = lcm_subscribe(lcm, t->ch.telemetry, on_telemetry, t);
         subs[2] = lcm_subscribe(lcm, t->ch.ack, on_ack, t);
-        subs[3] = (o->log != NULL) ? lcm_subscribe(lcm, ".*", on_any, t) : subs[2];
-        if ((rtt == NULL) || (subs[0] == NULL) || (subs[1] == NULL) || (subs[2] == NULL) || (subs[3] == NULL)) {
+        subs[3] = (o->log != NULL) ? lcm_subscribe(lcm, ".*", on_any, t) : NULL;
+        if ((rtt == NULL) || (subs[0] == NULL) || (subs[1] == NULL) || (subs[2] == NULL) ||
+            ((o->log != NULL) && (subs[3] == NULL))) {
             (void)snprintf(err, err_len, "LCM: cannot subscribe");
             rc = -1;
         }
     }
     /* wait for the OBC's announcement */
     t->want_seq = -1;
-    if ((rc == 0) && (handle_until(lcm, &t->obc_seen, &always, now_s() + o->timeout_s) != 1)) {
+    if ((rc == 0) && (handle_until(lcm, &t->obc_seen, sim_node_now_s() + o->timeout_s) != 1)) {
         (void)snprintf(err, err_len, "no OBC on %s within %.1f s", t->ch.telemetry, o->timeout_s);
         rc = -1;
     }
-    t_start = now_s();
+    t_start = sim_node_now_s();
     period_wall = t->tab.dt_s / ((o->speed > 0.0) ? o->speed : 1.0);
     next_wall = t_start;
     while ((rc == 0) && (sim_table_sample(&t->tab, &in) == 0)) {
@@ -412,14 +416,15 @@ int sim_table_node_run(lcm_t *lcm, const sim_scenario_t *sc, FILE *csv, const si
         t->want_seq = k;
         t->got_act = false;
         t->got_tel = false;
-        t0 = now_s();
+        t->answered = false;
+        t0 = sim_node_now_s();
         if (table_publish(t, o, &in, k, &cmd_seq) != 0) {
             (void)snprintf(err, err_len, "LCM: publish failed at step %lld", (long long)k);
             rc = -1;
             break;
         }
         if (o->lockstep) {
-            int h = handle_until(lcm, &t->got_act, &t->got_tel, t0 + o->timeout_s);
+            int h = handle_until(lcm, &t->answered, t0 + o->timeout_s);
             if (h != 1) {
                 (void)snprintf(err, err_len, "%s at step %lld (t = %.2f s): %s", (h < 0) ? "LCM failed" : "no answer",
                                (long long)k, t->tab.plant.t_s,
@@ -427,12 +432,11 @@ int sim_table_node_run(lcm_t *lcm, const sim_scenario_t *sc, FILE *csv, const si
                 rc = -1;
                 break;
             }
-            rtt[k] = (now_s() - t0) * 1e6;
+            rtt[k] = (sim_node_now_s() - t0) * 1e6;
             st = (adcs_status_t)t->act.status;
         } else { /* free-running: whatever has come by the next tick */
-            bool never = false;
             next_wall += period_wall;
-            if (handle_until(lcm, &never, &always, next_wall) < 0) {
+            if (handle_until(lcm, NULL, next_wall) < 0) {
                 (void)snprintf(err, err_len, "LCM failed at step %lld", (long long)k);
                 rc = -1;
                 break;
@@ -452,21 +456,17 @@ int sim_table_node_run(lcm_t *lcm, const sim_scenario_t *sc, FILE *csv, const si
         }
     }
     stats->steps = (uint64_t)k;
-    stats->wall_s = now_s() - t_start;
+    stats->wall_s = sim_node_now_s() - t_start;
     if ((rc == 0) && o->lockstep && (k > 0)) {
-        qsort(rtt, (size_t)k, sizeof(double), cmp_double);
-        stats->rtt_us[0] = ((k % 2) == 1) ? rtt[k / 2] : (0.5 * (rtt[(k / 2) - 1] + rtt[k / 2]));
-        stats->rtt_us[1] = rtt[(size_t)ceil(0.9 * (double)k) - 1U];
-        stats->rtt_us[2] = rtt[k - 1];
+        sim_stats3(rtt, (size_t)k, 0.9, stats->rtt_us);
     }
     if (rc == 0) {
         /* the acknowledgement of a last-step command may still be on its way */
-        bool never = false;
-        (void)handle_until(lcm, &never, &always, now_s() + (o->lockstep ? 0.05 : 0.2));
+        (void)handle_until(lcm, NULL, sim_node_now_s() + (o->lockstep ? 0.05 : 0.2));
         sim_table_finish(&t->tab, sum);
     }
     for (i = 0U; i < 4U; i++) {
-        if ((subs[i] != NULL) && ((i < 3U) || (subs[3] != subs[2]))) {
+        if (subs[i] != NULL) {
             (void)lcm_unsubscribe(lcm, subs[i]);
         }
     }

@@ -51,6 +51,12 @@ typedef struct {
     char truth[SIM_NODE_CH_LEN];     /**< the simulated table's truth */
 } sim_channels_t;
 
+/** [s] The monotonic clock, for the nodes' waits and figures. */
+double sim_node_now_s(void);
+
+/** A finite number that is the whole of s (the programs' option values). @return 0, or -1 (x untouched) */
+int sim_node_parse_number(const char *s, double *x);
+
 /** The channel names under a prefix (letters, digits and _ only, at most 40 characters). @return 0, or -1 */
 int sim_channels_init(sim_channels_t *ch, const char *prefix);
 

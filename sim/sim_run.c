@@ -474,13 +474,12 @@ static int cmp_double(const void *a, const void *b)
     return (x < y) ? -1 : ((x > y) ? 1 : 0);
 }
 
-/** Median, 95th percentile (nearest rank) and max of n values (sorted in place). */
-static void stats3(double *v, unsigned n, double *out)
+void sim_stats3(double *v, size_t n, double pct, double out[3])
 {
-    size_t k95 = (size_t)ceil(0.95 * (double)n);
+    size_t kp = (size_t)ceil(pct * (double)n);
     qsort(v, n, sizeof(double), cmp_double);
     out[0] = ((n % 2U) == 1U) ? v[n / 2U] : (0.5 * (v[(n / 2U) - 1U] + v[n / 2U]));
-    out[1] = v[(k95 > 0U) ? (k95 - 1U) : 0U];
+    out[1] = v[(kp > 0U) ? (kp - 1U) : 0U];
     out[2] = v[n - 1U];
 }
 
@@ -646,18 +645,18 @@ int sim_run(const sim_scenario_t *sc, const char *csv_dir, sim_summary_t *sum, c
         for (r = 0U; r < n; r++) {
             v[r] = (all[r].settle_time_s < 0.0) ? HUGE_VAL : all[r].settle_time_s;
         }
-        stats3(v, n, sum->mc_settle_s);
+        sim_stats3(v, n, 0.95, sum->mc_settle_s);
         for (r = 0U; r < 3U; r++) {
             sum->mc_settle_s[r] = isfinite(sum->mc_settle_s[r]) ? sum->mc_settle_s[r] : -1.0;
         }
         for (r = 0U; r < n; r++) {
             v[r] = all[r].max_point_err_deg;
         }
-        stats3(v, n, sum->mc_point_deg);
+        sim_stats3(v, n, 0.95, sum->mc_point_deg);
         for (r = 0U; r < n; r++) {
             v[r] = all[r].max_wheel_rpm;
         }
-        stats3(v, n, sum->mc_wheel_rpm);
+        sim_stats3(v, n, 0.95, sum->mc_wheel_rpm);
         if (csv_dir != NULL) {
             char path[1024];
             (void)snprintf(path, sizeof(path), "%s/%s_runs.csv", csv_dir, sc->name);

@@ -167,6 +167,13 @@ typedef int (*sim_observer_t)(void *ctx, const sim_plant_t *plant, const adcs_t 
 int sim_run_observed(const sim_scenario_t *sc, const char *csv_dir, sim_summary_t *sum, sim_observer_t observer,
                      void *ctx, char *err, size_t err_len);
 
+/**
+ * @brief Median, a percentile (nearest rank) and the max of n > 0 values, sorted in place.
+ * @param[in] pct the percentile as a fraction (0.95: the 95th)
+ * @param[out] out median, percentile, max
+ */
+void sim_stats3(double *v, size_t n, double pct, double out[3]);
+
 /** Print the summary as `key: value` lines (and the bias table when the scenario asks). */
 void sim_summary_print(FILE *f, const sim_scenario_t *sc, const sim_summary_t *sum);
 

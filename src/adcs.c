@@ -719,9 +719,10 @@ static void safe_logic(adcs_t *s, bool estimator_started)
  * trapezoidal profile: w = min(w_prev + a dt, slew rate, sqrt(2 a angle)), the last the
  * braking curve that stops it on the target (so the final drop in w is at most 2 a dt);
  * its rate w n and acceleration (w - w_prev)/dt n, in set-point (R) components, are
- * returned for the feed-forward. With a = 0 it moves at the slew rate and returns zeros.
+ * returned for the feed-forward. With a = 0 it moves at the slew rate, with no feed-forward.
+ * Returns whether there is a feed-forward (the profile is on and the set point moving).
  */
-static void slew(adcs_t *s, double dt, adcs_vec3_t *omega_RN_R, adcs_vec3_t *alpha_RN_R)
+static bool slew(adcs_t *s, double dt, adcs_vec3_t *omega_RN_R, adcs_vec3_t *alpha_RN_R)
 {
     /* cppcheck-suppress misra-c2012-9.3 ; deviation D-01: whole-struct initialisation */
     adcs_quat_t dq = adcs_quat_error(s->q_target_RN, s->q_cmd_RN); /* target relative to set point */
@@ -730,9 +731,8 @@ static void slew(adcs_t *s, double dt, adcs_vec3_t *omega_RN_R, adcs_vec3_t *alp
     double a = s->config.slew_accel_radps2;
     double w_prev = s->slew_w_radps;
     double w = s->slew_rate_radps;
+    bool feed = false;
 
-    *omega_RN_R = adcs_vec3(0.0, 0.0, 0.0);
-    *alpha_RN_R = adcs_vec3(0.0, 0.0, 0.0);
     if (adcs_quat_to_axis_angle(dq, &axis, &angle) != ADCS_OK) {
         angle = 0.0;
     }
@@ -749,6 +749,7 @@ static void slew(adcs_t *s, double dt, adcs_vec3_t *omega_RN_R, adcs_vec3_t *alp
         if (a > 0.0) {
             *omega_RN_R = adcs_vec3_scale(axis, w);
             *alpha_RN_R = adcs_vec3_scale(axis, (w - w_prev) / dt);
+            feed = true;
         }
         s->slew_accelerated = s->slew_accelerated || (w != w_prev);
     } else {
@@ -757,6 +758,7 @@ static void slew(adcs_t *s, double dt, adcs_vec3_t *omega_RN_R, adcs_vec3_t *alp
         s->slew_accelerated = s->slew_accelerated || (w_prev != 0.0);
     }
     s->slew_w_radps = w;
+    return feed;
 }
 
 /** The body torque the mode asks for. */
@@ -774,21 +776,24 @@ static adcs_vec3_t control(adcs_t *s, const bool *valid, double dt)
                    valid[S_GYRO];
 
     if (pointing) {
-        adcs_vec3_t ff;
+        adcs_vec3_t ff = zero;
+        adcs_vec3_t omega_RN_B = zero;
         adcs_vec3_t omega_RN_R;
         adcs_vec3_t alpha_RN_R;
-        adcs_mat3_t A_BR;
-        slew(s, dt, &omega_RN_R, &alpha_RN_R);
-        /* the set point's rate and acceleration in body components; J alpha fed forward */
-        A_BR = adcs_quat_to_dcm(adcs_quat_error(s->q_est_BN, s->q_cmd_RN));
-        ff = adcs_mat3_mul_vec(s->config.J_B_kgm2, adcs_mat3_mul_vec(A_BR, alpha_RN_R));
+        if (slew(s, dt, &omega_RN_R, &alpha_RN_R)) {
+            /* the set point's rate and acceleration in body components; J alpha fed forward */
+            /* cppcheck-suppress misra-c2012-9.3 ; deviation D-01: whole-struct initialisation */
+            adcs_mat3_t A_BR = adcs_quat_to_dcm(adcs_quat_error(s->q_est_BN, s->q_cmd_RN));
+            omega_RN_B = adcs_mat3_mul_vec(A_BR, omega_RN_R);
+            ff = adcs_mat3_mul_vec(s->config.J_B_kgm2, adcs_mat3_mul_vec(A_BR, alpha_RN_R));
+        }
         if (s->config.com_feedforward) {
             /* cppcheck-suppress misra-c2012-9.3 ; deviation D-01: whole-struct initialisation */
             adcs_vec3_t u = adcs_mat3_mul_vec(adcs_quat_to_dcm(s->q_est_BN), adcs_vec3(0.0, 0.0, 1.0));
             ff = adcs_vec3_sub(ff, adcs_com_torque(&s->com, u));
         }
-        (void)adcs_pd_torque(&s->config.pd, s->q_est_BN, s->q_cmd_RN, s->omega_est_B,
-                             adcs_mat3_mul_vec(A_BR, omega_RN_R), s->config.J_B_kgm2, h_w, ff, &t);
+        (void)adcs_pd_torque(&s->config.pd, s->q_est_BN, s->q_cmd_RN, s->omega_est_B, omega_RN_B,
+                             s->config.J_B_kgm2, h_w, ff, &t);
     } else if (damping) {
         /* cppcheck-suppress misra-c2012-9.3 ; deviation D-01: whole-struct initialisation */
         adcs_pd_config_t d = s->config.pd;

@@ -20,6 +20,7 @@
 #include <stdlib.h>
 #include <string.h>
 #include <time.h>
+#include <unistd.h>
 
 #include "sim_node.h"
 #include "sim_rng.h"
@@ -109,7 +110,7 @@ static void equivalence(const char *name)
     adcs_config_t cfg;
     char err[512];
     FILE *fa = tmpfile();
-    FILE *fb = tmpfile();
+    FILE *fb = NULL;
     lcm_t *l = memq();
     long na;
     long nb;
@@ -118,9 +119,7 @@ static void equivalence(const char *name)
 
     load(&sc, name);
     assert_non_null(fa);
-    assert_non_null(fb);
     sim_csv_header(fa);
-    sim_csv_header(fb);
     sim_flight_config(&sc, &cfg);
     /* memq:// drops a message no one has subscribed to: a listener keeps the OBC's first announcement */
     assert_non_null(lcm_subscribe(l, "ADCS_TELEMETRY", on_tel, &heard));
@@ -131,19 +130,17 @@ static void equivalence(const char *name)
     sim_obc_node_close(&obc);
     lcm_destroy(l);
     {
-        /* the in-process run, writing to fb: sim_run writes files, so drive the table/OBC pair here */
-        static sim_table_t tab;
-        static sim_obc_t ob;
-        adcs_config_field_t bad;
-        adcs_input_t in;
-        int rc = 0;
-        assert_int_equal(sim_table_init(&tab, &sc, fb, err, sizeof(err)), 0);
-        assert_int_equal(sim_obc_init(&ob, &cfg, &bad), 0);
-        while ((rc == 0) && (sim_table_sample(&tab, &in) == 0)) {
-            rc = sim_table_apply(&tab, sim_obc_step(&ob, &in), &ob.out, err, sizeof(err));
-        }
-        assert_true(rc >= 0);
-        sim_table_finish(&tab, &b);
+        /* the in-process run, as adcs-sim does it, into a directory of its own */
+        char dir[] = "/tmp/test_sim_node_XXXXXX";
+        char path[600];
+        assert_non_null(mkdtemp(dir));
+        assert_int_equal(sim_run(&sc, dir, &b, err, sizeof(err)), 0);
+        (void)snprintf(path, sizeof(path), "%s/%s.csv", dir, sc.name);
+        fb = fopen(path, "r");
+        assert_non_null(fb);
+        assert_int_equal(fseek(fb, 0L, SEEK_END), 0);
+        assert_int_equal(remove(path), 0);
+        assert_int_equal(rmdir(dir), 0);
     }
     ba = slurp(fa, &na);
     bb = slurp(fb, &nb);

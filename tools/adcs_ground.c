@@ -22,13 +22,6 @@
 
 static volatile sig_atomic_t g_stop = 0;
 
-static double now_s(void)
-{
-    struct timespec ts;
-    (void)clock_gettime(CLOCK_MONOTONIC, &ts);
-    return (double)ts.tv_sec + (1e-9 * (double)ts.tv_nsec);
-}
-
 static void on_signal(int sig)
 {
     (void)sig;
@@ -135,13 +128,6 @@ static void on_telemetry(const lcm_recv_buf_t *rbuf, const char *channel, void *
     w->printed++;
 }
 
-static int parse_num(const char *s, double *x)
-{
-    char *end = NULL;
-    *x = strtod(s, &end);
-    return ((end != s) && (*end == '\0')) ? 0 : -1;
-}
-
 /* the command from the words after COMMAND; 0, or -1 (message printed) */
 static int build_command(int argc, char **argv, adcs_command_t *c)
 {
@@ -194,7 +180,7 @@ static int build_command(int argc, char **argv, adcs_command_t *c)
         return -1;
     }
     for (i = 0; i < need; i++) {
-        if (parse_num(argv[i + 1], &x[i]) != 0) {
+        if (sim_node_parse_number(argv[i + 1], &x[i]) != 0) {
             (void)fprintf(stderr, "adcs-ground: %s: '%s' is not a number\n", w, argv[i + 1]);
             return -1;
         }
@@ -241,7 +227,7 @@ int main(int argc, char **argv)
             prefix = v;
         } else if ((strcmp(a, "--timeout") == 0) || (strcmp(a, "--seq") == 0) || (strcmp(a, "--id") == 0) ||
                    (strcmp(a, "--every") == 0)) {
-            if ((parse_num(v, &x) != 0) || !(x >= 0.0) || !(x <= 9e15) ||
+            if ((sim_node_parse_number(v, &x) != 0) || !(x >= 0.0) || !(x <= 9e15) ||
                 ((a[2] != 't') && (x != floor(x))) || ((a[2] == 'e') && (x < 1.0)) || ((a[2] == 'i') && (x > 2147483647.0))) {
                 (void)fprintf(stderr, "adcs-ground: %s %s: out of range\n", a, v);
                 return 2;
@@ -289,7 +275,7 @@ int main(int argc, char **argv)
         }
         if ((argc - i) == 2) {
             double n = 0.0;
-            if ((parse_num(argv[i + 1], &n) != 0) || !(n >= 1.0) || (n != floor(n)) || (n > 1e9)) {
+            if ((sim_node_parse_number(argv[i + 1], &n) != 0) || !(n >= 1.0) || (n != floor(n)) || (n > 1e9)) {
                 (void)fprintf(stderr, "adcs-ground: watch %s: COUNT is a whole number >= 1\n", argv[i + 1]);
                 return 2;
             }
@@ -302,15 +288,15 @@ int main(int argc, char **argv)
         }
         (void)signal(SIGINT, on_signal);
         (void)signal(SIGTERM, on_signal);
-        end = now_s() + timeout_s;
+        end = sim_node_now_s() + timeout_s;
         while ((g_stop == 0) && ((w.count == 0) || (w.printed < w.count))) {
             long seen = w.seen;
             if (lcm_handle_timeout(lcm, 200) < 0) {
                 break;
             }
             if (w.seen != seen) {
-                end = now_s() + timeout_s;
-            } else if ((now_s() > end) && ((w.seen == 0) || (w.count > 0))) {
+                end = sim_node_now_s() + timeout_s;
+            } else if ((sim_node_now_s() > end) && ((w.seen == 0) || (w.count > 0))) {
                 break; /* none at all, or COUNT asked for and the telemetry stopped */
             } else {
                 /* waiting: a live view without COUNT waits for the table to come back */
@@ -361,9 +347,9 @@ int main(int argc, char **argv)
             (void)fprintf(stderr, "adcs-ground: LCM: cannot open %s\n", (url != NULL) ? url : "the default");
             return 3;
         }
-        t_end = now_s() + timeout_s;
+        t_end = sim_node_now_s() + timeout_s;
         while (!w.got) {
-            double now = now_s();
+            double now = sim_node_now_s();
             if ((now >= t_end) || (lcm_handle_timeout(lcm, (int)ceil((t_end - now) * 1e3)) < 0)) {
                 break;
             }
