@@ -248,6 +248,7 @@ adcs_status_t adcs_init(adcs_t *self, const adcs_config_t *config, adcs_config_f
             next.q_target_RN = adcs_quat_identity();
             next.q_cmd_RN = adcs_quat_identity();
             next.q_est_BN = adcs_quat_identity();
+            next.dq_gyro = adcs_quat_identity();
             next.igrf_year = -1.0;
             next.last_cmd_result = ADCS_CMD_ACCEPTED;
             *self = next;
@@ -504,7 +505,7 @@ static bool references(adcs_t *s, double t_s, adcs_vec3_t *sun_N, bool *sun_up)
  * off 1 g (the table accelerating), the Sun is unusable or the pair is degenerate.
  */
 static bool calibration_attitude(const adcs_t *s, const adcs_input_t *in, const bool *valid, adcs_vec3_t sun_N,
-                                 bool sun_usable, adcs_mat3_t *A_BN)
+                                 bool sun_usable, adcs_wahba_result_t *cal)
 {
     double f = adcs_vec3_norm(in->accel_B_mps2);
     bool ok = sun_usable && valid[S_ACCEL] && (fabs(f - s->config.com.g_mps2) < (0.05 * s->config.com.g_mps2));
@@ -518,7 +519,7 @@ static bool calibration_attitude(const adcs_t *s, const adcs_input_t *in, const 
         const double sig[2] = {s->config.sigma_sun_dir_rad, s->config.sigma_grav_dir_rad};
         ok = (adcs_wahba_solve(&s->config.wahba, b, r, sig, 2U, &w) == ADCS_OK);
         if (ok) {
-            *A_BN = w.A_BN;
+            *cal = w;
         }
     }
     return ok;
@@ -526,9 +527,8 @@ static bool calibration_attitude(const adcs_t *s, const adcs_input_t *in, const 
 
 /** The SVD-aided or conventional EKF's step; the estimate out of it. */
 static bool run_euler_filter(adcs_t *s, const adcs_input_t *in, const bool *valid, const adcs_wahba_result_t *svd,
-                             adcs_vec3_t torque, adcs_vec3_t h_w, double dt)
+                             const adcs_vec3_t *gyro, adcs_vec3_t torque, adcs_vec3_t h_w, double dt)
 {
-    const adcs_vec3_t *gyro = valid[S_GYRO] ? &in->gyro_B_radps : NULL;
     adcs_ekf_euler_t *core;
     bool measured;
 
@@ -562,6 +562,21 @@ static bool run_euler_filter(adcs_t *s, const adcs_input_t *in, const bool *vali
     return measured;
 }
 
+/**
+ * The MEKF's propagation over the estimator interval, with the interval's mean raw gyro rate
+ * (the rotation the control-rate integration of every sample found, over dt: one sample held
+ * for the whole interval would turn the table's angular acceleration into a false gyro bias);
+ * without the gyro throughout, the last rate estimate is held.
+ */
+static void mekf_predict(adcs_t *s, const bool *valid, double dt)
+{
+    if (valid[S_GYRO] && s->dq_gyro_ok) {
+        (void)adcs_mekf_predict(&s->mekf, adcs_vec3_scale(adcs_quat_to_rotvec(s->dq_gyro), 1.0 / dt), dt);
+    } else {
+        (void)adcs_mekf_predict(&s->mekf, adcs_vec3_add(s->omega_est_B, s->mekf.bias_gyro_radps), dt);
+    }
+}
+
 /** The MEKF's step. */
 static bool run_mekf(adcs_t *s, const adcs_input_t *in, const bool *valid, const adcs_wahba_result_t *svd,
                      adcs_vec3_t sun_N, bool sun_usable, double dt)
@@ -575,22 +590,7 @@ static bool run_mekf(adcs_t *s, const adcs_input_t *in, const bool *valid, const
             measured = true;
         }
     } else {
-        adcs_quat_t q_now;
-        if (valid[S_GYRO] && s->estimate_ok && (in->t_s > s->t_last_s) &&
-            (adcs_quat_propagate(s->q_est_BN, adcs_vec3_sub(in->gyro_B_radps, s->mekf.bias_gyro_radps),
-                                 in->t_s - s->t_last_s, &q_now) == ADCS_OK)) {
-            /* the mean rate over the interval, from the estimate carried forward at the control rate
-             * with every gyro sample since the last estimator step (a single sample held for the whole
-             * interval turns the table's angular acceleration into a false gyro bias) */
-            /* cppcheck-suppress misra-c2012-9.3 ; deviation D-01: whole-struct initialisation */
-            adcs_vec3_t rate = adcs_vec3_scale(adcs_quat_to_rotvec(adcs_quat_error(q_now, s->mekf.q_BN)), 1.0 / dt);
-            (void)adcs_mekf_predict(&s->mekf, adcs_vec3_add(rate, s->mekf.bias_gyro_radps), dt);
-        } else if (valid[S_GYRO]) {
-            (void)adcs_mekf_predict(&s->mekf, in->gyro_B_radps, dt);
-        } else {
-            /* without the gyro, hold the last rate through the step */
-            (void)adcs_mekf_predict(&s->mekf, adcs_vec3_add(s->omega_est_B, s->mekf.bias_gyro_radps), dt);
-        }
+        mekf_predict(s, valid, dt);
         if (valid[S_MAG]) {
             (void)adcs_mekf_update_mag(&s->mekf, in->mag_B_nT, s->mag_N_nT, &ok);
             measured = true;
@@ -612,6 +612,39 @@ static bool run_mekf(adcs_t *s, const adcs_input_t *in, const bool *valid, const
     return measured;
 }
 
+/**
+ * Beside the Euler-angle EKFs, which have no gyro-bias state, the MEKF tracks the gyro bias:
+ * propagated with the gyro, measured by the calibration attitude (the Sun and gravity, which
+ * the magnetometer and its bias, still being learnt, do not enter). Without the gyro through
+ * the interval it is not propagated (the held rate would be learnt as a bias): its attitude
+ * restarts from the next measurement and the bias is kept.
+ */
+static void track_gyro_bias(adcs_t *s, const bool *valid, const adcs_wahba_result_t *cal, double dt)
+{
+    bool ok;
+
+    if (!s->mekf.started) {
+        if (cal != NULL) {
+            (void)adcs_mekf_start(&s->mekf, cal->q_BN, cal->P_B_rad2);
+        }
+    } else if (valid[S_GYRO] && s->dq_gyro_ok) {
+        mekf_predict(s, valid, dt);
+        if (cal != NULL) {
+            (void)adcs_mekf_update_attitude(&s->mekf, cal->q_BN, cal->P_B_rad2, &ok);
+        }
+    } else if (cal != NULL) {
+        (void)adcs_mekf_restart_attitude(&s->mekf, cal->q_BN, cal->P_B_rad2);
+    } else {
+        /* the attitude reference waits for a measurement */
+    }
+}
+
+/** The gyro bias estimate in use [rad/s]: the MEKF's (as the estimator or beside the SVD-aided EKF), else zero. */
+static adcs_vec3_t gyro_bias(const adcs_t *s)
+{
+    return s->mekf.started ? s->mekf.bias_gyro_radps : adcs_vec3(0.0, 0.0, 0.0);
+}
+
 /** The estimator step: references, bias KF, Wahba, the attitude filter, the CoM estimator. */
 static void estimate(adcs_t *s, const adcs_input_t *in, const bool *valid, double dt)
 {
@@ -627,16 +660,19 @@ static void estimate(adcs_t *s, const adcs_input_t *in, const bool *valid, doubl
     /* cppcheck-suppress misra-c2012-9.3 ; deviation D-01: whole-struct initialisation */
     adcs_vec3_t torque = adcs_vec3_scale(s->torque_sum_B, 1.0 / dt); /* the wheels' mean body torque */
     adcs_wahba_result_t svd;
+    adcs_wahba_result_t cal;
+    adcs_vec3_t gyro;
+    bool have_cal;
     bool have_svd = false;
     bool measured;
 
     /* the model's known torque: the wheels', and the CoM offset's as estimated so far */
     torque = adcs_vec3_add(torque, adcs_com_torque(&s->com, adcs_mat3_mul_vec(adcs_quat_to_dcm(s->q_est_BN),
                                                                                 adcs_vec3(0.0, 0.0, 1.0))));
+    have_cal = refs && calibration_attitude(s, in, valid, sun_N, sun_usable, &cal);
     if (refs && valid[S_MAG]) {
-        adcs_mat3_t A_cal_BN;
-        if (calibration_attitude(s, in, valid, sun_N, sun_usable, &A_cal_BN)) {
-            (void)adcs_biaskf_update(&s->biaskf, mag, adcs_mat3_mul_vec(A_cal_BN, s->mag_N_nT), dt);
+        if (have_cal) {
+            (void)adcs_biaskf_update(&s->biaskf, mag, adcs_mat3_mul_vec(cal.A_BN, s->mag_N_nT), dt);
         } else if (s->estimate_ok) {
             /* cppcheck-suppress misra-c2012-9.3 ; deviation D-01: whole-struct initialisation */
             adcs_vec3_t model = adcs_mat3_mul_vec(adcs_quat_to_dcm(s->q_est_BN), s->mag_N_nT);
@@ -657,10 +693,16 @@ static void estimate(adcs_t *s, const adcs_input_t *in, const bool *valid, doubl
         have_svd = (st == ADCS_OK);
         s->svd_degenerate = (st == ADCS_ERR_DEGENERATE);
     }
+    if (s->estimator != ADCS_EST_MEKF) {
+        track_gyro_bias(s, valid, have_cal ? &cal : NULL, dt);
+    }
+    /* cppcheck-suppress misra-c2012-9.3 ; deviation D-01: whole-struct initialisation */
+    gyro = adcs_vec3_sub(in->gyro_B_radps, gyro_bias(s));
     if (s->estimator == ADCS_EST_MEKF) {
         measured = run_mekf(s, in, valid, have_svd ? &svd : NULL, sun_N, sun_usable, dt);
     } else {
-        measured = run_euler_filter(s, in, valid, have_svd ? &svd : NULL, torque, h_w, dt);
+        measured = run_euler_filter(s, in, valid, have_svd ? &svd : NULL, valid[S_GYRO] ? &gyro : NULL, torque,
+                                    h_w, dt);
     }
     s->att_invalid_run = measured ? 0U : (s->att_invalid_run + 1U);
     if (s->slew_accelerated) {
@@ -670,22 +712,55 @@ static void estimate(adcs_t *s, const adcs_input_t *in, const bool *valid, doubl
     if (s->estimate_ok && valid[S_GYRO] && valid[S_WHEEL]) {
         /* cppcheck-suppress misra-c2012-9.3 ; deviation D-01: whole-struct initialisation */
         adcs_vec3_t u = adcs_mat3_mul_vec(adcs_quat_to_dcm(s->q_est_BN), adcs_vec3(0.0, 0.0, 1.0));
-        (void)adcs_com_update(&s->com, in->gyro_B_radps, h_w, s->config.J_B_kgm2, u, dt);
+        (void)adcs_com_update(&s->com, gyro, h_w, s->config.J_B_kgm2, u, dt);
     }
     s->torque_sum_B = adcs_vec3(0.0, 0.0, 0.0);
+    s->dq_gyro = adcs_quat_identity();
+    s->dq_gyro_ok = true;
 }
 
-/** Between estimator steps: the attitude carried forward with the measured rate. */
-static void propagate_estimate(adcs_t *s, const adcs_input_t *in, const bool *valid, double dt)
+/**
+ * Every step: the gyro's rotation over the step, by the trapezoid of the previous and this
+ * sample (exact for a rate that changes linearly over the step, as under a held wheel torque),
+ * accumulated into dq_gyro. Returns the step's mean raw rate [rad/s] (this sample alone when
+ * the previous one is missing); zero without the gyro.
+ */
+static adcs_vec3_t integrate_gyro(adcs_t *s, const adcs_input_t *in, const bool *valid, double dt)
+{
+    /* cppcheck-suppress misra-c2012-9.3 ; deviation D-01: whole-struct initialisation */
+    adcs_vec3_t rate = adcs_vec3(0.0, 0.0, 0.0);
+
+    if (valid[S_GYRO]) {
+        adcs_quat_t dq;
+        rate = s->gyro_prev_ok ? adcs_vec3_scale(adcs_vec3_add(s->gyro_prev_B_radps, in->gyro_B_radps), 0.5)
+                               : in->gyro_B_radps;
+        if (adcs_quat_propagate(s->dq_gyro, rate, dt, &dq) == ADCS_OK) {
+            s->dq_gyro = dq;
+        } else {
+            s->dq_gyro_ok = false;
+        }
+        s->gyro_prev_B_radps = in->gyro_B_radps;
+    } else {
+        s->dq_gyro_ok = false;
+    }
+    s->gyro_prev_ok = valid[S_GYRO];
+    return rate;
+}
+
+/** Between estimator steps: the attitude carried forward with the step's mean rate, bias removed. */
+static void propagate_estimate(adcs_t *s, const adcs_input_t *in, const bool *valid, adcs_vec3_t rate, double dt)
 {
     if (s->estimate_ok) {
         adcs_quat_t q;
+        /* cppcheck-suppress misra-c2012-9.3 ; deviation D-01: whole-struct initialisation */
+        adcs_vec3_t bias = gyro_bias(s);
+        /* cppcheck-suppress misra-c2012-9.3 ; deviation D-01: whole-struct initialisation */
+        adcs_vec3_t w = s->omega_est_B;
         if (valid[S_GYRO]) {
-            /* cppcheck-suppress misra-c2012-9.3 ; deviation D-01: whole-struct initialisation */
-            adcs_vec3_t bias = (s->estimator == ADCS_EST_MEKF) ? s->mekf.bias_gyro_radps : adcs_vec3(0.0, 0.0, 0.0);
             s->omega_est_B = adcs_vec3_sub(in->gyro_B_radps, bias);
+            w = adcs_vec3_sub(rate, bias);
         }
-        if (adcs_quat_propagate(s->q_est_BN, s->omega_est_B, dt, &q) == ADCS_OK) {
+        if (adcs_quat_propagate(s->q_est_BN, w, dt, &q) == ADCS_OK) {
             s->q_est_BN = q;
         } else {
             s->estimate_ok = false;
@@ -877,18 +952,21 @@ static void step_body(adcs_t *s, const adcs_input_t *in, double dt, adcs_output_
 {
     bool valid[N_SENSORS];
     adcs_wheels_cmd_t cmd;
+    adcs_vec3_t rate;
 
     validate_inputs(s, in, valid);
     s->gyro_invalid_run = valid[S_GYRO] ? 0U : (s->gyro_invalid_run + 1U);
     if (in->has_command) {
         gate(s, &in->command);
     }
+    rate = integrate_gyro(s, in, valid, dt);
     if (!s->have_time || ((in->t_s - s->t_last_est_s) >= (s->config.estimator_period_s - 1e-9))) {
         double dt_est = s->have_time ? (in->t_s - s->t_last_est_s) : s->config.estimator_period_s;
+        s->dq_gyro_ok = s->dq_gyro_ok && s->have_time;
         estimate(s, in, valid, dt_est);
         s->t_last_est_s = in->t_s;
     } else {
-        propagate_estimate(s, in, valid, dt);
+        propagate_estimate(s, in, valid, rate, dt);
     }
     safe_logic(s, estimator_started(s));
     if (adcs_wheels_allocate(&s->wheels, control(s, valid, s->config.control_period_s), s->wheel_radps,
@@ -937,6 +1015,7 @@ adcs_status_t adcs_resync_time(adcs_t *self)
     } else {
         self->have_time = false;
         self->torque_sum_B = adcs_vec3(0.0, 0.0, 0.0);
+        self->gyro_prev_ok = false;
         reset_estimators(self);
     }
     return st;

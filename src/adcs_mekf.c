@@ -14,10 +14,10 @@
 const adcs_mekf_config_t adcs_mekf_config_default = {
     100.0,   /* sigma_mag_nT */
     0.005,   /* sigma_sun_rad */
-    1e-3,    /* sigma_v_rad_per_rts */
+    1e-4,    /* sigma_v_rad_per_rts */
     1e-6,    /* sigma_u_radps_per_rts */
     1.0,     /* sigma_b_nT_per_rts */
-    0.01,    /* sigma_gyro_bias0_radps */
+    1e-3,    /* sigma_gyro_bias0_radps */
     5000.0,  /* sigma_mag_bias0_nT */
     16.27,   /* gate_chi2: 99.9% for 3 dof */
     10.0,    /* max_dt_s */
@@ -95,6 +95,32 @@ adcs_status_t adcs_mekf_start(adcs_mekf_t *self, adcs_quat_t q_BN, adcs_mat3_t P
             self->P[((6U + i) * NX) + 6U + i] = sm * sm;
         }
         self->started = true;
+    }
+    return st;
+}
+
+adcs_status_t adcs_mekf_restart_attitude(adcs_mekf_t *self, adcs_quat_t q_BN, adcs_mat3_t P_B_rad2)
+{
+    adcs_status_t st = ADCS_OK;
+
+    if (self == NULL) {
+        st = ADCS_ERR_NULL;
+    } else if (!self->ready || !self->started) {
+        st = ADCS_ERR_NOT_INIT;
+    } else {
+        adcs_mekf_t next = *self;
+        st = adcs_mekf_start(&next, q_BN, P_B_rad2); /* checks the arguments, writes nothing on failure */
+        if (st == ADCS_OK) {
+            /* the biases and their covariance as they were; no correlation with the new attitude */
+            next.bias_gyro_radps = self->bias_gyro_radps;
+            next.bias_mag_nT = self->bias_mag_nT;
+            for (size_t i = 3U; i < NX; i++) {
+                for (size_t j = 3U; j < NX; j++) {
+                    next.P[(i * NX) + j] = self->P[(i * NX) + j];
+                }
+            }
+            *self = next;
+        }
     }
     return st;
 }
@@ -179,12 +205,11 @@ static adcs_status_t apply_correction(adcs_mekf_t *self, const double *k, const 
 
 /**
  * Gate and apply one 3-vector measurement: innovation nu, Jacobian h (3 x 9),
- * noise variance r_var per axis. *accepted tells whether the gate let it in.
+ * noise covariance r (3 x 3). *accepted tells whether the gate let it in.
  */
-static adcs_status_t vector_update(adcs_mekf_t *self, const double *nu, const double *h, double r_var,
-                                   bool *accepted)
+static adcs_status_t gated_update(adcs_mekf_t *self, const double *nu, const double *h, const double *r,
+                                  bool *accepted)
 {
-    const double r[9] = {r_var, 0.0, 0.0, 0.0, r_var, 0.0, 0.0, 0.0, r_var};
     double k[NX * 3U];
     double l[9];
     double sinv_nu[3];
@@ -253,8 +278,10 @@ adcs_status_t adcs_mekf_update_mag(adcs_mekf_t *self, adcs_vec3_t mag_B_nT, adcs
         /* cppcheck-suppress misra-c2012-9.3 ; deviation D-01: whole-struct initialisation */
         adcs_vec3_t nu = adcs_vec3_sub(mag_B_nT, adcs_vec3_add(a_r, self->bias_mag_nT));
         double h[3U * NX];
+        /* cppcheck-suppress misra-c2012-9.3 ; deviation D-01: whole-struct initialisation */
+        adcs_mat3_t r = adcs_mat3_scale(adcs_mat3_identity(), self->config.sigma_mag_nT * self->config.sigma_mag_nT);
         vector_jacobian(a_r, true, h);
-        st = vector_update(self, nu.v, h, self->config.sigma_mag_nT * self->config.sigma_mag_nT, &ok);
+        st = gated_update(self, nu.v, h, &r.m[0][0], &ok);
         if ((st == ADCS_OK) && !ok) {
             self->rejected_mag++;
         }
@@ -285,10 +312,54 @@ adcs_status_t adcs_mekf_update_sun(adcs_mekf_t *self, adcs_vec3_t sun_B, adcs_ve
         /* cppcheck-suppress misra-c2012-9.3 ; deviation D-01: whole-struct initialisation */
         adcs_vec3_t nu = adcs_vec3_sub(s_b, a_r);
         double h[3U * NX];
+        /* cppcheck-suppress misra-c2012-9.3 ; deviation D-01: whole-struct initialisation */
+        adcs_mat3_t r = adcs_mat3_scale(adcs_mat3_identity(), self->config.sigma_sun_rad * self->config.sigma_sun_rad);
         vector_jacobian(a_r, false, h);
-        st = vector_update(self, nu.v, h, self->config.sigma_sun_rad * self->config.sigma_sun_rad, &ok);
+        st = gated_update(self, nu.v, h, &r.m[0][0], &ok);
         if ((st == ADCS_OK) && !ok) {
             self->rejected_sun++;
+        }
+    }
+    if ((st == ADCS_OK) && (accepted != NULL)) {
+        *accepted = ok;
+    }
+    return st;
+}
+
+adcs_status_t adcs_mekf_update_attitude(adcs_mekf_t *self, adcs_quat_t q_meas_BN, adcs_mat3_t P_B_rad2,
+                                        bool *accepted)
+{
+    adcs_status_t st = ADCS_OK;
+    bool ok = false;
+
+    if (self == NULL) {
+        st = ADCS_ERR_NULL;
+    } else if (!self->ready || !self->started) {
+        st = ADCS_ERR_NOT_INIT;
+    } else if (!adcs_array_isfinite(q_meas_BN.q, 4U) || !adcs_mat3_isfinite(P_B_rad2)) {
+        st = ADCS_ERR_NANINF;
+    } else if (!(adcs_quat_norm(q_meas_BN) > 0.0)) {
+        st = ADCS_ERR_DEGENERATE;
+    } else {
+        adcs_quat_t q;
+        st = adcs_quat_normalise(q_meas_BN, &q);
+        if (st == ADCS_OK) {
+            /* dtheta of the measurement: q_meas = dq(dtheta) (x) q^ */
+            /* cppcheck-suppress misra-c2012-9.3 ; deviation D-01: whole-struct initialisation */
+            adcs_vec3_t nu = adcs_quat_to_rotvec(adcs_quat_error(q, self->q_BN));
+            double h[3U * NX];
+            double r[9];
+            (void)memset(h, 0, sizeof(h));
+            for (size_t i = 0U; i < 3U; i++) {
+                h[(i * NX) + i] = 1.0;
+                for (size_t j = 0U; j < 3U; j++) {
+                    r[(i * 3U) + j] = 0.5 * (P_B_rad2.m[i][j] + P_B_rad2.m[j][i]);
+                }
+            }
+            st = gated_update(self, nu.v, h, r, &ok);
+        }
+        if ((st == ADCS_OK) && !ok) {
+            self->rejected_att++;
         }
     }
     if ((st == ADCS_OK) && (accepted != NULL)) {

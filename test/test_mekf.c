@@ -1,7 +1,8 @@
 /**
  * @file test_mekf.c
  * @brief Unit tests of adcs_mekf: a single vector corrects only the axes it
- *        sees, the gate, bias estimation, NEES consistency, statuses.
+ *        sees, the gate, bias estimation (from vectors and from whole attitudes),
+ *        NEES consistency, statuses.
  */
 #include "test_util.h"
 
@@ -251,6 +252,73 @@ static void test_biases_converge_while_slewing(void **state)
     assert_true(adcs_quat_angle_between(f.q_BN, t.q_BN) < 0.5 * DEG);
 }
 
+static void test_attitude_measurement_learns_the_gyro_bias(void **state)
+{
+    /* slewing at about 2.5 deg/s, a gyro bias of the Monte Carlo's size, 0.005 rad attitude
+     * measurements (a Wahba solution of the Sun and gravity) once a second for 90 s */
+    const double sigma_att = 0.005;
+    adcs_mekf_config_t cfg = adcs_mekf_config_default;
+    sim_rng_t rng;
+    adcs_mekf_t f;
+    truth_t t;
+    size_t i;
+    int k;
+    (void)state;
+    sim_rng_seed(&rng, 84U);
+    (void)run_once(&rng, &cfg, adcs_vec3(0.02, -0.03, 0.025), 0, &f, &t);
+    t.bias_gyro = adcs_vec3(2e-4, -1.5e-4, 1e-4);
+    for (k = 1; k <= 90; k++) {
+        adcs_vec3_t gyro = adcs_vec3_add(adcs_vec3_add(t.w_B, t.bias_gyro), gaussian3(&rng, cfg.sigma_v_rad_per_rts));
+        bool ok = false;
+        assert_status(adcs_quat_propagate(t.q_BN, t.w_B, 1.0, &t.q_BN), ADCS_OK);
+        assert_status(adcs_mekf_predict(&f, gyro, 1.0), ADCS_OK);
+        assert_status(adcs_mekf_update_attitude(&f, adcs_quat_mul(adcs_quat_from_rotvec(gaussian3(&rng, sigma_att)), t.q_BN),
+                                                adcs_mat3_scale(adcs_mat3_identity(), sigma_att * sigma_att), &ok),
+                      ADCS_OK);
+        assert_true(ok);
+    }
+    print_message("after 90 s: gyro bias error (%.2g, %.2g, %.2g) rad/s, sigma %.2g rad/s\n",
+                  f.bias_gyro_radps.v[0] - t.bias_gyro.v[0], f.bias_gyro_radps.v[1] - t.bias_gyro.v[1],
+                  f.bias_gyro_radps.v[2] - t.bias_gyro.v[2], sqrt(f.P[30]));
+    for (i = 0U; i < 3U; i++) {
+        double sigma = sqrt(f.P[(3U + i) * 10U]);
+        /* the slope of 90 noisy attitudes: 0.005 rad sqrt(12 / 90^3) = 2e-5 rad/s */
+        assert_true(sigma < 4e-5);
+        assert_true(fabs(f.bias_gyro_radps.v[i] - t.bias_gyro.v[i]) < 3.0 * sigma);
+    }
+    assert_int_equal(f.rejected_att, 0U);
+}
+
+static void test_attitude_measurement_gate_and_statuses(void **state)
+{
+    adcs_mekf_t f;
+    adcs_mekf_t before;
+    adcs_quat_t off;
+    adcs_mat3_t p = adcs_mat3_scale(adcs_mat3_identity(), 1e-6);
+    bool ok = true;
+    (void)state;
+    assert_status(adcs_mekf_init(&f, NULL), ADCS_OK);
+    assert_status(adcs_mekf_update_attitude(&f, adcs_quat_identity(), p, &ok), ADCS_ERR_NOT_INIT);
+    assert_status(adcs_mekf_start(&f, adcs_quat_identity(), p), ADCS_OK);
+    before = f;
+    /* 10 deg off an attitude known to 1 mrad, measured to 1 mrad: refused, counted, nothing else */
+    assert_status(adcs_quat_from_axis_angle(adcs_vec3(0.0, 1.0, 0.0), 10.0 * DEG, &off), ADCS_OK);
+    assert_status(adcs_mekf_update_attitude(&f, off, p, &ok), ADCS_OK);
+    assert_false(ok);
+    assert_int_equal(f.rejected_att, 1U);
+    f.rejected_att = 0U;
+    assert_memory_equal(&f, &before, sizeof(f));
+    assert_status(adcs_mekf_update_attitude(&f, adcs_quat(NAN, 0.0, 0.0, 1.0), p, &ok), ADCS_ERR_NANINF);
+    assert_status(adcs_mekf_update_attitude(&f, off, adcs_mat3_scale(adcs_mat3_identity(), INFINITY), &ok),
+                  ADCS_ERR_NANINF);
+    assert_status(adcs_mekf_update_attitude(&f, adcs_quat(0.0, 0.0, 0.0, 0.0), p, &ok), ADCS_ERR_DEGENERATE);
+    assert_status(adcs_mekf_update_attitude(NULL, off, p, &ok), ADCS_ERR_NULL);
+    assert_memory_equal(&f, &before, sizeof(f));
+    /* a measurement that agrees, of any norm, is taken; NULL for `accepted` is allowed */
+    assert_status(adcs_mekf_update_attitude(&f, adcs_quat(0.0, 0.0, 0.0, 2.0), p, NULL), ADCS_OK);
+    assert_true(f.P[0] < before.P[0]);
+}
+
 static void test_mekf_statuses(void **state)
 {
     adcs_mekf_t f;
@@ -290,6 +358,8 @@ int main(void)
         cmocka_unit_test(test_gate_rejects_an_outlier),
         cmocka_unit_test(test_nees_static_and_slewing),
         cmocka_unit_test(test_biases_converge_while_slewing),
+        cmocka_unit_test(test_attitude_measurement_learns_the_gyro_bias),
+        cmocka_unit_test(test_attitude_measurement_gate_and_statuses),
         cmocka_unit_test(test_mekf_statuses),
     };
 

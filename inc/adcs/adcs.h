@@ -12,14 +12,18 @@
  *     advance is invalid for this step (counted); the step goes on;
  *  3. the command gate: a ground command is accepted only when well-formed
  *     and within limits, else rejected with a reason (counted, no change);
- *  4. at the estimator's rate (estimator_period_s): the reference vectors
- *     (IGRF at the site, the Sun), the magnetometer bias KF (its attitude is
- *     the Wahba solution of the Sun and gravity, the accelerometer, so that the
- *     bias is not estimated against an attitude made from the biased
- *     magnetometer; without both it falls back to the filter's estimate, the
- *     paper's scheme, whose bias and attitude errors can trade), the Wahba/SVD
- *     attitude, the chosen attitude filter, the CoM-offset estimator; between
- *     estimator steps the attitude is propagated with the gyro;
+ *  4. every step the gyro's rotation is integrated by the trapezoid of the
+ *     last two samples; at the estimator's rate (estimator_period_s): the
+ *     reference vectors (IGRF at the site, the Sun), the calibration attitude
+ *     (the Wahba solution of the Sun and gravity, the accelerometer, which the
+ *     magnetometer does not enter), the magnetometer bias KF (measured against
+ *     the calibration attitude; without it against the filter's estimate, the
+ *     paper's scheme, whose bias and attitude errors can trade), the gyro-bias
+ *     tracker beside the Euler-angle EKFs (the MEKF, propagated with the gyro
+ *     and measured by the calibration attitude; the MEKF estimator has its
+ *     own), the Wahba/SVD attitude, the chosen attitude filter fed the
+ *     bias-corrected gyro, the CoM-offset estimator; between estimator steps
+ *     the attitude is propagated with the bias-corrected gyro;
  *  5. the mode: STANDBY (no torque), RATE_DAMP (null the rates), POINT (track
  *     the command through a rate-limited slew), SAFE (damping only, entered
  *     on persistently invalid sensors, a non-finite estimate or a wheel near
@@ -254,38 +258,43 @@ typedef struct {
 /** The whole executive state; caller-owned, fixed size. */
 typedef struct {
     adcs_config_t config;          /**< as validated */
-    bool ready;                    /**< set by adcs_init() */
-    bool have_time;                /**< a step has run */
     double t_last_s;               /**< [s] time of the last step */
     double t_last_est_s;           /**< [s] time of the last estimator step */
     double t_sensor_s[5];          /**< [s] last accepted sample time: gyro, accel, mag, sun, wheel */
-    adcs_mode_t mode;              /**< current mode */
-    adcs_estimator_t estimator;    /**< current estimator */
     double slew_rate_radps;        /**< [rad/s] current slew rate limit */
     adcs_quat_t q_target_RN;       /**< commanded target */
     adcs_quat_t q_cmd_RN;          /**< slew set point */
     double slew_w_radps;           /**< [rad/s] the set point's rate along its eigenaxis (the profile's state) */
-    bool slew_accelerated;         /**< the set point's rate changed since the last estimator step (the CoM
-                                        estimator skips that interval: adcs_com_skip) */
+    adcs_quat_t dq_gyro;           /**< the body's rotation since the last estimator step from the raw gyro
+                                        (trapezoidal, bias not removed): A(dq_gyro) = A_BN(now) A_BN(then)^T */
+    adcs_vec3_t gyro_prev_B_radps; /**< [rad/s] the previous step's gyro sample, for the trapezoid */
     adcs_quat_t q_est_BN;          /**< attitude estimate at the control rate */
     adcs_vec3_t omega_est_B;       /**< [rad/s] rate estimate at the control rate */
-    bool estimate_ok;              /**< an estimate exists and is finite */
     adcs_vec3_t torque_sum_B;      /**< [N m s] the wheels' body torque integrated since the last estimator step */
     double wheel_radps[ADCS_WHEELS_MAX]; /**< [rad/s] last valid wheel speeds */
-    uint32_t gyro_invalid_run;     /**< consecutive steps without the gyro */
-    uint32_t att_invalid_run;      /**< consecutive estimator steps without an attitude measurement */
     double igrf_year;              /**< [year] the date of mag_N_nT (< 0: none yet) */
     adcs_vec3_t mag_N_nT;          /**< [nT] the IGRF field at the site, NED, refreshed daily */
-    bool svd_degenerate;           /**< the last Wahba solution was refused */
     adcs_biaskf_t biaskf;          /**< magnetometer bias KF */
     adcs_ekf_svd_t ekf_svd;        /**< SVD-aided EKF */
     adcs_ekf_conv_t ekf_conv;      /**< conventional EKF */
-    adcs_mekf_t mekf;              /**< MEKF */
+    adcs_mekf_t mekf;              /**< MEKF: the estimator, or beside the Euler-angle EKFs the gyro-bias tracker */
     adcs_com_t com;                /**< CoM estimator */
     adcs_wheels_t wheels;          /**< wheel set */
+    adcs_mode_t mode;              /**< current mode */
+    adcs_estimator_t estimator;    /**< current estimator */
+    uint32_t gyro_invalid_run;     /**< consecutive steps without the gyro */
+    uint32_t att_invalid_run;      /**< consecutive estimator steps without an attitude measurement */
     adcs_counters_t counters;      /**< counters */
     uint32_t last_cmd_id;          /**< id of the last command */
     adcs_cmd_result_t last_cmd_result; /**< its result */
+    bool ready;                    /**< set by adcs_init() */
+    bool have_time;                /**< a step has run */
+    bool slew_accelerated;         /**< the set point's rate changed since the last estimator step (the CoM
+                                        estimator skips that interval: adcs_com_skip) */
+    bool gyro_prev_ok;             /**< the previous step had a valid gyro sample */
+    bool dq_gyro_ok;               /**< every step since the last estimator step had one */
+    bool estimate_ok;              /**< an estimate exists and is finite */
+    bool svd_degenerate;           /**< the last Wahba solution was refused */
 } adcs_t;
 
 /**

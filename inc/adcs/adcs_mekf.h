@@ -58,9 +58,10 @@ typedef struct {
     double max_dt_s;                /**< [s] longest propagation accepted, > 0 */
 } adcs_mekf_config_t;
 
-/** Defaults: sigma_m 100 nT, sigma_s 0.005 rad, gyro ARW 1e-3 rad/sqrt(s), bias RW 1e-6,
- *  magnetometer-bias RW 1 nT/sqrt(s), initial sigmas 0.01 rad/s and 5000 nT,
- *  gate 16.27 (chi-square 99.9% for 3 dof), dt <= 10 s. */
+/** Defaults: sigma_m 100 nT, sigma_s 0.005 rad, gyro ARW 1e-4 rad/sqrt(s) (about three times
+ *  what 1e-4 rad/s of white noise per sample, integrated at 10 Hz, gives: 3.1e-5), bias RW 1e-6,
+ *  magnetometer-bias RW 1 nT/sqrt(s), initial sigmas 1e-3 rad/s (200 deg/h, a MEMS gyro's
+ *  turn-on bias) and 5000 nT, gate 16.27 (chi-square 99.9% for 3 dof), dt <= 10 s. */
 extern const adcs_mekf_config_t adcs_mekf_config_default;
 
 /** Filter state; caller-owned. */
@@ -72,6 +73,7 @@ typedef struct {
     double P[81];                /**< covariance of [dtheta (rad), dbeta (rad/s), db (nT)], 9 x 9 */
     uint32_t rejected_mag;       /**< magnetometer samples refused by the gate */
     uint32_t rejected_sun;       /**< Sun samples refused by the gate */
+    uint32_t rejected_att;       /**< attitude measurements refused by the gate */
     bool ready;                  /**< set by adcs_mekf_init() */
     bool started;                /**< set by adcs_mekf_start() */
 } adcs_mekf_t;
@@ -93,6 +95,18 @@ adcs_status_t adcs_mekf_init(adcs_mekf_t *self, const adcs_mekf_config_t *config
  *         for a zero quaternion; ADCS_ERR_SINGULAR for a covariance that is not SPD
  */
 adcs_status_t adcs_mekf_start(adcs_mekf_t *self, adcs_quat_t q_BN, adcs_mat3_t P_B_rad2);
+
+/**
+ * @brief Restart the attitude from a measurement, keeping the biases and their covariance
+ *        (their correlation with the attitude is dropped): for when the attitude could not be
+ *        propagated, as without the gyro, but the biases still hold.
+ * @param[in,out] self     started filter; untouched on failure
+ * @param[in]     q_BN     attitude, any non-zero norm
+ * @param[in]     P_B_rad2 its covariance, body rotation-vector error [rad^2], SPD
+ * @return ADCS_OK; ADCS_ERR_NULL; ADCS_ERR_NOT_INIT (also before the start); otherwise as
+ *         adcs_mekf_start()
+ */
+adcs_status_t adcs_mekf_restart_attitude(adcs_mekf_t *self, adcs_quat_t q_BN, adcs_mat3_t P_B_rad2);
 
 /**
  * @brief Propagate over dt with the gyro measurement.
@@ -126,6 +140,18 @@ adcs_status_t adcs_mekf_update_mag(adcs_mekf_t *self, adcs_vec3_t mag_B_nT, adcs
  */
 adcs_status_t adcs_mekf_update_sun(adcs_mekf_t *self, adcs_vec3_t sun_B, adcs_vec3_t sun_N,
                                    bool *accepted);
+
+/**
+ * @brief Update with a whole attitude (for example the Wahba solution): the measured
+ *        dtheta = rotvec(q_meas (x) conj(q^)), H = [I, 0, 0], R = P_B_rad2.
+ * @param[in,out] self      filter state; untouched on failure or rejection (but the counter)
+ * @param[in]     q_meas_BN measured attitude, any non-zero norm
+ * @param[in]     P_B_rad2  its covariance, body rotation-vector error [rad^2], SPD
+ * @param[out]    accepted  whether the gate let it in (may be NULL)
+ * @return as adcs_mekf_update_mag(); ADCS_ERR_DEGENERATE for a zero quaternion
+ */
+adcs_status_t adcs_mekf_update_attitude(adcs_mekf_t *self, adcs_quat_t q_meas_BN, adcs_mat3_t P_B_rad2,
+                                        bool *accepted);
 
 #ifdef __cplusplus
 }
