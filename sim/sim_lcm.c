@@ -93,6 +93,8 @@ void sim_lcm_telemetry(const adcs_output_t *out, const sim_link_counters_t *link
     put3(msg->att_sigma_rad, out->att_sigma_rad);
     put3(msg->rate_sigma_radps, out->rate_sigma_radps);
     put3(msg->mag_bias_B_nT, out->mag_bias_B_nT);
+    put3(msg->gyro_bias_B_radps, out->gyro_bias_B_radps);
+    put3(msg->gyro_bias_sigma_radps, out->gyro_bias_sigma_radps);
     put3(msg->mag_bias_sigma_nT, out->mag_bias_sigma_nT);
     put3(msg->com_B_m, out->com_B_m);
     put3(msg->com_sigma_m, out->com_sigma_m);
@@ -144,6 +146,8 @@ void sim_lcm_to_output(const adcs_telemetry_t *msg, adcs_output_t *out)
     out->att_sigma_rad = get3(msg->att_sigma_rad);
     out->rate_sigma_radps = get3(msg->rate_sigma_radps);
     out->mag_bias_B_nT = get3(msg->mag_bias_B_nT);
+    out->gyro_bias_B_radps = get3(msg->gyro_bias_B_radps);
+    out->gyro_bias_sigma_radps = get3(msg->gyro_bias_sigma_radps);
     out->mag_bias_sigma_nT = get3(msg->mag_bias_sigma_nT);
     out->com_B_m = get3(msg->com_B_m);
     out->com_sigma_m = get3(msg->com_sigma_m);

@@ -913,7 +913,9 @@ static void fill_output(const adcs_t *s, const adcs_wheels_cmd_t *cmd, const boo
             o.mag_bias_sigma_nT.v[i] = sqrt(s->mekf.P[(i + 6U) * 10U]);
         }
         o.com_sigma_m.v[i] = sqrt(s->com.P_m2.m[i][i]);
+        o.gyro_bias_sigma_radps.v[i] = s->mekf.started ? sqrt(s->mekf.P[(i + 3U) * 10U]) : 0.0;
     }
+    o.gyro_bias_B_radps = gyro_bias(s);
     o.com_B_m = s->com.r_cm_B_m;
     o.balance_mm = adcs_com_balance_mm(&s->com);
     o.q_cmd_RN = s->q_cmd_RN;

@@ -17,7 +17,7 @@ const adcs_mekf_config_t adcs_mekf_config_default = {
     1e-4,    /* sigma_v_rad_per_rts */
     1e-6,    /* sigma_u_radps_per_rts */
     1.0,     /* sigma_b_nT_per_rts */
-    1e-3,    /* sigma_gyro_bias0_radps */
+    5e-4,    /* sigma_gyro_bias0_radps */
     5000.0,  /* sigma_mag_bias0_nT */
     16.27,   /* gate_chi2: 99.9% for 3 dof */
     10.0,    /* max_dt_s */

@@ -25,6 +25,7 @@ typedef struct {
     adcs_igrf_coeffs_t igrf;
     adcs_vec3_t mag_N_nT;
     adcs_vec3_t mag_bias_nT;
+    adcs_vec3_t gyro_bias_radps;
     double t_s;
 } world_t;
 
@@ -41,6 +42,7 @@ static void world_init(world_t *w, adcs_vec3_t r_cm, unsigned int seed)
     assert_status(adcs_igrf_set_time(&w->igrf, year), ADCS_OK);
     assert_status(adcs_igrf_geodetic(&w->igrf, site, &w->mag_N_nT), ADCS_OK);
     w->mag_bias_nT = adcs_vec3(0.0, 0.0, 0.0);
+    w->gyro_bias_radps = adcs_vec3(0.0, 0.0, 0.0);
     w->t_s = T0_S;
 }
 
@@ -65,7 +67,7 @@ static void sense(world_t *w, adcs_input_t *in)
 
     (void)memset(in, 0, sizeof(*in));
     in->t_s = w->t_s;
-    in->gyro_B_radps = adcs_vec3_add(w->plant.omega_BN_B_radps, noise3(&w->rng, 1e-4));
+    in->gyro_B_radps = adcs_vec3_add(adcs_vec3_add(w->plant.omega_BN_B_radps, w->gyro_bias_radps), noise3(&w->rng, 1e-4));
     in->accel_B_mps2 = adcs_vec3_add(adcs_vec3_scale(adcs_mat3_mul_vec(a, adcs_vec3(0.0, 0.0, 1.0)), -9.80665),
                                      noise3(&w->rng, 0.01));
     in->mag_B_nT = adcs_vec3_add(adcs_vec3_add(adcs_mat3_mul_vec(a, w->mag_N_nT), w->mag_bias_nT),
@@ -507,7 +509,8 @@ static void test_every_transition(void **state)
 
 /* ---- the paper's maneuver through adcs_step ---------------------------------------- */
 
-static void fly_maneuver(adcs_estimator_t est, double *err_deg, double *max_rpm)
+static void fly_maneuver(adcs_estimator_t est, adcs_vec3_t gyro_bias_radps, double *err_deg, double *max_rpm,
+                         adcs_output_t *last)
 {
     static adcs_t a;
     adcs_config_t cfg;
@@ -523,6 +526,7 @@ static void fly_maneuver(adcs_estimator_t est, double *err_deg, double *max_rpm)
     cfg.estimator = est;
     cfg.slew_rate_radps = 2.0 * DEG;
     world_init(&w, adcs_vec3(0.0, 0.0, 0.0), 5U + (unsigned int)est);
+    w.gyro_bias_radps = gyro_bias_radps;
     assert_status(adcs_init(&a, &cfg, NULL), ADCS_OK);
     for (k = 0; k < 50; k++) { /* let the estimator start */
         (void)loop_step(&w, &a, NULL);
@@ -543,6 +547,7 @@ static void fly_maneuver(adcs_estimator_t est, double *err_deg, double *max_rpm)
     assert_int_equal(out.mode, ADCS_MODE_POINT);
     *err_deg = worst;
     *max_rpm = rpm;
+    *last = out;
 }
 
 static void test_paper_maneuver_with_every_estimator(void **state)
@@ -553,12 +558,52 @@ static void test_paper_maneuver_with_every_estimator(void **state)
     for (e = 0; e < 3; e++) {
         double err;
         double rpm;
-        fly_maneuver((adcs_estimator_t)e, &err, &rpm);
+        adcs_output_t out;
+        fly_maneuver((adcs_estimator_t)e, adcs_vec3(0.0, 0.0, 0.0), &err, &rpm, &out);
         print_message("30/30 deg with the %s: pointing error (truth) <= %.2f deg from 60 s, wheels <= %.0f RPM\n",
                       names[e], err, rpm);
         assert_true(rpm < 1000.0);
         /* the conventional EKF cannot see yaw: its yaw drifts with the gyro; the others hold 1 deg */
         assert_true(err < ((e == 1) ? 5.0 : 1.0));
+    }
+}
+
+/*
+ * A gyro bias of the Monte Carlo's size (2e-4 rad/s is 41 deg/h): with the SVD-aided and the
+ * conventional EKF the tracker beside them (the MEKF on the Sun-and-gravity attitude) learns
+ * it within the 90 s, as the MEKF estimator does itself; the bias-corrected gyro keeps the
+ * SVD-aided EKF's pointing within the 0.5 deg of the Monte Carlo. Without the correction the
+ * PD's derivative term would offset the attitude by 2 zeta / omega_n times the bias (0.2 deg
+ * per axis).
+ */
+static void test_gyro_bias_learnt_in_the_loop(void **state)
+{
+    const char *names[3] = {"SVD-aided EKF", "conventional EKF", "MEKF"};
+    const adcs_vec3_t bias = {{2e-4, -1.5e-4, 1e-4}};
+    int e;
+    (void)state;
+    for (e = 0; e < 3; e++) {
+        double err;
+        double rpm;
+        double worst_sigmas = 0.0;
+        adcs_output_t out;
+        size_t i;
+        fly_maneuver((adcs_estimator_t)e, bias, &err, &rpm, &out);
+        for (i = 0U; i < 3U; i++) {
+            double d = out.gyro_bias_B_radps.v[i] - bias.v[i];
+            assert_true(out.gyro_bias_sigma_radps.v[i] > 0.0);
+            worst_sigmas = fmax(worst_sigmas, fabs(d) / out.gyro_bias_sigma_radps.v[i]);
+            assert_true(fabs(d) < 5e-5);
+        }
+        print_message("%s, gyro bias (2, -1.5, 1)e-4 rad/s: learnt to (%.1f, %.1f, %.1f)e-5 rad/s "
+                      "(at most %.1f sigma), pointing error <= %.2f deg from 60 s\n",
+                      names[e], (out.gyro_bias_B_radps.v[0] - bias.v[0]) * 1e5,
+                      (out.gyro_bias_B_radps.v[1] - bias.v[1]) * 1e5, (out.gyro_bias_B_radps.v[2] - bias.v[2]) * 1e5,
+                      worst_sigmas, err);
+        assert_true(worst_sigmas < 3.0);
+        if (e == 0) {
+            assert_true(err < 0.5);
+        }
     }
 }
 
@@ -837,6 +882,7 @@ int main(void)
         cmocka_unit_test(test_modes_and_transitions),
         cmocka_unit_test(test_every_transition),
         cmocka_unit_test(test_paper_maneuver_with_every_estimator),
+        cmocka_unit_test(test_gyro_bias_learnt_in_the_loop),
         cmocka_unit_test(test_slew_profile),
         cmocka_unit_test(test_point_again_while_turning),
         cmocka_unit_test(test_com_estimated_in_the_loop),

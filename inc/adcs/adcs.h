@@ -241,6 +241,10 @@ typedef struct {
     adcs_vec3_t rate_sigma_radps;            /**< [rad/s] rate sigma per axis (the EKFs); gyro-bias sigma (the MEKF) */
     adcs_vec3_t mag_bias_B_nT;               /**< [nT] magnetometer bias estimate */
     adcs_vec3_t mag_bias_sigma_nT;           /**< [nT] its sigma */
+    adcs_vec3_t gyro_bias_B_radps;           /**< [rad/s] gyro bias estimate, subtracted from the gyro (the MEKF's,
+                                                  as the estimator or as the tracker beside the Euler-angle EKFs);
+                                                  zero before it starts */
+    adcs_vec3_t gyro_bias_sigma_radps;       /**< [rad/s] its sigma (zero before it starts) */
     adcs_vec3_t com_B_m;                     /**< [m] CoM offset estimate */
     adcs_vec3_t com_sigma_m;                 /**< [m] its sigma */
     adcs_vec3_t balance_mm;                  /**< [mm] balancing correction per body axis */

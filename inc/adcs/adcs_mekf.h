@@ -60,8 +60,9 @@ typedef struct {
 
 /** Defaults: sigma_m 100 nT, sigma_s 0.005 rad, gyro ARW 1e-4 rad/sqrt(s) (about three times
  *  what 1e-4 rad/s of white noise per sample, integrated at 10 Hz, gives: 3.1e-5), bias RW 1e-6,
- *  magnetometer-bias RW 1 nT/sqrt(s), initial sigmas 1e-3 rad/s (200 deg/h, a MEMS gyro's
- *  turn-on bias) and 5000 nT, gate 16.27 (chi-square 99.9% for 3 dof), dt <= 10 s. */
+ *  magnetometer-bias RW 1 nT/sqrt(s), initial sigmas 5e-4 rad/s (about 100 deg/h: a MEMS
+ *  gyro's turn-on bias; a wider prior lets the first seconds' noisy estimate into the
+ *  control, doc/validation.md) and 5000 nT, gate 16.27 (chi-square 99.9% for 3 dof), dt <= 10 s. */
 extern const adcs_mekf_config_t adcs_mekf_config_default;
 
 /** Filter state; caller-owned. */
