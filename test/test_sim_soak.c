@@ -4,8 +4,9 @@
  *        ADCS_SOAK_S simulated seconds (3600 in make test, 86400 in make soak).
  *        At every estimator step: both quaternions unit to 1e-12, the EKF's
  *        covariance symmetric to 1e-12 relative and positive definite (a
- *        Cholesky factorisation succeeds), the bias and CoM covariances the
- *        same, the attitude error within 6 sigma always and within 3 sigma on
+ *        Cholesky factorisation succeeds), the bias, CoM and gyro-bias
+ *        tracker's covariances the same (the tracker's bias below 1e-3 rad/s,
+ *        against a 1e-6 rad/s/sqrt(s) random walk from zero), the attitude error within 6 sigma always and within 3 sigma on
  *        at least 99% of the steps, every wheel below 90% of 9240 RPM, no SAFE,
  *        no touch-down.
  */
@@ -105,6 +106,12 @@ static int observe(void *ctx, const sim_plant_t *plant, const adcs_t *a, const a
     }
     if (!positive_definite(m3, 3U) || (asymmetry(m3, 3U) > 1e-12)) {
         (void)snprintf(s->why, sizeof(s->why), "CoM covariance bad at %.1f s", plant->t_s);
+        s->failed = 1;
+    }
+    /* the gyro-bias tracker beside the EKF (the MEKF, 9 x 9) */
+    if (a->mekf.started && (!positive_definite(a->mekf.P, 9U) || (asymmetry(a->mekf.P, 9U) > 1e-12) ||
+                            !(adcs_vec3_norm(out->gyro_bias_B_radps) < 1e-3))) {
+        (void)snprintf(s->why, sizeof(s->why), "gyro-bias tracker bad at %.1f s", plant->t_s);
         s->failed = 1;
     }
     /* the attitude error in the filter's own terms: 3-2-1 angles against their sigmas */
