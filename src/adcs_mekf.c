@@ -99,6 +99,44 @@ adcs_status_t adcs_mekf_start(adcs_mekf_t *self, adcs_quat_t q_BN, adcs_mat3_t P
     return st;
 }
 
+/**
+ * Phi P Phi^T for Phi = [[A, -dt I, 0], [0, I, 0], [0, 0, I]], by blocks: only the attitude
+ * rows and columns change. With X = A P_a. - dt P_b. (the new attitude rows):
+ * P'_aa = X_a A^T - dt X_b, P'_ab = X_b, P'_am = X_m, and the other attitude columns
+ * P'_ia = P_ia A^T - dt P_ib for the bias rows i (160 products instead of 1,458).
+ */
+static void phi_p_phi_t(const double *p_in, adcs_mat3_t a, double dt_s, double *p)
+{
+    double x[3U * NX];
+
+    (void)memcpy(p, p_in, NX2 * sizeof(double));
+    for (size_t r = 0U; r < 3U; r++) {
+        for (size_t c = 0U; c < NX; c++) {
+            double v = -dt_s * p_in[((3U + r) * NX) + c];
+            for (size_t k = 0U; k < 3U; k++) {
+                v += a.m[r][k] * p_in[(k * NX) + c];
+            }
+            x[(r * NX) + c] = v;
+        }
+    }
+    for (size_t r = 0U; r < NX; r++) {
+        /* the source of row r: X for the attitude rows, P for the others */
+        const double *row = (r < 3U) ? &x[r * NX] : &p_in[r * NX];
+        for (size_t c = 0U; c < 3U; c++) {
+            double v = -dt_s * row[3U + c];
+            for (size_t k = 0U; k < 3U; k++) {
+                v += row[k] * a.m[c][k];
+            }
+            p[(r * NX) + c] = v;
+        }
+        if (r < 3U) {
+            for (size_t c = 3U; c < NX; c++) {
+                p[(r * NX) + c] = row[c];
+            }
+        }
+    }
+}
+
 adcs_status_t adcs_mekf_restart_attitude(adcs_mekf_t *self, adcs_quat_t q_BN, adcs_mat3_t P_B_rad2)
 {
     adcs_status_t st = ADCS_OK;
@@ -146,25 +184,10 @@ adcs_status_t adcs_mekf_predict(adcs_mekf_t *self, adcs_vec3_t gyro_radps, doubl
         adcs_quat_t q;
         /* cppcheck-suppress misra-c2012-9.3 ; deviation D-01: whole-struct initialisation */
         adcs_mat3_t a_step = adcs_quat_to_dcm(adcs_quat_from_rotvec(adcs_vec3_scale(w, dt_s)));
-        double phi[NX2];
         double p[NX2];
-        (void)memset(phi, 0, sizeof(phi));
-        for (size_t i = 0U; i < 3U; i++) {
-            for (size_t j = 0U; j < 3U; j++) {
-                phi[(i * NX) + j] = a_step.m[i][j]; /* exp(-[w x] dt) */
-            }
-            phi[(i * NX) + 3U + i] = -dt_s;
-            phi[((3U + i) * NX) + 3U + i] = 1.0;
-            phi[((6U + i) * NX) + 6U + i] = 1.0;
-        }
         st = adcs_quat_propagate(self->q_BN, w, dt_s, &q);
         if (st == ADCS_OK) {
-            st = adcs_matn_mul(phi, self->P, NX, NX, NX, p);
-        }
-        if (st == ADCS_OK) {
-            st = adcs_matn_mul_bt(p, phi, NX, NX, NX, p);
-        }
-        if (st == ADCS_OK) {
+            phi_p_phi_t(self->P, a_step, dt_s, p);
             for (size_t i = 0U; i < 3U; i++) {
                 p[(i * NX) + i] += (sv2 * dt_s) + ((su2 * dt_s * dt_s * dt_s) / 3.0);
                 p[(i * NX) + 3U + i] -= 0.5 * su2 * dt_s * dt_s;
