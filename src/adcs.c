@@ -133,21 +133,6 @@ static adcs_status_t check_own(const adcs_config_t *c, adcs_config_field_t *bad)
     return st;
 }
 
-/** Initialise the three estimators (not started). */
-static adcs_status_t init_estimators(adcs_t *s)
-{
-    adcs_status_t st = adcs_ekf_svd_init(&s->ekf_svd, &s->config.ekf_svd);
-
-    if (st == ADCS_OK) {
-        st = adcs_ekf_conv_init(&s->ekf_conv, &s->config.ekf_conv);
-    }
-    if (st == ADCS_OK) {
-        st = adcs_mekf_init(&s->mekf, &s->config.mekf);
-    }
-    s->estimate_ok = false;
-    return st;
-}
-
 /** Record the field of a failed module initialisation. */
 static adcs_status_t noted(adcs_status_t st, adcs_config_field_t field, adcs_config_field_t *bad)
 {
@@ -311,10 +296,26 @@ static double tilt_of(adcs_quat_t q)
     return acos(fmax(-1.0, fmin(1.0, a.m[2][2])));
 }
 
-/** Re-initialise the estimators (SAFE entry, estimator switch). */
+/**
+ * Re-initialise the estimators (SAFE entry, estimator switch, a new time base). Beside an
+ * Euler-angle EKF the gyro-bias tracker keeps its bias while its state is finite: a fault of
+ * the executive does not change the gyro's bias. Its attitude restarts from the next
+ * measurement (dq_gyro_ok is down until then).
+ */
 static void reset_estimators(adcs_t *s)
 {
-    (void)init_estimators(s); /* the configurations were validated by adcs_init */
+    bool keep_tracker = (s->estimator != ADCS_EST_MEKF) && s->mekf.started &&
+                        adcs_array_isfinite(s->mekf.q_BN.q, 4U) && adcs_vec3_isfinite(s->mekf.bias_gyro_radps) &&
+                        adcs_array_isfinite(s->mekf.P, ADCS_MEKF_NX * ADCS_MEKF_NX);
+
+    /* the configurations were validated by adcs_init */
+    (void)adcs_ekf_svd_init(&s->ekf_svd, &s->config.ekf_svd);
+    (void)adcs_ekf_conv_init(&s->ekf_conv, &s->config.ekf_conv);
+    if (!keep_tracker) {
+        (void)adcs_mekf_init(&s->mekf, &s->config.mekf);
+    }
+    s->dq_gyro_ok = false;
+    s->estimate_ok = false;
     s->counters.estimator_resets++;
     s->att_invalid_run = 0U;
 }

@@ -607,6 +607,58 @@ static void test_gyro_bias_learnt_in_the_loop(void **state)
     }
 }
 
+/*
+ * The bias is the gyro's: a new time base (adcs_resync_time) or a switch between the
+ * Euler-angle EKFs re-initialises the attitude filters but keeps it; the MEKF, switched to
+ * as the estimator, starts afresh.
+ */
+static void test_gyro_bias_kept_across_resets(void **state)
+{
+    static adcs_t a;
+    const adcs_vec3_t bias = {{2e-4, -1.5e-4, 1e-4}};
+    adcs_config_t cfg;
+    world_t w;
+    adcs_command_t c;
+    adcs_output_t out;
+    adcs_vec3_t learnt;
+    int k;
+    (void)state;
+    adcs_config_defaults(&cfg);
+    world_init(&w, adcs_vec3(0.0, 0.0, 0.0), 11U);
+    w.gyro_bias_radps = bias;
+    assert_status(adcs_init(&a, &cfg, NULL), ADCS_OK);
+    c = mode_cmd(ADCS_MODE_POINT, 1U);
+    out = loop_step(&w, &a, &c);
+    for (k = 0; k < 900; k++) {
+        out = loop_step(&w, &a, NULL);
+    }
+    learnt = out.gyro_bias_B_radps;
+    assert_true(adcs_vec3_norm(adcs_vec3_sub(learnt, bias)) < 5e-5);
+    /* a new time base: the attitude filters start again, the bias stays */
+    assert_status(adcs_resync_time(&a), ADCS_OK);
+    out = loop_step(&w, &a, NULL);
+    assert_int_equal(out.counters.estimator_resets, 1U);
+    assert_memory_equal(&out.gyro_bias_B_radps, &learnt, sizeof(learnt));
+    /* the other Euler-angle EKF: the same */
+    c.kind = ADCS_CMD_ESTIMATOR;
+    c.id = 2U;
+    c.estimator = ADCS_EST_CONV_EKF;
+    out = loop_step(&w, &a, &c);
+    assert_int_equal(out.last_cmd_result, ADCS_CMD_ACCEPTED);
+    assert_int_equal(out.counters.estimator_resets, 2U);
+    assert_memory_equal(&out.gyro_bias_B_radps, &learnt, sizeof(learnt));
+    for (k = 0; k < 100; k++) {
+        out = loop_step(&w, &a, NULL);
+    }
+    assert_true(adcs_vec3_norm(adcs_vec3_sub(out.gyro_bias_B_radps, bias)) < 5e-5);
+    /* the MEKF as the estimator starts from zero bias */
+    c.id = 3U;
+    c.estimator = ADCS_EST_MEKF;
+    out = loop_step(&w, &a, &c);
+    assert_int_equal(out.counters.estimator_resets, 3U);
+    assert_true(adcs_vec3_norm(out.gyro_bias_B_radps) == 0.0);
+}
+
 /* ---- the slew's set point ------------------------------------------------------------ */
 
 /*
@@ -883,6 +935,7 @@ int main(void)
         cmocka_unit_test(test_every_transition),
         cmocka_unit_test(test_paper_maneuver_with_every_estimator),
         cmocka_unit_test(test_gyro_bias_learnt_in_the_loop),
+        cmocka_unit_test(test_gyro_bias_kept_across_resets),
         cmocka_unit_test(test_slew_profile),
         cmocka_unit_test(test_point_again_while_turning),
         cmocka_unit_test(test_com_estimated_in_the_loop),

@@ -27,7 +27,8 @@
  *  5. the mode: STANDBY (no torque), RATE_DAMP (null the rates), POINT (track
  *     the command through a rate-limited slew), SAFE (damping only, entered
  *     on persistently invalid sensors, a non-finite estimate or a wheel near
- *     its speed limit; the estimator is re-initialised on entry);
+ *     its speed limit; the estimator is re-initialised on entry, the
+ *     gyro-bias estimate beside the Euler-angle EKFs kept);
  *  6. PD control (CoM torque fed forward) and wheel allocation within limits.
  * The output torques are always finite and within the wheels' limits. The
  * same input sequence gives bit-identical outputs.
@@ -330,8 +331,9 @@ adcs_status_t adcs_step(adcs_t *self, const adcs_input_t *in, adcs_output_t *out
  *        row, as doc/examples/obc_main.c does) and the next adcs_step() starts the
  *        time base afresh from its t_s. The attitude filters are re-initialised
  *        (their propagation over an unknown gap is void) and re-start from the
- *        next measurements; the magnetometer-bias and CoM estimates, the mode,
- *        the target and the counters are kept (estimator_resets counts it).
+ *        next measurements; the magnetometer-bias and CoM estimates, the gyro-bias
+ *        estimate beside the Euler-angle EKFs, the mode, the target and the counters
+ *        are kept (estimator_resets counts it).
  * @param[in,out] self executive state
  * @return ADCS_OK; ADCS_ERR_NULL; ADCS_ERR_NOT_INIT
  */
