@@ -500,30 +500,35 @@ static bool references(adcs_t *s, double t_s, adcs_vec3_t *sun_N, bool *sun_up)
 }
 
 /**
- * The attitude the bias KF measures against: the Wahba solution of the Sun and
- * gravity (the accelerometer's specific force points up, N (0, 0, -1)), which the
- * magnetometer does not enter. Refused while the specific force is more than 5%
- * off 1 g (the table accelerating), the Sun is unusable or the pair is degenerate.
+ * Gravity's direction: the accelerometer's specific force, which points up (N (0, 0, -1)),
+ * as a unit vector in the body. Refused while it is more than 5% off 1 g (the table
+ * accelerating) or the accelerometer is invalid.
  */
-static bool calibration_attitude(const adcs_t *s, const adcs_input_t *in, const bool *valid, adcs_vec3_t sun_N,
-                                 bool sun_usable, adcs_wahba_result_t *cal)
+static bool gravity_up(const adcs_t *s, const adcs_input_t *in, const bool *valid, adcs_vec3_t *up_B)
 {
     double f = adcs_vec3_norm(in->accel_B_mps2);
-    bool ok = sun_usable && valid[S_ACCEL] && (fabs(f - s->config.com.g_mps2) < (0.05 * s->config.com.g_mps2));
+    bool ok = valid[S_ACCEL] && (fabs(f - s->config.com.g_mps2) < (0.05 * s->config.com.g_mps2));
 
     if (ok) {
-        adcs_wahba_result_t w;
-        /* cppcheck-suppress misra-c2012-9.3 ; deviation D-01: whole-struct initialisation */
-        const adcs_vec3_t b[2] = {in->sun_B, adcs_vec3_scale(in->accel_B_mps2, 1.0 / f)};
-        /* cppcheck-suppress misra-c2012-9.3 ; deviation D-01: whole-struct initialisation */
-        const adcs_vec3_t r[2] = {sun_N, adcs_vec3(0.0, 0.0, -1.0)};
-        const double sig[2] = {s->config.sigma_sun_dir_rad, s->config.sigma_grav_dir_rad};
-        ok = (adcs_wahba_solve(&s->config.wahba, b, r, sig, 2U, &w) == ADCS_OK);
-        if (ok) {
-            *cal = w;
-        }
+        *up_B = adcs_vec3_scale(in->accel_B_mps2, 1.0 / f);
     }
     return ok;
+}
+
+/**
+ * A Wahba solution of the magnetometer or the Sun (first) and gravity (second), whose
+ * directions have the noise sig_first_rad and sigma_grav_dir_rad.
+ */
+static bool with_gravity(const adcs_t *s, adcs_vec3_t first_B, adcs_vec3_t first_N, double sig_first_rad,
+                         adcs_vec3_t up_B, adcs_wahba_result_t *w)
+{
+    /* cppcheck-suppress misra-c2012-9.3 ; deviation D-01: whole-struct initialisation */
+    const adcs_vec3_t b[2] = {first_B, up_B};
+    /* cppcheck-suppress misra-c2012-9.3 ; deviation D-01: whole-struct initialisation */
+    const adcs_vec3_t r[2] = {first_N, adcs_vec3(0.0, 0.0, -1.0)};
+    const double sig[2] = {sig_first_rad, s->config.sigma_grav_dir_rad};
+
+    return adcs_wahba_solve(&s->config.wahba, b, r, sig, 2U, w) == ADCS_OK;
 }
 
 /** The SVD-aided or conventional EKF's step; the estimate out of it. */
@@ -580,7 +585,7 @@ static void mekf_predict(adcs_t *s, const bool *valid, double dt)
 
 /** The MEKF's step. */
 static bool run_mekf(adcs_t *s, const adcs_input_t *in, const bool *valid, const adcs_wahba_result_t *svd,
-                     adcs_vec3_t sun_N, bool sun_usable, double dt)
+                     adcs_vec3_t sun_N, bool sun_usable, const adcs_vec3_t *up_B, double dt)
 {
     bool measured = false;
     bool ok;
@@ -599,6 +604,12 @@ static bool run_mekf(adcs_t *s, const adcs_input_t *in, const bool *valid, const
         if (sun_usable) {
             (void)adcs_mekf_update_sun(&s->mekf, in->sun_B, sun_N, &ok);
             measured = true;
+        } else if (up_B != NULL) {
+            /* without the Sun, gravity: the magnetometer alone leaves the rotation about the field free */
+            (void)adcs_mekf_update_gravity(&s->mekf, *up_B, s->config.sigma_grav_dir_rad, &ok);
+            measured = true;
+        } else {
+            /* the magnetometer alone */
         }
     }
     if (s->mekf.started && adcs_array_isfinite(s->mekf.q_BN.q, 4U)) {
@@ -663,6 +674,8 @@ static void estimate(adcs_t *s, const adcs_input_t *in, const bool *valid, doubl
     adcs_wahba_result_t svd;
     adcs_wahba_result_t cal;
     adcs_vec3_t gyro;
+    adcs_vec3_t up_B;
+    bool have_up;
     bool have_cal;
     bool have_svd = false;
     bool measured;
@@ -670,21 +683,26 @@ static void estimate(adcs_t *s, const adcs_input_t *in, const bool *valid, doubl
     /* the model's known torque: the wheels', and the CoM offset's as estimated so far */
     torque = adcs_vec3_add(torque, adcs_com_torque(&s->com, adcs_mat3_mul_vec(adcs_quat_to_dcm(s->q_est_BN),
                                                                                 adcs_vec3(0.0, 0.0, 1.0))));
-    have_cal = refs && calibration_attitude(s, in, valid, sun_N, sun_usable, &cal);
+    /* the calibration attitude, the Sun and gravity, which the magnetometer does not enter */
+    have_up = gravity_up(s, in, valid, &up_B);
+    have_cal = refs && sun_usable && have_up && with_gravity(s, in->sun_B, sun_N, s->config.sigma_sun_dir_rad, up_B, &cal);
     if (refs && valid[S_MAG]) {
         if (have_cal) {
             (void)adcs_biaskf_update(&s->biaskf, mag, adcs_mat3_mul_vec(cal.A_BN, s->mag_N_nT), dt);
-        } else if (s->estimate_ok) {
+        } else if (s->estimate_ok && sun_usable) {
+            /* the paper's scheme: against the filter's estimate */
             /* cppcheck-suppress misra-c2012-9.3 ; deviation D-01: whole-struct initialisation */
             adcs_vec3_t model = adcs_mat3_mul_vec(adcs_quat_to_dcm(s->q_est_BN), s->mag_N_nT);
             (void)adcs_biaskf_update(&s->biaskf, mag, model, dt);
         } else {
-            /* no attitude yet: the bias waits */
+            /* no attitude yet, or one made of the magnetometer and gravity alone (no Sun),
+             * against which the bias would wander unobserved: the bias waits */
         }
         (void)adcs_biaskf_correct(&s->biaskf, in->mag_B_nT, &mag);
     }
     s->svd_degenerate = false;
     if (refs && valid[S_MAG] && sun_usable) {
+        /* the paper's pair: the magnetometer and the Sun */
         /* cppcheck-suppress misra-c2012-9.3 ; deviation D-01: whole-struct initialisation */
         const adcs_vec3_t b[2] = {mag, in->sun_B};
         /* cppcheck-suppress misra-c2012-9.3 ; deviation D-01: whole-struct initialisation */
@@ -693,6 +711,12 @@ static void estimate(adcs_t *s, const adcs_input_t *in, const bool *valid, doubl
         adcs_status_t st = adcs_wahba_solve(&s->config.wahba, b, r, sig, 2U, &svd);
         have_svd = (st == ADCS_OK);
         s->svd_degenerate = (st == ADCS_ERR_DEGENERATE);
+    } else if (refs && valid[S_MAG] && have_up) {
+        /* without the Sun (night, an outage): the magnetometer and gravity */
+        have_svd = with_gravity(s, mag, s->mag_N_nT, s->config.sigma_mag_dir_rad, up_B, &svd);
+        s->svd_degenerate = !have_svd;
+    } else {
+        /* one vector or none: no attitude measurement */
     }
     if (s->estimator != ADCS_EST_MEKF) {
         track_gyro_bias(s, valid, have_cal ? &cal : NULL, dt);
@@ -700,7 +724,7 @@ static void estimate(adcs_t *s, const adcs_input_t *in, const bool *valid, doubl
     /* cppcheck-suppress misra-c2012-9.3 ; deviation D-01: whole-struct initialisation */
     gyro = adcs_vec3_sub(in->gyro_B_radps, gyro_bias(s));
     if (s->estimator == ADCS_EST_MEKF) {
-        measured = run_mekf(s, in, valid, have_svd ? &svd : NULL, sun_N, sun_usable, dt);
+        measured = run_mekf(s, in, valid, have_svd ? &svd : NULL, sun_N, sun_usable, have_up ? &up_B : NULL, dt);
     } else {
         measured = run_euler_filter(s, in, valid, have_svd ? &svd : NULL, valid[S_GYRO] ? &gyro : NULL, torque,
                                     h_w, dt);

@@ -315,36 +315,63 @@ adcs_status_t adcs_mekf_update_mag(adcs_mekf_t *self, adcs_vec3_t mag_B_nT, adcs
     return st;
 }
 
-adcs_status_t adcs_mekf_update_sun(adcs_mekf_t *self, adcs_vec3_t sun_B, adcs_vec3_t sun_N,
-                                   bool *accepted)
+/** A unit-direction measurement u_B of the reference u_N, noise sigma per axis (checked arguments). */
+static adcs_status_t direction_update(adcs_mekf_t *self, adcs_vec3_t u_B, adcs_vec3_t u_N, double sigma_rad,
+                                      uint32_t *rejected, bool *accepted)
 {
-    adcs_status_t st = check_update(self, sun_B, sun_N);
-    adcs_vec3_t s_b;
-    adcs_vec3_t s_n;
+    adcs_vec3_t u_b;
+    adcs_vec3_t u_n;
     bool ok = false;
+    adcs_status_t st = adcs_vec3_normalise(u_B, &u_b);
 
     if (st == ADCS_OK) {
-        st = adcs_vec3_normalise(sun_B, &s_b);
-    }
-    if (st == ADCS_OK) {
-        st = adcs_vec3_normalise(sun_N, &s_n);
+        st = adcs_vec3_normalise(u_N, &u_n);
     }
     if (st == ADCS_OK) {
         /* cppcheck-suppress misra-c2012-9.3 ; deviation D-01: whole-struct initialisation */
-        adcs_vec3_t a_r = adcs_mat3_mul_vec(adcs_quat_to_dcm(self->q_BN), s_n);
+        adcs_vec3_t a_r = adcs_mat3_mul_vec(adcs_quat_to_dcm(self->q_BN), u_n);
         /* cppcheck-suppress misra-c2012-9.3 ; deviation D-01: whole-struct initialisation */
-        adcs_vec3_t nu = adcs_vec3_sub(s_b, a_r);
+        adcs_vec3_t nu = adcs_vec3_sub(u_b, a_r);
         double h[3U * NX];
         /* cppcheck-suppress misra-c2012-9.3 ; deviation D-01: whole-struct initialisation */
-        adcs_mat3_t r = adcs_mat3_scale(adcs_mat3_identity(), self->config.sigma_sun_rad * self->config.sigma_sun_rad);
+        adcs_mat3_t r = adcs_mat3_scale(adcs_mat3_identity(), sigma_rad * sigma_rad);
         vector_jacobian(a_r, false, h);
         st = gated_update(self, nu.v, h, &r.m[0][0], &ok);
         if ((st == ADCS_OK) && !ok) {
-            self->rejected_sun++;
+            (*rejected)++;
         }
     }
     if ((st == ADCS_OK) && (accepted != NULL)) {
         *accepted = ok;
+    }
+    return st;
+}
+
+adcs_status_t adcs_mekf_update_sun(adcs_mekf_t *self, adcs_vec3_t sun_B, adcs_vec3_t sun_N,
+                                   bool *accepted)
+{
+    adcs_status_t st = check_update(self, sun_B, sun_N);
+
+    if (st == ADCS_OK) {
+        st = direction_update(self, sun_B, sun_N, self->config.sigma_sun_rad, &self->rejected_sun, accepted);
+    }
+    return st;
+}
+
+adcs_status_t adcs_mekf_update_gravity(adcs_mekf_t *self, adcs_vec3_t up_B, double sigma_rad, bool *accepted)
+{
+    /* cppcheck-suppress misra-c2012-9.3 ; deviation D-01: whole-struct initialisation */
+    const adcs_vec3_t up_N = adcs_vec3(0.0, 0.0, -1.0);
+    adcs_status_t st = check_update(self, up_B, up_N);
+
+    if ((st == ADCS_OK) && !adcs_isfinite(sigma_rad)) {
+        st = ADCS_ERR_NANINF;
+    } else if ((st == ADCS_OK) && !(sigma_rad > 0.0)) {
+        st = ADCS_ERR_RANGE;
+    } else if (st == ADCS_OK) {
+        st = direction_update(self, up_B, up_N, sigma_rad, &self->rejected_grav, accepted);
+    } else {
+        /* the status of the checks */
     }
     return st;
 }

@@ -26,6 +26,7 @@ typedef struct {
     adcs_vec3_t mag_N_nT;
     adcs_vec3_t mag_bias_nT;
     adcs_vec3_t gyro_bias_radps;
+    bool sun_hidden; /* the Sun sensor sees no Sun (night) */
     double t_s;
 } world_t;
 
@@ -43,6 +44,7 @@ static void world_init(world_t *w, adcs_vec3_t r_cm, unsigned int seed)
     assert_status(adcs_igrf_geodetic(&w->igrf, site, &w->mag_N_nT), ADCS_OK);
     w->mag_bias_nT = adcs_vec3(0.0, 0.0, 0.0);
     w->gyro_bias_radps = adcs_vec3(0.0, 0.0, 0.0);
+    w->sun_hidden = false;
     w->t_s = T0_S;
 }
 
@@ -86,7 +88,7 @@ static void sense(world_t *w, adcs_input_t *in)
     in->gyro_valid = true;
     in->accel_valid = true;
     in->mag_valid = true;
-    in->sun_valid = !sun.below_horizon;
+    in->sun_valid = !sun.below_horizon && !w->sun_hidden;
     in->wheel_valid = true;
 }
 
@@ -659,6 +661,63 @@ static void test_gyro_bias_kept_across_resets(void **state)
     assert_true(adcs_vec3_norm(out.gyro_bias_B_radps) == 0.0);
 }
 
+/*
+ * Night (the Sun sensor sees nothing for 10 minutes): the executive stays in POINT. For the
+ * SVD-aided EKF the Wahba solution is the magnetometer's and gravity's, and the magnetometer
+ * bias is held (that attitude is made of the magnetometer itself); the MEKF takes gravity's
+ * direction in the Sun's place.
+ */
+static void fly_night(adcs_estimator_t est, double *worst_deg)
+{
+    static adcs_t a;
+    adcs_config_t cfg;
+    world_t w;
+    adcs_command_t c;
+    adcs_output_t out;
+    adcs_vec3_t bias_at_dusk;
+    double worst = 0.0;
+    int k;
+    adcs_config_defaults(&cfg);
+    cfg.estimator = est;
+    world_init(&w, adcs_vec3(0.0, 0.0, 0.0), 12U);
+    w.mag_bias_nT = adcs_vec3(2000.0, 3000.0, 1000.0);
+    assert_status(adcs_init(&a, &cfg, NULL), ADCS_OK);
+    c = target_cmd(10.0 * DEG, -10.0 * DEG, 20.0 * DEG, 1U);
+    (void)loop_step(&w, &a, &c);
+    c = mode_cmd(ADCS_MODE_POINT, 2U);
+    out = loop_step(&w, &a, &c);
+    for (k = 0; k < 1200; k++) {
+        out = loop_step(&w, &a, NULL);
+    }
+    bias_at_dusk = out.mag_bias_B_nT;
+    w.sun_hidden = true;
+    for (k = 0; k < 6000; k++) {
+        out = loop_step(&w, &a, NULL);
+        worst = fmax(worst, adcs_quat_angle_between(w.plant.q_BN, out.q_target_RN) / DEG);
+        assert_int_equal(out.mode, ADCS_MODE_POINT);
+        assert_int_equal(out.health & ADCS_HEALTH_SUN_OK, 0U);
+        if (est == ADCS_EST_SVD_EKF) {
+            assert_int_equal(out.health & ADCS_HEALTH_SVD_DEGENERATE, 0U);
+            assert_memory_equal(&out.mag_bias_B_nT, &bias_at_dusk, sizeof(bias_at_dusk));
+        }
+    }
+    assert_int_equal(out.counters.safe_entries, 0U);
+    *worst_deg = worst;
+}
+
+static void test_night_magnetometer_and_gravity(void **state)
+{
+    double svd;
+    double mekf;
+    (void)state;
+    fly_night(ADCS_EST_SVD_EKF, &svd);
+    fly_night(ADCS_EST_MEKF, &mekf);
+    print_message("10 minutes without the Sun: POINT throughout, pointing error <= %.2f deg (SVD-aided EKF), "
+                  "%.2f deg (MEKF)\n", svd, mekf);
+    assert_true(svd < 0.5);
+    assert_true(mekf < 0.5);
+}
+
 /* ---- the slew's set point ------------------------------------------------------------ */
 
 /*
@@ -936,6 +995,7 @@ int main(void)
         cmocka_unit_test(test_paper_maneuver_with_every_estimator),
         cmocka_unit_test(test_gyro_bias_learnt_in_the_loop),
         cmocka_unit_test(test_gyro_bias_kept_across_resets),
+        cmocka_unit_test(test_night_magnetometer_and_gravity),
         cmocka_unit_test(test_slew_profile),
         cmocka_unit_test(test_point_again_while_turning),
         cmocka_unit_test(test_com_estimated_in_the_loop),

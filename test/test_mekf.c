@@ -319,6 +319,52 @@ static void test_attitude_measurement_gate_and_statuses(void **state)
     assert_true(f.P[0] < before.P[0]);
 }
 
+static void test_gravity_corrects_roll_and_pitch(void **state)
+{
+    /* gravity's direction, as the accelerometer sees it: up, N (0, 0, -1) */
+    adcs_mekf_t f;
+    adcs_mekf_t before;
+    adcs_quat_t q = adcs_euler321_to_quat((adcs_euler321_t){0.2, -0.1, 1.0});
+    adcs_vec3_t up_b = adcs_mat3_mul_vec(adcs_quat_to_dcm(q), adcs_vec3(0.0, 0.0, -1.0));
+    adcs_vec3_t across;
+    bool accepted = false;
+    double along0;
+    double across0;
+    (void)state;
+    assert_status(adcs_mekf_init(&f, NULL), ADCS_OK);
+    assert_status(adcs_mekf_update_gravity(&f, up_b, 0.002, &accepted), ADCS_ERR_NOT_INIT);
+    assert_status(adcs_mekf_start(&f, q, adcs_mat3_scale(adcs_mat3_identity(), 0.01)), ADCS_OK);
+    (void)adcs_vec3_normalise(adcs_vec3_cross(up_b, adcs_vec3(1.0, 0.0, 0.0)), &across);
+    along0 = quad_form(f.P, up_b);
+    across0 = quad_form(f.P, across);
+    before = f;
+    assert_status(adcs_mekf_update_gravity(&f, up_b, 0.0, &accepted), ADCS_ERR_RANGE);
+    assert_status(adcs_mekf_update_gravity(&f, up_b, NAN, &accepted), ADCS_ERR_NANINF);
+    assert_status(adcs_mekf_update_gravity(&f, adcs_vec3(0.0, 0.0, 0.0), 0.002, &accepted), ADCS_ERR_DEGENERATE);
+    assert_status(adcs_mekf_update_gravity(&f, adcs_vec3(NAN, 0.0, 1.0), 0.002, &accepted), ADCS_ERR_NANINF);
+    assert_status(adcs_mekf_update_gravity(NULL, up_b, 0.002, &accepted), ADCS_ERR_NULL);
+    assert_memory_equal(&f, &before, sizeof(f));
+    /* any length: the direction counts */
+    assert_status(adcs_mekf_update_gravity(&f, adcs_vec3_scale(up_b, 9.81), 0.002, &accepted), ADCS_OK);
+    assert_true(accepted);
+    /* rotations about the vertical (yaw) are not seen; roll and pitch are */
+    assert_close(quad_form(f.P, up_b), along0, 1e-12);
+    assert_true(quad_form(f.P, across) < 0.01 * across0);
+    assert_close(adcs_quat_angle_between(f.q_BN, q), 0.0, 1e-12);
+    /* 20 deg off with the attitude known to 0.1 rad and sigma 0.002 rad: gated out, counted */
+    {
+        adcs_quat_t off;
+        assert_status(adcs_quat_from_axis_angle(adcs_vec3(1.0, 0.0, 0.0), 20.0 * DEG, &off), ADCS_OK);
+        before = f;
+        assert_status(adcs_mekf_update_gravity(&f, adcs_mat3_mul_vec(adcs_quat_to_dcm(off), up_b), 0.002, &accepted),
+                      ADCS_OK);
+        assert_false(accepted);
+        assert_int_equal(f.rejected_grav, 1U);
+        f.rejected_grav = 0U;
+        assert_memory_equal(&f, &before, sizeof(f));
+    }
+}
+
 static void test_mekf_statuses(void **state)
 {
     adcs_mekf_t f;
@@ -358,6 +404,7 @@ int main(void)
         cmocka_unit_test(test_gate_rejects_an_outlier),
         cmocka_unit_test(test_nees_static_and_slewing),
         cmocka_unit_test(test_biases_converge_while_slewing),
+        cmocka_unit_test(test_gravity_corrects_roll_and_pitch),
         cmocka_unit_test(test_attitude_measurement_learns_the_gyro_bias),
         cmocka_unit_test(test_attitude_measurement_gate_and_statuses),
         cmocka_unit_test(test_mekf_statuses),

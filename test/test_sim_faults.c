@@ -49,6 +49,7 @@ static int observe(void *ctx, const sim_plant_t *plant, const adcs_t *a, const a
 
 typedef struct {
     const char *fault;
+    const char *with;  /* a second fault at the same time, or NULL */
     double duration_s; /* 0: instantaneous */
     int expect_safe;   /* the executive must go to SAFE */
     double max_peak_deg;
@@ -72,6 +73,12 @@ static void run_case(const fault_case_t *c)
     if (sim_scenario_set(&sc, "event", ev, err, sizeof(err)) != 0) {
         fail_msg("%s", err);
     }
+    if (c->with != NULL) {
+        (void)snprintf(ev, sizeof(ev), "%.0f fault %s", T_FAULT, c->with);
+        if (sim_scenario_set(&sc, "event", ev, err, sizeof(err)) != 0) {
+            fail_msg("%s", err);
+        }
+    }
     (void)memset(&o, 0, sizeof(o));
     o.t_end = T_FAULT + c->duration_s;
     (void)snprintf(ev, sizeof(ev), "%.1f mode point", o.t_end + 1.0);
@@ -81,7 +88,8 @@ static void run_case(const fault_case_t *c)
         fail_msg("%s: %s", c->fault, err);
     }
     recovery = (o.last_bad_s < 0.0) ? 0.0 : ((o.last_bad_s + 0.1) - o.t_end);
-    print_message("| %-29s | %-16s | %6.2f | %6.1f | %s |\n", c->fault,
+    (void)snprintf(ev, sizeof(ev), "%s%s%s", c->fault, (c->with != NULL) ? " + " : "", (c->with != NULL) ? c->with : "");
+    print_message("| %-29s | %-16s | %6.2f | %6.1f | %s |\n", ev,
                   ((o.modes & 8U) != 0U) ? "POINT, SAFE, POINT" : "POINT", o.peak_deg, recovery,
                   o.nonfinite ? "NaN!" : "none");
     assert_false(o.nonfinite);
@@ -97,19 +105,22 @@ static void test_faults(void **state)
 {
     /* the bounds: the measured figure (doc/reliability.md) with room for a change of seed, not more */
     static const fault_case_t CASES[] = {
-        {"gyro_off 1", 1.0, 0, 0.5, 0.0},
-        {"gyro_off 60", 60.0, 1, 1.5, 30.0},
-        {"accel_off 60", 60.0, 0, 0.5, 0.0},
-        {"mag_off 1", 1.0, 0, 0.5, 0.0},
-        {"mag_off 60", 60.0, 1, 1.0, 15.0},
-        {"sun_off 1", 1.0, 0, 0.5, 0.0},
-        {"sun_off 60", 60.0, 1, 1.0, 15.0},
-        {"tach_off 1", 1.0, 0, 0.5, 0.0},
-        {"tach_off 60", 60.0, 0, 0.5, 0.0},
-        {"gyro_stuck x 60", 60.0, 0, 1.0, 0.0},
-        {"mag_bias_jump 3000 -2000 1000", 0.0, 0, 4.0, 60.0},
-        {"wheel_fail x", 0.0, 0, 0.5, 0.0},
-        {"clock_jump -5", 0.0, 0, 0.5, 0.0},
+        {"gyro_off 1", NULL, 1.0, 0, 0.5, 0.0},
+        {"gyro_off 60", NULL, 60.0, 1, 1.5, 30.0},
+        {"accel_off 60", NULL, 60.0, 0, 0.5, 0.0},
+        {"mag_off 1", NULL, 1.0, 0, 0.5, 0.0},
+        {"mag_off 60", NULL, 60.0, 1, 1.0, 15.0},
+        {"sun_off 1", NULL, 1.0, 0, 0.5, 0.0},
+        /* without the Sun the Wahba solution is the magnetometer's and gravity's */
+        {"sun_off 60", NULL, 60.0, 0, 0.5, 0.0},
+        /* and without gravity too, one vector: no attitude measurement, SAFE */
+        {"sun_off 60", "accel_off 60", 60.0, 1, 1.0, 15.0},
+        {"tach_off 1", NULL, 1.0, 0, 0.5, 0.0},
+        {"tach_off 60", NULL, 60.0, 0, 0.5, 0.0},
+        {"gyro_stuck x 60", NULL, 60.0, 0, 1.0, 0.0},
+        {"mag_bias_jump 3000 -2000 1000", NULL, 0.0, 0, 4.0, 60.0},
+        {"wheel_fail x", NULL, 0.0, 0, 0.5, 0.0},
+        {"clock_jump -5", NULL, 0.0, 0, 0.5, 0.0},
     };
     size_t i;
     (void)state;
@@ -125,7 +136,7 @@ static void test_forward_clock_jump_resynchronised(void **state)
      * step, each measured against the last accepted time; the OBC re-synchronises after 10
      * refused steps (adcs_resync_time) and the executive points again from its next
      * measurements (doc/reliability.md) */
-    fault_case_t c = {"clock_jump 30", 0.0, 0, 1.0, 5.0};
+    fault_case_t c = {"clock_jump 30", NULL, 0.0, 0, 1.0, 5.0};
     static sim_scenario_t sc;
     sim_summary_t sum;
     char path[512];

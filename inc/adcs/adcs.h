@@ -17,13 +17,16 @@
  *     reference vectors (IGRF at the site, the Sun), the calibration attitude
  *     (the Wahba solution of the Sun and gravity, the accelerometer, which the
  *     magnetometer does not enter), the magnetometer bias KF (measured against
- *     the calibration attitude; without it against the filter's estimate, the
- *     paper's scheme, whose bias and attitude errors can trade), the gyro-bias
- *     tracker beside the Euler-angle EKFs (the MEKF, propagated with the gyro
- *     and measured by the calibration attitude; the MEKF estimator has its
- *     own), the Wahba/SVD attitude, the chosen attitude filter fed the
- *     bias-corrected gyro, the CoM-offset estimator; between estimator steps
- *     the attitude is propagated with the bias-corrected gyro;
+ *     the calibration attitude; without it, while the Sun is seen, against the
+ *     filter's estimate, the paper's scheme, whose bias and attitude errors can
+ *     trade; else held), the gyro-bias tracker beside the Euler-angle EKFs (the
+ *     MEKF, propagated with the gyro and measured by the calibration attitude;
+ *     the MEKF estimator has its own), the Wahba/SVD attitude (the magnetometer
+ *     and the Sun; without the Sun, at night or in an outage, the magnetometer
+ *     and gravity), the chosen attitude filter fed the bias-corrected gyro (the
+ *     MEKF takes gravity's direction where there is no Sun), the CoM-offset
+ *     estimator; between estimator steps the attitude is propagated with the
+ *     bias-corrected gyro;
  *  5. the mode: STANDBY (no torque), RATE_DAMP (null the rates), POINT (track
  *     the command through a rate-limited slew), SAFE (damping only, entered
  *     on persistently invalid sensors, a non-finite estimate or a wheel near

@@ -22,7 +22,9 @@
  * still corrects the two axes it sees):
  * - magnetometer m_B = A B_N + b + v [nT]: H = [[(A B_N) x], 0, I], R = sm^2 I;
  * - Sun unit vector s_B = A s_N + v: H = [[(A s_N) x], 0, 0], R = ss^2 I
- *   (Shuster's model; the component along s is second order).
+ *   (Shuster's model; the component along s is second order);
+ * - gravity's direction, the same way (the executive's, when there is no Sun);
+ * - a whole attitude (a Wahba solution): H = [I, 0, 0], R its covariance.
  * Each innovation is gated: d^2 = nu^T S^-1 nu above the chi-square gate
  * rejects the measurement, which is counted and not used. After each update
  * the attitude error is folded into q^ (reset) and dtheta is zero again; the
@@ -74,6 +76,7 @@ typedef struct {
     double P[81];                /**< covariance of [dtheta (rad), dbeta (rad/s), db (nT)], 9 x 9 */
     uint32_t rejected_mag;       /**< magnetometer samples refused by the gate */
     uint32_t rejected_sun;       /**< Sun samples refused by the gate */
+    uint32_t rejected_grav;      /**< gravity directions refused by the gate */
     uint32_t rejected_att;       /**< attitude measurements refused by the gate */
     bool ready;                  /**< set by adcs_mekf_init() */
     bool started;                /**< set by adcs_mekf_start() */
@@ -141,6 +144,18 @@ adcs_status_t adcs_mekf_update_mag(adcs_mekf_t *self, adcs_vec3_t mag_B_nT, adcs
  */
 adcs_status_t adcs_mekf_update_sun(adcs_mekf_t *self, adcs_vec3_t sun_B, adcs_vec3_t sun_N,
                                    bool *accepted);
+
+/**
+ * @brief Update with gravity's direction: the accelerometer's specific force, which points
+ *        up, N (0, 0, -1) in the table's NED frame, as the Sun's direction is used
+ *        (H = [[(A u_N) x], 0, 0], R = sigma^2 I).
+ * @param[in,out] self      filter state; untouched on failure or rejection (but the counter)
+ * @param[in]     up_B      the specific force's direction, body frame (any non-zero length)
+ * @param[in]     sigma_rad its direction noise [rad], > 0
+ * @param[out]    accepted  whether the gate let it in (may be NULL)
+ * @return as adcs_mekf_update_sun(); ADCS_ERR_RANGE for sigma_rad
+ */
+adcs_status_t adcs_mekf_update_gravity(adcs_mekf_t *self, adcs_vec3_t up_B, double sigma_rad, bool *accepted);
 
 /**
  * @brief Update with a whole attitude (for example the Wahba solution): the measured
