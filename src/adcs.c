@@ -657,6 +657,70 @@ static adcs_vec3_t gyro_bias(const adcs_t *s)
     return s->mekf.started ? s->mekf.bias_gyro_radps : adcs_vec3(0.0, 0.0, 0.0);
 }
 
+/**
+ * The magnetometer bias KF's step, and the measurement corrected by it into *mag: measured
+ * against the calibration attitude when there is one; else, while the Sun is seen, against
+ * the filter's estimate (the paper's scheme); else held.
+ */
+static void mag_bias_step(adcs_t *s, const adcs_input_t *in, bool sun_usable, const adcs_wahba_result_t *cal,
+                          double dt, adcs_vec3_t *mag)
+{
+    if (cal != NULL) {
+        (void)adcs_biaskf_update(&s->biaskf, in->mag_B_nT, adcs_mat3_mul_vec(cal->A_BN, s->mag_N_nT), dt);
+    } else if (s->estimate_ok && sun_usable) {
+        /* cppcheck-suppress misra-c2012-9.3 ; deviation D-01: whole-struct initialisation */
+        adcs_vec3_t model = adcs_mat3_mul_vec(adcs_quat_to_dcm(s->q_est_BN), s->mag_N_nT);
+        (void)adcs_biaskf_update(&s->biaskf, in->mag_B_nT, model, dt);
+    } else {
+        /* no attitude yet, or one made of the magnetometer and gravity alone (no Sun),
+         * against which the bias would wander unobserved: the bias waits */
+    }
+    (void)adcs_biaskf_correct(&s->biaskf, in->mag_B_nT, mag);
+}
+
+/**
+ * The attitude measurement, a Wahba solution: the corrected magnetometer and the Sun (the
+ * paper's pair; sun_N NULL when the Sun is not usable), else the magnetometer and gravity
+ * (up_B NULL without it). Sets svd_degenerate when the gate refused the pair.
+ */
+static bool attitude_measurement(adcs_t *s, const adcs_input_t *in, adcs_vec3_t mag, const adcs_vec3_t *sun_N,
+                                 const adcs_vec3_t *up_B, adcs_wahba_result_t *svd)
+{
+    bool have = false;
+
+    if (sun_N != NULL) {
+        /* cppcheck-suppress misra-c2012-9.3 ; deviation D-01: whole-struct initialisation */
+        const adcs_vec3_t b[2] = {mag, in->sun_B};
+        /* cppcheck-suppress misra-c2012-9.3 ; deviation D-01: whole-struct initialisation */
+        const adcs_vec3_t r[2] = {s->mag_N_nT, *sun_N};
+        const double sig[2] = {s->config.sigma_mag_dir_rad, s->config.sigma_sun_dir_rad};
+        adcs_status_t st = adcs_wahba_solve(&s->config.wahba, b, r, sig, 2U, svd);
+        have = (st == ADCS_OK);
+        s->svd_degenerate = (st == ADCS_ERR_DEGENERATE);
+    } else if (up_B != NULL) {
+        /* without the Sun (night, an outage) */
+        have = with_gravity(s, mag, s->mag_N_nT, s->config.sigma_mag_dir_rad, *up_B, svd);
+        s->svd_degenerate = !have;
+    } else {
+        /* one vector: no attitude measurement */
+    }
+    return have;
+}
+
+/** The CoM estimator's step, with the bias-corrected gyro [rad/s] and the wheels' momentum [N m s]. */
+static void com_step(adcs_t *s, const bool *valid, adcs_vec3_t gyro, adcs_vec3_t h_w, double dt)
+{
+    if (s->slew_accelerated) {
+        adcs_com_skip(&s->com); /* the inertia's error would enter as a false gravity torque */
+        s->slew_accelerated = false;
+    }
+    if (s->estimate_ok && valid[S_GYRO] && valid[S_WHEEL]) {
+        /* cppcheck-suppress misra-c2012-9.3 ; deviation D-01: whole-struct initialisation */
+        adcs_vec3_t u = adcs_mat3_mul_vec(adcs_quat_to_dcm(s->q_est_BN), adcs_vec3(0.0, 0.0, 1.0));
+        (void)adcs_com_update(&s->com, gyro, h_w, s->config.J_B_kgm2, u, dt);
+    }
+}
+
 /** The estimator step: references, bias KF, Wahba, the attitude filter, the CoM estimator. */
 static void estimate(adcs_t *s, const adcs_input_t *in, const bool *valid, double dt)
 {
@@ -677,7 +741,7 @@ static void estimate(adcs_t *s, const adcs_input_t *in, const bool *valid, doubl
     adcs_vec3_t up_B;
     bool have_up;
     bool have_cal;
-    bool have_svd = false;
+    bool have_svd;
     bool measured;
 
     /* the model's known torque: the wheels', and the CoM offset's as estimated so far */
@@ -687,37 +751,10 @@ static void estimate(adcs_t *s, const adcs_input_t *in, const bool *valid, doubl
     have_up = gravity_up(s, in, valid, &up_B);
     have_cal = refs && sun_usable && have_up && with_gravity(s, in->sun_B, sun_N, s->config.sigma_sun_dir_rad, up_B, &cal);
     if (refs && valid[S_MAG]) {
-        if (have_cal) {
-            (void)adcs_biaskf_update(&s->biaskf, mag, adcs_mat3_mul_vec(cal.A_BN, s->mag_N_nT), dt);
-        } else if (s->estimate_ok && sun_usable) {
-            /* the paper's scheme: against the filter's estimate */
-            /* cppcheck-suppress misra-c2012-9.3 ; deviation D-01: whole-struct initialisation */
-            adcs_vec3_t model = adcs_mat3_mul_vec(adcs_quat_to_dcm(s->q_est_BN), s->mag_N_nT);
-            (void)adcs_biaskf_update(&s->biaskf, mag, model, dt);
-        } else {
-            /* no attitude yet, or one made of the magnetometer and gravity alone (no Sun),
-             * against which the bias would wander unobserved: the bias waits */
-        }
-        (void)adcs_biaskf_correct(&s->biaskf, in->mag_B_nT, &mag);
+        mag_bias_step(s, in, sun_usable, have_cal ? &cal : NULL, dt, &mag);
     }
     s->svd_degenerate = false;
-    if (refs && valid[S_MAG] && sun_usable) {
-        /* the paper's pair: the magnetometer and the Sun */
-        /* cppcheck-suppress misra-c2012-9.3 ; deviation D-01: whole-struct initialisation */
-        const adcs_vec3_t b[2] = {mag, in->sun_B};
-        /* cppcheck-suppress misra-c2012-9.3 ; deviation D-01: whole-struct initialisation */
-        const adcs_vec3_t r[2] = {s->mag_N_nT, sun_N};
-        const double sig[2] = {s->config.sigma_mag_dir_rad, s->config.sigma_sun_dir_rad};
-        adcs_status_t st = adcs_wahba_solve(&s->config.wahba, b, r, sig, 2U, &svd);
-        have_svd = (st == ADCS_OK);
-        s->svd_degenerate = (st == ADCS_ERR_DEGENERATE);
-    } else if (refs && valid[S_MAG] && have_up) {
-        /* without the Sun (night, an outage): the magnetometer and gravity */
-        have_svd = with_gravity(s, mag, s->mag_N_nT, s->config.sigma_mag_dir_rad, up_B, &svd);
-        s->svd_degenerate = !have_svd;
-    } else {
-        /* one vector or none: no attitude measurement */
-    }
+    have_svd = refs && valid[S_MAG] && attitude_measurement(s, in, mag, sun_usable ? &sun_N : NULL, have_up ? &up_B : NULL, &svd);
     if (s->estimator != ADCS_EST_MEKF) {
         track_gyro_bias(s, valid, have_cal ? &cal : NULL, dt);
     }
@@ -730,15 +767,7 @@ static void estimate(adcs_t *s, const adcs_input_t *in, const bool *valid, doubl
                                     h_w, dt);
     }
     s->att_invalid_run = measured ? 0U : (s->att_invalid_run + 1U);
-    if (s->slew_accelerated) {
-        adcs_com_skip(&s->com); /* the inertia's error would enter as a false gravity torque */
-        s->slew_accelerated = false;
-    }
-    if (s->estimate_ok && valid[S_GYRO] && valid[S_WHEEL]) {
-        /* cppcheck-suppress misra-c2012-9.3 ; deviation D-01: whole-struct initialisation */
-        adcs_vec3_t u = adcs_mat3_mul_vec(adcs_quat_to_dcm(s->q_est_BN), adcs_vec3(0.0, 0.0, 1.0));
-        (void)adcs_com_update(&s->com, gyro, h_w, s->config.J_B_kgm2, u, dt);
-    }
+    com_step(s, valid, gyro, h_w, dt);
     s->torque_sum_B = adcs_vec3(0.0, 0.0, 0.0);
     s->dq_gyro = adcs_quat_identity();
     s->dq_gyro_ok = true;
