@@ -604,12 +604,12 @@ static bool run_mekf(adcs_t *s, const adcs_input_t *in, const bool *valid, const
         if (sun_usable) {
             (void)adcs_mekf_update_sun(&s->mekf, in->sun_B, sun_N, &ok);
             measured = true;
-        } else if (up_B != NULL) {
-            /* without the Sun, gravity: the magnetometer alone leaves the rotation about the field free */
+        }
+        if (up_B != NULL) {
+            /* gravity: roll and pitch that the magnetometer's bias does not enter, and at night (the
+             * magnetometer alone leaves the rotation about the field free) the second vector */
             (void)adcs_mekf_update_gravity(&s->mekf, *up_B, s->config.sigma_grav_dir_rad, &ok);
             measured = true;
-        } else {
-            /* the magnetometer alone */
         }
     }
     if (s->mekf.started && adcs_array_isfinite(s->mekf.q_BN.q, 4U)) {

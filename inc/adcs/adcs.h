@@ -24,7 +24,7 @@
  *     the MEKF estimator has its own), the Wahba/SVD attitude (the magnetometer
  *     and the Sun; without the Sun, at night or in an outage, the magnetometer
  *     and gravity), the chosen attitude filter fed the bias-corrected gyro (the
- *     MEKF takes gravity's direction where there is no Sun), the CoM-offset
+ *     MEKF also takes gravity's direction), the CoM-offset
  *     estimator; between estimator steps the attitude is propagated with the
  *     bias-corrected gyro;
  *  5. the mode: STANDBY (no torque), RATE_DAMP (null the rates), POINT (track
@@ -77,7 +77,7 @@ typedef enum {
 typedef enum {
     ADCS_EST_SVD_EKF = 0,  /**< the paper's SVD-aided EKF (magnetometer + Sun + gyro) */
     ADCS_EST_CONV_EKF = 1, /**< the paper's conventional EKF (accelerometer + gyro) */
-    ADCS_EST_MEKF = 2      /**< the multiplicative EKF (magnetometer + Sun, gyro as input) */
+    ADCS_EST_MEKF = 2      /**< the multiplicative EKF (magnetometer + Sun + gravity, gyro as input) */
 } adcs_estimator_t;
 
 /** Ground command kinds. */

@@ -23,7 +23,7 @@
  * - magnetometer m_B = A B_N + b + v [nT]: H = [[(A B_N) x], 0, I], R = sm^2 I;
  * - Sun unit vector s_B = A s_N + v: H = [[(A s_N) x], 0, 0], R = ss^2 I
  *   (Shuster's model; the component along s is second order);
- * - gravity's direction, the same way (the executive's, when there is no Sun);
+ * - gravity's direction (the accelerometer's specific force, up), the same way;
  * - a whole attitude (a Wahba solution): H = [I, 0, 0], R its covariance.
  * Each innovation is gated: d^2 = nu^T S^-1 nu above the chi-square gate
  * rejects the measurement, which is counted and not used. After each update
