@@ -391,6 +391,78 @@ static void test_adcs_matn_kalman_gain_and_joseph(void **state)
     }
 }
 
+/* (I - K H) P (I - K H)^T + K R K^T by the product form, from the matrix routines */
+static void joseph_product_form(const double *p, const double *k, const double *h, const double *r, size_t n,
+                                size_t m, double *out)
+{
+    double ikh[81];
+    double tmp[81];
+    double krk[81];
+    size_t i;
+    assert_status(adcs_matn_mul(k, h, n, m, n, ikh), ADCS_OK);
+    for (i = 0U; i < (n * n); i++) {
+        ikh[i] = -ikh[i];
+    }
+    for (i = 0U; i < n; i++) {
+        ikh[(i * n) + i] += 1.0;
+    }
+    assert_status(adcs_matn_mul(ikh, p, n, n, n, tmp), ADCS_OK);
+    assert_status(adcs_matn_mul_bt(tmp, ikh, n, n, n, out), ADCS_OK);
+    assert_status(adcs_matn_mul(k, r, n, m, m, tmp), ADCS_OK);
+    assert_status(adcs_matn_mul_bt(tmp, k, n, m, n, krk), ADCS_OK);
+    for (i = 0U; i < (n * n); i++) {
+        out[i] += krk[i];
+    }
+}
+
+static void test_adcs_matn_joseph_any_gain(void **state)
+{
+    /* the expanded form equals the product form for a gain that is not the optimal one:
+     * 9 states and 3 measurements (the MEKF's), 6 and 6 (the Euler-angle EKFs') */
+    const size_t dims[2][2] = {{9U, 3U}, {6U, 6U}};
+    uint32_t x = 12345U;
+    size_t c;
+    (void)state;
+    for (c = 0U; c < 2U; c++) {
+        const size_t n = dims[c][0];
+        const size_t m = dims[c][1];
+        double a[81];
+        double p[81];
+        double k[81];
+        double h[81];
+        double r[81];
+        double got[81];
+        double want[81];
+        double scale = 0.0;
+        size_t i;
+        for (i = 0U; i < 81U; i++) {
+            x ^= x << 13U;
+            x ^= x >> 17U;
+            x ^= x << 5U;
+            a[i] = ((double)(x % 2001U) / 1000.0) - 1.0;
+            k[i] = ((double)((x >> 11U) % 2001U) / 2000.0) - 0.5;
+            h[i] = ((double)((x >> 5U) % 2001U) / 1000.0) - 1.0;
+        }
+        /* P = A A^T + I and R = 0.5 I + ..., symmetric positive definite */
+        assert_status(adcs_matn_mul_bt(a, a, n, n, n, p), ADCS_OK);
+        assert_status(adcs_matn_mul_bt(a, a, m, m, m, r), ADCS_OK);
+        for (i = 0U; i < n; i++) {
+            p[(i * n) + i] += 1.0;
+        }
+        for (i = 0U; i < m; i++) {
+            r[(i * m) + i] += 0.5;
+        }
+        assert_status(adcs_matn_joseph(p, k, h, r, n, m, got), ADCS_OK);
+        joseph_product_form(p, k, h, r, n, m, want);
+        for (i = 0U; i < (n * n); i++) {
+            scale = fmax(scale, fabs(want[i]));
+        }
+        for (i = 0U; i < (n * n); i++) {
+            assert_close(got[i], 0.5 * (want[i] + want[((i % n) * n) + (i / n)]), 1e-12 * scale);
+        }
+    }
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -406,6 +478,7 @@ int main(void)
         cmocka_unit_test(test_adcs_matn_spd_property),
         cmocka_unit_test(test_adcs_matn_errors),
         cmocka_unit_test(test_adcs_matn_kalman_gain_and_joseph),
+        cmocka_unit_test(test_adcs_matn_joseph_any_gain),
     };
 
     return cmocka_run_group_tests_name("math", tests, NULL, NULL);
