@@ -651,7 +651,7 @@ static void track_gyro_bias(adcs_t *s, const bool *valid, const adcs_wahba_resul
     }
 }
 
-/** The gyro bias estimate in use [rad/s]: the MEKF's (as the estimator or beside the SVD-aided EKF), else zero. */
+/** The gyro bias estimate in use [rad/s]: the MEKF's (as the estimator or beside the Euler-angle EKFs), else zero. */
 static adcs_vec3_t gyro_bias(const adcs_t *s)
 {
     return s->mekf.started ? s->mekf.bias_gyro_radps : adcs_vec3(0.0, 0.0, 0.0);
@@ -749,12 +749,16 @@ static void estimate(adcs_t *s, const adcs_input_t *in, const bool *valid, doubl
                                                                                 adcs_vec3(0.0, 0.0, 1.0))));
     /* the calibration attitude, the Sun and gravity, which the magnetometer does not enter */
     have_up = gravity_up(s, in, valid, &up_B);
-    have_cal = refs && sun_usable && have_up && with_gravity(s, in->sun_B, sun_N, s->config.sigma_sun_dir_rad, up_B, &cal);
-    if (refs && valid[S_MAG]) {
-        mag_bias_step(s, in, sun_usable, have_cal ? &cal : NULL, dt, &mag);
+    have_cal = false;
+    if (sun_usable && have_up) {
+        have_cal = with_gravity(s, in->sun_B, sun_N, s->config.sigma_sun_dir_rad, up_B, &cal);
     }
     s->svd_degenerate = false;
-    have_svd = refs && valid[S_MAG] && attitude_measurement(s, in, mag, sun_usable ? &sun_N : NULL, have_up ? &up_B : NULL, &svd);
+    have_svd = false;
+    if (refs && valid[S_MAG]) {
+        mag_bias_step(s, in, sun_usable, have_cal ? &cal : NULL, dt, &mag);
+        have_svd = attitude_measurement(s, in, mag, sun_usable ? &sun_N : NULL, have_up ? &up_B : NULL, &svd);
+    }
     if (s->estimator != ADCS_EST_MEKF) {
         track_gyro_bias(s, valid, have_cal ? &cal : NULL, dt);
     }
