@@ -578,44 +578,37 @@ adcs_status_t adcs_matn_kalman_gain(const double *p, const double *h, const doub
 adcs_status_t adcs_matn_joseph(const double *p, const double *k, const double *h, const double *r,
                                size_t n, size_t m, double *p_out)
 {
-    /* (I - K H) P (I - K H)^T + K R K^T, expanded for any K: P - C - C^T + K S K^T with
-     * C = K (H P) and S = H P H^T + R. For m < n this costs a fraction of the n x n products
-     * of the product form (9 states, 3 measurements: 837 products instead of 2,025) */
     /* cppcheck-suppress misra-c2012-9.3 ; deviation D-01: whole-struct initialisation */
-    double hp[MATN_CAP] = {0.0}; /* zero-initialised for the analyser; H P, then K S */
+    double ikh[MATN_CAP] = {0.0}; /* zero-initialised for the analyser */
     /* cppcheck-suppress misra-c2012-9.3 ; deviation D-01: whole-struct initialisation */
-    double sk[MATN_CAP] = {0.0}; /* S, then K S K^T */
+    double tmp[MATN_CAP] = {0.0};
     /* cppcheck-suppress misra-c2012-9.3 ; deviation D-01: whole-struct initialisation */
-    double out[MATN_CAP] = {0.0}; /* C, then the result */
-    adcs_status_t st = (p_out == NULL) ? ADCS_ERR_NULL : adcs_matn_mul(h, p, m, n, n, hp);
+    double out[MATN_CAP] = {0.0};
+    adcs_status_t st = (p_out == NULL) ? ADCS_ERR_NULL : adcs_matn_mul(k, h, n, m, n, ikh);
 
     if (st == ADCS_OK) {
-        st = adcs_matn_mul_bt(hp, h, m, n, m, sk); /* H P H^T */
-    }
-    if (st == ADCS_OK) {
-        st = adcs_matn_add_scaled(sk, r, 1.0, m, m, sk); /* S */
-    }
-    if (st == ADCS_OK) {
-        st = adcs_matn_mul(k, hp, n, m, n, out); /* C */
-    }
-    if (st == ADCS_OK) {
-        st = adcs_matn_mul(k, sk, n, m, m, hp); /* K S */
-    }
-    if (st == ADCS_OK) {
-        st = adcs_matn_mul_bt(hp, k, n, m, n, sk); /* K S K^T */
-    }
-    if (st == ADCS_OK) {
-        for (size_t i = 0U; i < n; i++) {
-            for (size_t j = i; j < n; j++) {
-                double cij = out[(i * n) + j];
-                double cji = out[(j * n) + i];
-                double v = ((p[(i * n) + j] - cij) - cji) + sk[(i * n) + j];
-                double w = ((p[(j * n) + i] - cji) - cij) + sk[(j * n) + i];
-                out[(i * n) + j] = v;
-                out[(j * n) + i] = w;
-            }
+        for (size_t i = 0U; i < (n * n); i++) {
+            ikh[i] = -ikh[i];
         }
-        st = adcs_matn_symmetrise(out, n); /* refuses a non-finite result */
+        for (size_t i = 0U; i < n; i++) {
+            ikh[(i * n) + i] += 1.0;
+        }
+        st = adcs_matn_mul(ikh, p, n, n, n, tmp);
+    }
+    if (st == ADCS_OK) {
+        st = adcs_matn_mul_bt(tmp, ikh, n, n, n, out); /* (I - K H) P (I - K H)^T */
+    }
+    if (st == ADCS_OK) {
+        st = adcs_matn_mul(k, r, n, m, m, tmp);
+    }
+    if (st == ADCS_OK) {
+        st = adcs_matn_mul_bt(tmp, k, n, m, n, ikh); /* K R K^T */
+    }
+    if (st == ADCS_OK) {
+        st = adcs_matn_add_scaled(out, ikh, 1.0, n, n, out);
+    }
+    if (st == ADCS_OK) {
+        st = adcs_matn_symmetrise(out, n);
     }
     if (st == ADCS_OK) {
         (void)memcpy(p_out, out, n * n * sizeof(double));

@@ -391,33 +391,36 @@ static void test_adcs_matn_kalman_gain_and_joseph(void **state)
     }
 }
 
-/* (I - K H) P (I - K H)^T + K R K^T by the product form, from the matrix routines */
-static void joseph_product_form(const double *p, const double *k, const double *h, const double *r, size_t n,
-                                size_t m, double *out)
+/* (I - K H) P (I - K H)^T + K R K^T expanded, an identity for any K: P - C - C^T + K S K^T
+ * with C = K H P and S = H P H^T + R */
+static void joseph_expanded_form(const double *p, const double *k, const double *h, const double *r, size_t n,
+                                 size_t m, double *out)
 {
-    double ikh[81];
-    double tmp[81];
-    double krk[81];
+    double hp[81];
+    double s[81];
+    double c[81];
+    double ks[81];
+    double ksk[81];
     size_t i;
-    assert_status(adcs_matn_mul(k, h, n, m, n, ikh), ADCS_OK);
-    for (i = 0U; i < (n * n); i++) {
-        ikh[i] = -ikh[i];
+    size_t j;
+    assert_status(adcs_matn_mul(h, p, m, n, n, hp), ADCS_OK);
+    assert_status(adcs_matn_mul_bt(hp, h, m, n, m, s), ADCS_OK);
+    for (i = 0U; i < (m * m); i++) {
+        s[i] += r[i];
     }
+    assert_status(adcs_matn_mul(k, hp, n, m, n, c), ADCS_OK);
+    assert_status(adcs_matn_mul(k, s, n, m, m, ks), ADCS_OK);
+    assert_status(adcs_matn_mul_bt(ks, k, n, m, n, ksk), ADCS_OK);
     for (i = 0U; i < n; i++) {
-        ikh[(i * n) + i] += 1.0;
-    }
-    assert_status(adcs_matn_mul(ikh, p, n, n, n, tmp), ADCS_OK);
-    assert_status(adcs_matn_mul_bt(tmp, ikh, n, n, n, out), ADCS_OK);
-    assert_status(adcs_matn_mul(k, r, n, m, m, tmp), ADCS_OK);
-    assert_status(adcs_matn_mul_bt(tmp, k, n, m, n, krk), ADCS_OK);
-    for (i = 0U; i < (n * n); i++) {
-        out[i] += krk[i];
+        for (j = 0U; j < n; j++) {
+            out[(i * n) + j] = ((p[(i * n) + j] - c[(i * n) + j]) - c[(j * n) + i]) + ksk[(i * n) + j];
+        }
     }
 }
 
 static void test_adcs_matn_joseph_any_gain(void **state)
 {
-    /* the expanded form equals the product form for a gain that is not the optimal one:
+    /* the Joseph form for a gain that is not the optimal one, against its expansion:
      * 9 states and 3 measurements (the MEKF's), 6 and 6 (the Euler-angle EKFs') */
     const size_t dims[2][2] = {{9U, 3U}, {6U, 6U}};
     uint32_t x = 12345U;
@@ -453,7 +456,7 @@ static void test_adcs_matn_joseph_any_gain(void **state)
             r[(i * m) + i] += 0.5;
         }
         assert_status(adcs_matn_joseph(p, k, h, r, n, m, got), ADCS_OK);
-        joseph_product_form(p, k, h, r, n, m, want);
+        joseph_expanded_form(p, k, h, r, n, m, want);
         for (i = 0U; i < (n * n); i++) {
             scale = fmax(scale, fabs(want[i]));
         }

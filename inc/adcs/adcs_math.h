@@ -343,8 +343,7 @@ adcs_status_t adcs_matn_kalman_gain(const double *p, const double *h, const doub
                                     size_t m, double *k, double *l_s);
 
 /**
- * @brief Joseph-form covariance update (I - K H) P (I - K H)^T + K R K^T, symmetrised; for
- *        any K, evaluated as P - C - C^T + K S K^T with C = K H P, S = H P H^T + R.
+ * @brief Joseph-form covariance update (I - K H) P (I - K H)^T + K R K^T, symmetrised.
  * @param[in]  p     P (n x n)
  * @param[in]  k     K (n x m)
  * @param[in]  h     H (m x n)
