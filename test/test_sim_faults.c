@@ -106,7 +106,7 @@ static void test_faults(void **state)
     /* the bounds: the measured figure (doc/reliability.md) with room for a change of seed, not more */
     static const fault_case_t CASES[] = {
         {"gyro_off 1", NULL, 1.0, 0, 0.5, 0.0},
-        {"gyro_off 60", NULL, 60.0, 1, 1.5, 30.0},
+        {"gyro_off 60", NULL, 60.0, 1, 1.2, 10.0},
         {"accel_off 60", NULL, 60.0, 0, 0.5, 0.0},
         {"mag_off 1", NULL, 1.0, 0, 0.5, 0.0},
         {"mag_off 60", NULL, 60.0, 1, 1.0, 15.0},
