@@ -14,7 +14,12 @@ const adcs_wheels_config_t adcs_wheels_config_default = {
     7.5e-4,                      /* inertia_kgm2 */
     0.05,                        /* max_torque_Nm */
     9240.0 * ADCS_RADPS_PER_RPM, /* max_speed_radps */
+    0.0,                         /* friction_coulomb_Nm */
+    0.0,                         /* friction_viscous_Nms_per_rad */
 };
+
+/** The speed below which Coulomb friction is smoothed to zero [rad/s]. */
+#define FRICTION_SMOOTH_RADPS 1.0
 
 /** Check a configuration and copy it into c with unit axes. */
 static adcs_status_t wheels_check_config(const adcs_wheels_config_t *cfg, adcs_wheels_config_t *c)
@@ -23,10 +28,12 @@ static adcs_status_t wheels_check_config(const adcs_wheels_config_t *cfg, adcs_w
 
     *c = *cfg;
     if (!adcs_isfinite(cfg->inertia_kgm2) || !adcs_isfinite(cfg->max_torque_Nm) ||
-        !adcs_isfinite(cfg->max_speed_radps)) {
+        !adcs_isfinite(cfg->max_speed_radps) || !adcs_isfinite(cfg->friction_coulomb_Nm) ||
+        !adcs_isfinite(cfg->friction_viscous_Nms_per_rad)) {
         st = ADCS_ERR_NANINF;
     } else if ((cfg->n < 3U) || (cfg->n > ADCS_WHEELS_MAX) || !(cfg->inertia_kgm2 > 0.0) ||
-               !(cfg->max_torque_Nm > 0.0) || !(cfg->max_speed_radps > 0.0)) {
+               !(cfg->max_torque_Nm > 0.0) || !(cfg->max_speed_radps > 0.0) ||
+               !(cfg->friction_coulomb_Nm >= 0.0) || !(cfg->friction_viscous_Nms_per_rad >= 0.0)) {
         st = ADCS_ERR_RANGE;
     } else {
         for (size_t i = 0U; (i < c->n) && (st == ADCS_OK); i++) {
@@ -135,8 +142,13 @@ adcs_status_t adcs_wheels_allocate(const adcs_wheels_t *self, adcs_vec3_t torque
         }
         out.torque_B_Nm = adcs_vec3(0.0, 0.0, 0.0);
         for (size_t i = 0U; i < c->n; i++) {
+            const double w = speed_radps[i];
+            const double f = ((c->friction_coulomb_Nm * w) / sqrt((w * w) + (FRICTION_SMOOTH_RADPS * FRICTION_SMOOTH_RADPS))) +
+                             (c->friction_viscous_Nms_per_rad * w);
             out.torque_Nm[i] *= s;
             out.torque_B_Nm = adcs_vec3_sub(out.torque_B_Nm, adcs_vec3_scale(c->axis_B[i], out.torque_Nm[i]));
+            /* the motor also overcomes the bearing's friction, within the torque limit */
+            out.torque_Nm[i] = fmax(-c->max_torque_Nm, fmin(c->max_torque_Nm, out.torque_Nm[i] + f));
         }
         out.shortfall_B_Nm = adcs_vec3_sub(torque_B_Nm, out.torque_B_Nm);
         out.scale = s;

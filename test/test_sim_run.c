@@ -108,6 +108,40 @@ static void test_mag_calibration_noise_free(void **state)
     }
 }
 
+/*
+ * The same hold with the wheels' friction (the simulator's default, 2e-4 N m Coulomb and
+ * 2e-7 N m s/rad viscous): uncompensated, the PD holds it as a 2.8 deg error; with the
+ * flight software told the friction, within 0.01 deg; told 20% too little, the error is 20%
+ * of the uncompensated one.
+ */
+static void test_friction_compensated(void **state)
+{
+    const double told[3] = {0.0, 1.0, 0.8};
+    double err[3];
+    size_t i;
+    char err_msg[256];
+    (void)state;
+    for (i = 0U; i < 3U; i++) {
+        char path[512];
+        char v[64];
+        sim_summary_t sum;
+        (void)snprintf(path, sizeof(path), "%s/mag_calibration.scn", ADCS_SIM_SCENARIOS);
+        sim_scenario_default(&sc);
+        assert_int_equal(sim_scenario_load(&sc, path, err_msg, sizeof(err_msg)), 0);
+        (void)snprintf(v, sizeof(v), "%.17g", told[i] * sc.plant.wheel.coulomb_Nm);
+        assert_int_equal(sim_scenario_set(&sc, "flight_wheel_coulomb_Nm", v, err_msg, sizeof(err_msg)), 0);
+        (void)snprintf(v, sizeof(v), "%.17g", told[i] * sc.plant.wheel.viscous_Nm_per_radps);
+        assert_int_equal(sim_scenario_set(&sc, "flight_wheel_viscous_Nmsprad", v, err_msg, sizeof(err_msg)), 0);
+        assert_int_equal(sim_run(&sc, NULL, &sum, err_msg, sizeof(err_msg)), 0);
+        err[i] = sum.max_point_err_deg;
+    }
+    print_message("friction: pointing error %.3f deg uncompensated, %.4f deg compensated, %.3f deg told 80%%\n",
+                  err[0], err[1], err[2]);
+    assert_true(err[0] > 2.0);
+    assert_true(err[1] < 0.01);
+    assert_close(err[2], 0.2 * err[0], 0.05 * err[0]);
+}
+
 static void test_mag_calibration_with_noise(void **state)
 {
     sim_summary_t s;
@@ -255,6 +289,7 @@ int main(void)
         cmocka_unit_test(test_estimators),
         cmocka_unit_test(test_mag_calibration_noise_free),
         cmocka_unit_test(test_mag_calibration_with_noise),
+        cmocka_unit_test(test_friction_compensated),
         cmocka_unit_test(test_balance),
         cmocka_unit_test(test_masses_moved_by_hand),
         cmocka_unit_test(test_monte_carlo),

@@ -1,7 +1,8 @@
 /**
  * @file test_wheels.c
  * @brief Unit tests of adcs_wheels: allocation for three and four wheels,
- *        direction-keeping scaling at the torque and speed limits, statuses.
+ *        direction-keeping scaling at the torque and speed limits, the
+ *        bearing friction's compensation, statuses.
  */
 #include "test_util.h"
 
@@ -97,6 +98,38 @@ static void test_four_wheels(void **state)
     assert_close(norm2, 6.0 * 0.005 * 0.005, 1e-19);
 }
 
+static void test_friction_compensated(void **state)
+{
+    /* c = 2e-4 N m, v = 2e-7 N m s/rad: at +500 RPM (52.4 rad/s) the bearing takes
+     * 2e-4 * 52.4 / sqrt(52.4^2 + 1) + 2e-7 * 52.4 = 2.1044e-4 N m, which the motor adds */
+    adcs_wheels_config_t c = adcs_wheels_config_default;
+    adcs_wheels_t w;
+    adcs_wheels_cmd_t cmd;
+    double speed[3] = {500.0 * ADCS_RADPS_PER_RPM, -500.0 * ADCS_RADPS_PER_RPM, 0.0};
+    double f = (2e-4 * speed[0] / sqrt((speed[0] * speed[0]) + 1.0)) + (2e-7 * speed[0]);
+    (void)state;
+    c.friction_coulomb_Nm = 2e-4;
+    c.friction_viscous_Nms_per_rad = 2e-7;
+    assert_status(adcs_wheels_init(&w, &c), ADCS_OK);
+    assert_status(adcs_wheels_allocate(&w, adcs_vec3(0.01, 0.0, 0.0), speed, 0.1, &cmd), ADCS_OK);
+    assert_close(f, 2.1044e-4, 1e-8);
+    assert_close(cmd.torque_Nm[0], -0.01 + f, 1e-17); /* spinning +: friction brakes it, the motor adds +f */
+    assert_close(cmd.torque_Nm[1], -f, 1e-17);        /* spinning -: the motor adds -f */
+    assert_close(cmd.torque_Nm[2], 0.0, 0.0);         /* at rest: none (smoothed to zero) */
+    /* the body still gets what it asked for: friction takes the rest */
+    assert_vec3_close(cmd.torque_B_Nm, adcs_vec3(0.01, 0.0, 0.0), 1e-17);
+    assert_false(cmd.limited);
+    /* the sum stays within the torque limit */
+    assert_status(adcs_wheels_allocate(&w, adcs_vec3(-1.0, 0.0, 0.0), speed, 0.1, &cmd), ADCS_OK);
+    assert_close(cmd.torque_Nm[0], c.max_torque_Nm, 0.0);
+    /* and the calibration is checked */
+    c.friction_coulomb_Nm = -1e-4;
+    assert_status(adcs_wheels_init(&w, &c), ADCS_ERR_RANGE);
+    c.friction_coulomb_Nm = 2e-4;
+    c.friction_viscous_Nms_per_rad = NAN;
+    assert_status(adcs_wheels_init(&w, &c), ADCS_ERR_NANINF);
+}
+
 static void test_wheels_statuses(void **state)
 {
     adcs_wheels_config_t c = adcs_wheels_config_default;
@@ -134,6 +167,7 @@ int main(void)
         cmocka_unit_test(test_torque_limit_keeps_the_direction),
         cmocka_unit_test(test_speed_limit),
         cmocka_unit_test(test_four_wheels),
+        cmocka_unit_test(test_friction_compensated),
         cmocka_unit_test(test_wheels_statuses),
     };
 

@@ -12,6 +12,14 @@
  * whole torque vector is scaled by the largest s in [0, 1] that satisfies
  * every limit, so that its direction is kept (no axis-by-axis clipping); the
  * shortfall T - s T is reported.
+ *
+ * Bearing friction: the motor must also overcome the friction that brakes each
+ * wheel, f(w) = c w / sqrt(w^2 + w0^2) + v w (Coulomb c, smoothed below
+ * w0 = 1 rad/s, and viscous v), or the wheels give the body less than it asked
+ * and the PD holds the difference as an attitude error (f / K_p: 1.6 deg per
+ * axis for the simulated table's 2e-4 N m). With a calibrated c and v the motor
+ * command is tau_i + f(w_i), clamped to the torque limit; c = v = 0 (the
+ * defaults) is no compensation.
  */
 #ifndef ADCS_WHEELS_H
 #define ADCS_WHEELS_H
@@ -37,9 +45,11 @@ typedef struct {
     double inertia_kgm2;                  /**< [kg m^2] each wheel's inertia about its axis, > 0 */
     double max_torque_Nm;                 /**< [N m] each wheel's torque limit, > 0 */
     double max_speed_radps;               /**< [rad/s] each wheel's speed limit, > 0 */
+    double friction_coulomb_Nm;           /**< [N m] each wheel's calibrated Coulomb friction, >= 0 (0: none) */
+    double friction_viscous_Nms_per_rad;  /**< [N m s/rad] each wheel's calibrated viscous friction, >= 0 */
 } adcs_wheels_config_t;
 
-/** Defaults: three wheels on the body axes, 7.5e-4 kg m^2, 0.05 N m, 9240 RPM. */
+/** Defaults: three wheels on the body axes, 7.5e-4 kg m^2, 0.05 N m, 9240 RPM, no friction compensation. */
 extern const adcs_wheels_config_t adcs_wheels_config_default;
 
 /** The wheel set: its configuration and allocation matrix; caller-owned. */
@@ -51,7 +61,7 @@ typedef struct {
 
 /** An allocation. */
 typedef struct {
-    double torque_Nm[ADCS_WHEELS_MAX]; /**< [N m] wheel torque commands (first n used) */
+    double torque_Nm[ADCS_WHEELS_MAX]; /**< [N m] motor torque commands (first n used), friction compensation included */
     adcs_vec3_t torque_B_Nm;           /**< [N m] the body torque they make */
     adcs_vec3_t shortfall_B_Nm;        /**< [N m] wanted minus made */
     double scale;                      /**< the common scale applied, 0..1 */
