@@ -63,39 +63,26 @@ int main(int argc, char **argv)
     char err[640];
     lcm_t *lcm;
     int rc = 0;
-    int i;
 
-    for (i = 1; i < argc; i++) {
-        const char *a = argv[i];
-        const char *v = (i + 1 < argc) ? argv[i + 1] : NULL;
-        if ((strcmp(a, "--help") == 0) || (strcmp(a, "-h") == 0)) {
+    {
+        const char *speed_s = NULL;
+        const sim_cli_option_t opts[] = {{"--key", &key_path, NULL},  {"--lcm-url", &url, NULL},
+                                         {"--prefix", &prefix, NULL}, {"--speed", &speed_s, NULL},
+                                         {"--lockstep", NULL, &lockstep}, {"--scenario", NULL, NULL},
+                                         {"--set", NULL, NULL},       {NULL, NULL, NULL}};
+        int parsed = sim_cli_parse(argc, argv, opts, "adcs-obc", NULL);
+        if (parsed == 1) {
             usage(stdout);
             return 0;
         }
-        if (strcmp(a, "--lockstep") == 0) {
-            lockstep = true;
-            continue;
+        if (parsed != 0) {
+            return parsed;
         }
-        if (v == NULL) {
-            (void)fprintf(stderr, "adcs-obc: %s needs a value (--help)\n", a);
+        if ((speed_s != NULL) &&
+            ((sim_node_parse_number(speed_s, &speed) != 0) || !(speed > 0.0) || !(speed <= 1e6))) {
+            (void)fprintf(stderr, "adcs-obc: --speed %s: a number in (0, 1e6]\n", speed_s);
             return 2;
         }
-        if (strcmp(a, "--key") == 0) {
-            key_path = v;
-        } else if (strcmp(a, "--lcm-url") == 0) {
-            url = v;
-        } else if (strcmp(a, "--prefix") == 0) {
-            prefix = v;
-        } else if (strcmp(a, "--speed") == 0) {
-            if ((sim_node_parse_number(v, &speed) != 0) || !(speed > 0.0) || !(speed <= 1e6)) {
-                (void)fprintf(stderr, "adcs-obc: --speed %s: a number in (0, 1e6]\n", v);
-                return 2;
-            }
-        } else if ((strcmp(a, "--scenario") != 0) && (strcmp(a, "--set") != 0)) {
-            (void)fprintf(stderr, "adcs-obc: unknown option %s (--help)\n", a);
-            return 2;
-        }
-        i++;
     }
     if (sim_scenario_args(&sc, argc, argv, FLAGS, "adcs-obc", err, sizeof(err)) != 0) {
         (void)fprintf(stderr, "%s\n", err);

@@ -52,37 +52,23 @@ int main(int argc, char **argv)
     sim_summary_t sum;
     const char *scenario = NULL;
     const char *out_dir = "out";
-    int no_csv = 0;
+    bool no_csv = false;
     char err[512];
     char path[1024];
     FILE *f;
-    int i;
+    const sim_cli_option_t opts[] = {{"--scenario", &scenario, NULL}, {"--out", &out_dir, NULL},
+                                     {"--no-csv", NULL, &no_csv},       {"--set", NULL, NULL},
+                                     {"--runs", NULL, NULL},            {"--jobs", NULL, NULL},
+                                     {"--seed", NULL, NULL},            {"--duration", NULL, NULL},
+                                     {NULL, NULL, NULL}};
+    int rc = sim_cli_parse(argc, argv, opts, "adcs-sim", NULL);
 
-    for (i = 1; i < argc; i++) {
-        const char *a = argv[i];
-        const char *v = (i + 1 < argc) ? argv[i + 1] : NULL;
-        if ((strcmp(a, "--help") == 0) || (strcmp(a, "-h") == 0)) {
-            usage(stdout);
-            return 0;
-        }
-        if (strcmp(a, "--no-csv") == 0) {
-            no_csv = 1;
-            continue;
-        }
-        if (v == NULL) {
-            (void)fprintf(stderr, "adcs-sim: %s needs a value (--help)\n", a);
-            return 2;
-        }
-        if (strcmp(a, "--scenario") == 0) {
-            scenario = v;
-        } else if (strcmp(a, "--out") == 0) {
-            out_dir = v;
-        } else if ((strcmp(a, "--set") != 0) && (strcmp(a, "--runs") != 0) && (strcmp(a, "--jobs") != 0) &&
-                   (strcmp(a, "--seed") != 0) && (strcmp(a, "--duration") != 0)) {
-            (void)fprintf(stderr, "adcs-sim: unknown option %s (--help)\n", a);
-            return 2;
-        }
-        i++;
+    if (rc == 1) {
+        usage(stdout);
+        return 0;
+    }
+    if (rc != 0) {
+        return rc;
     }
     if (scenario == NULL) {
         (void)fprintf(stderr, "adcs-sim: --scenario FILE is required (--help)\n");

@@ -69,53 +69,34 @@ int main(int argc, char **argv)
     int rc = 0;
     int i;
 
-    for (i = 1; i < argc; i++) {
-        const char *a = argv[i];
-        const char *v = (i + 1 < argc) ? argv[i + 1] : NULL;
-        if ((strcmp(a, "--help") == 0) || (strcmp(a, "-h") == 0)) {
+    {
+        const char *speed_s = NULL;
+        const char *timeout_s = NULL;
+        const sim_cli_option_t opts[] = {{"--key", &key_path, NULL},     {"--lcm-url", &url, NULL},
+                                         {"--prefix", &o.prefix, NULL},  {"--log", &log_path, NULL},
+                                         {"--out", &out_dir, NULL},      {"--scenario", &scenario, NULL},
+                                         {"--speed", &speed_s, NULL},    {"--timeout", &timeout_s, NULL},
+                                         {"--lockstep", NULL, &o.lockstep}, {"--no-csv", NULL, &no_csv},
+                                         {"--set", NULL, NULL},          {"--seed", NULL, NULL},
+                                         {"--duration", NULL, NULL},     {NULL, NULL, NULL}};
+        const char *const names[2] = {"--speed", "--timeout"};
+        double *const values[2] = {&o.speed, &o.timeout_s};
+        int parsed = sim_cli_parse(argc, argv, opts, "adcs-table", NULL);
+        if (parsed == 1) {
             usage(stdout);
             return 0;
         }
-        if (strcmp(a, "--lockstep") == 0) {
-            o.lockstep = true;
-            continue;
+        if (parsed != 0) {
+            return parsed;
         }
-        if (strcmp(a, "--no-csv") == 0) {
-            no_csv = true;
-            continue;
-        }
-        if (v == NULL) {
-            (void)fprintf(stderr, "adcs-table: %s needs a value (--help)\n", a);
-            return 2;
-        }
-        if (strcmp(a, "--key") == 0) {
-            key_path = v;
-        } else if (strcmp(a, "--lcm-url") == 0) {
-            url = v;
-        } else if (strcmp(a, "--prefix") == 0) {
-            o.prefix = v;
-        } else if (strcmp(a, "--log") == 0) {
-            log_path = v;
-        } else if (strcmp(a, "--out") == 0) {
-            out_dir = v;
-        } else if (strcmp(a, "--scenario") == 0) {
-            scenario = v;
-        } else if ((strcmp(a, "--speed") == 0) || (strcmp(a, "--timeout") == 0)) {
-            double x = 0.0;
-            if ((sim_node_parse_number(v, &x) != 0) || !(x > 0.0) || !(x <= 1e6)) {
-                (void)fprintf(stderr, "adcs-table: %s %s: a number in (0, 1e6]\n", a, v);
+        for (i = 0; i < 2; i++) {
+            const char *v = (i == 0) ? speed_s : timeout_s;
+            if ((v != NULL) && ((sim_node_parse_number(v, values[i]) != 0) || !(*values[i] > 0.0) ||
+                                !(*values[i] <= 1e6))) {
+                (void)fprintf(stderr, "adcs-table: %s %s: a number in (0, 1e6]\n", names[i], v);
                 return 2;
             }
-            if (a[2] == 's') {
-                o.speed = x;
-            } else {
-                o.timeout_s = x;
-            }
-        } else if ((strcmp(a, "--set") != 0) && (strcmp(a, "--seed") != 0) && (strcmp(a, "--duration") != 0)) {
-            (void)fprintf(stderr, "adcs-table: unknown option %s (--help)\n", a);
-            return 2;
         }
-        i++;
     }
     if (scenario == NULL) {
         (void)fprintf(stderr, "adcs-table: --scenario FILE is required (--help)\n");

@@ -611,3 +611,42 @@ int sim_scenario_args(sim_scenario_t *sc, int argc, char **argv, const char *con
     }
     return rc;
 }
+
+int sim_cli_parse(int argc, char **argv, const sim_cli_option_t *opts, const char *prog, int *first_word)
+{
+    int rc = 0;
+    int i;
+
+    for (i = 1; (rc == 0) && (i < argc); i++) {
+        const char *a = argv[i];
+        const sim_cli_option_t *o = opts;
+        if ((strcmp(a, "--help") == 0) || (strcmp(a, "-h") == 0)) {
+            rc = 1;
+            break;
+        }
+        if ((first_word != NULL) && (a[0] != '-')) {
+            break; /* the command */
+        }
+        while ((o->name != NULL) && (strcmp(a, o->name) != 0)) {
+            o++;
+        }
+        if (o->name == NULL) {
+            (void)fprintf(stderr, "%s: unknown option %s (--help)\n", prog, a);
+            rc = 2;
+        } else if (o->flag != NULL) {
+            *o->flag = true;
+        } else if (i + 1 >= argc) {
+            (void)fprintf(stderr, "%s: %s needs a value (--help)\n", prog, a);
+            rc = 2;
+        } else {
+            i++;
+            if (o->value != NULL) {
+                *o->value = argv[i];
+            }
+        }
+    }
+    if (first_word != NULL) {
+        *first_word = i;
+    }
+    return rc;
+}

@@ -154,6 +154,25 @@ int sim_scenario_option(sim_scenario_t *sc, const char *opt, const char *value, 
 int sim_scenario_args(sim_scenario_t *sc, int argc, char **argv, const char *const *flags, const char *prog,
                       char *err, size_t err_len);
 
+/** One option of a program's command line (a table of them ends with a NULL name). */
+typedef struct {
+    const char *name;   /**< "--key" */
+    const char **value; /**< where an option with a value puts it; NULL when sim_scenario_args() reads it */
+    bool *flag;         /**< for an option without a value: set true; NULL for an option with one */
+} sim_cli_option_t;
+
+/**
+ * @brief Read a program's command line against its options. `--help` or `-h` asks for the
+ *        usage; an option with a value takes the next word as it.
+ * @param[in]  opts       the program's options
+ * @param[in]  prog       the program's name, for messages
+ * @param[out] first_word the index of the first word that is not an option (argc when there is
+ *                        none), where a command follows the options; NULL: every word must be one
+ * @return 0 read; 1 the usage was asked for; 2 a bad line, said on stderr ("PROG: --x needs a value
+ *         (--help)", "PROG: unknown option X (--help)")
+ */
+int sim_cli_parse(int argc, char **argv, const sim_cli_option_t *opts, const char *prog, int *first_word);
+
 /** Print every key with its unit and meaning. */
 void sim_scenario_help(FILE *f);
 

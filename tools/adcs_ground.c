@@ -207,43 +207,36 @@ int main(int argc, char **argv)
     lcm_t *lcm;
     int i;
 
-    for (i = 1; (i < argc) && (strncmp(argv[i], "--", 2) == 0); i += 2) {
-        const char *a = argv[i];
-        const char *v = (i + 1 < argc) ? argv[i + 1] : NULL;
-        double x = 0.0;
-        if (strcmp(a, "--help") == 0) {
+    {
+        /* --timeout, --seq, --id, --every: numbers, each with its range */
+        const char *num_s[4] = {NULL, NULL, NULL, NULL};
+        double *const num[4] = {&timeout_s, &seq_d, &id_d, &every};
+        const char *const names[4] = {"--timeout", "--seq", "--id", "--every"};
+        const sim_cli_option_t opts[] = {{"--key", &key_path, NULL},    {"--lcm-url", &url, NULL},
+                                         {"--prefix", &prefix, NULL},   {"--timeout", &num_s[0], NULL},
+                                         {"--seq", &num_s[1], NULL},    {"--id", &num_s[2], NULL},
+                                         {"--every", &num_s[3], NULL},  {NULL, NULL, NULL}};
+        int parsed = sim_cli_parse(argc, argv, opts, "adcs-ground", &i);
+        size_t k;
+        if (parsed == 1) {
             usage(stdout);
             return 0;
         }
-        if (v == NULL) {
-            (void)fprintf(stderr, "adcs-ground: %s needs a value (--help)\n", a);
-            return 2;
+        if (parsed != 0) {
+            return parsed;
         }
-        if (strcmp(a, "--key") == 0) {
-            key_path = v;
-        } else if (strcmp(a, "--lcm-url") == 0) {
-            url = v;
-        } else if (strcmp(a, "--prefix") == 0) {
-            prefix = v;
-        } else if ((strcmp(a, "--timeout") == 0) || (strcmp(a, "--seq") == 0) || (strcmp(a, "--id") == 0) ||
-                   (strcmp(a, "--every") == 0)) {
-            if ((sim_node_parse_number(v, &x) != 0) || !(x >= 0.0) || !(x <= 9e15) ||
-                ((a[2] != 't') && (x != floor(x))) || ((a[2] == 'e') && (x < 1.0)) || ((a[2] == 'i') && (x > 2147483647.0))) {
-                (void)fprintf(stderr, "adcs-ground: %s %s: out of range\n", a, v);
+        for (k = 0U; k < 4U; k++) {
+            double x = 0.0;
+            if (num_s[k] == NULL) {
+                continue;
+            }
+            /* whole numbers but the timeout; --every at least 1; --id an int32 */
+            if ((sim_node_parse_number(num_s[k], &x) != 0) || !(x >= 0.0) || !(x <= 9e15) ||
+                ((k != 0U) && (x != floor(x))) || ((k == 3U) && (x < 1.0)) || ((k == 2U) && (x > 2147483647.0))) {
+                (void)fprintf(stderr, "adcs-ground: %s %s: out of range\n", names[k], num_s[k]);
                 return 2;
             }
-            if (a[2] == 't') {
-                timeout_s = x;
-            } else if (a[2] == 's') {
-                seq_d = x;
-            } else if (a[2] == 'i') {
-                id_d = x;
-            } else {
-                every = x;
-            }
-        } else {
-            (void)fprintf(stderr, "adcs-ground: unknown option %s (--help)\n", a);
-            return 2;
+            *num[k] = x;
         }
     }
     if (i >= argc) {
