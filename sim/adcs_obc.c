@@ -50,7 +50,6 @@ static void usage(FILE *f)
 
 int main(int argc, char **argv)
 {
-    static const char *const FLAGS[] = {"--lockstep", "--help", "-h", NULL};
     static sim_scenario_t sc;
     static sim_obc_node_t node;
     uint8_t key[SIM_LINK_KEY_BYTES];
@@ -63,28 +62,26 @@ int main(int argc, char **argv)
     char err[640];
     lcm_t *lcm;
     int rc = 0;
+    const char *speed_s = NULL;
+    const sim_cli_option_t opts[] = {{"--key", &key_path, NULL},  {"--lcm-url", &url, NULL},
+                                     {"--prefix", &prefix, NULL}, {"--speed", &speed_s, NULL},
+                                     {"--lockstep", NULL, &lockstep}, {"--scenario", NULL, NULL},
+                                     {"--set", NULL, NULL},       {NULL, NULL, NULL}};
+    int parsed = sim_cli_parse(argc, argv, opts, "adcs-obc", NULL);
 
-    {
-        const char *speed_s = NULL;
-        const sim_cli_option_t opts[] = {{"--key", &key_path, NULL},  {"--lcm-url", &url, NULL},
-                                         {"--prefix", &prefix, NULL}, {"--speed", &speed_s, NULL},
-                                         {"--lockstep", NULL, &lockstep}, {"--scenario", NULL, NULL},
-                                         {"--set", NULL, NULL},       {NULL, NULL, NULL}};
-        int parsed = sim_cli_parse(argc, argv, opts, "adcs-obc", NULL);
-        if (parsed == 1) {
-            usage(stdout);
-            return 0;
-        }
-        if (parsed != 0) {
-            return parsed;
-        }
-        if ((speed_s != NULL) &&
-            ((sim_node_parse_number(speed_s, &speed) != 0) || !(speed > 0.0) || !(speed <= 1e6))) {
-            (void)fprintf(stderr, "adcs-obc: --speed %s: a number in (0, 1e6]\n", speed_s);
-            return 2;
-        }
+    if (parsed == 1) {
+        usage(stdout);
+        return 0;
     }
-    if (sim_scenario_args(&sc, argc, argv, FLAGS, "adcs-obc", err, sizeof(err)) != 0) {
+    if (parsed != 0) {
+        return parsed;
+    }
+    if ((speed_s != NULL) &&
+        ((sim_node_parse_number(speed_s, &speed) != 0) || !(speed > 0.0) || !(speed <= 1e6))) {
+        (void)fprintf(stderr, "adcs-obc: --speed %s: a number in (0, 1e6]\n", speed_s);
+        return 2;
+    }
+    if (sim_scenario_args(&sc, argc, argv, opts, "adcs-obc", err, sizeof(err)) != 0) {
         (void)fprintf(stderr, "%s\n", err);
         return 2;
     }

@@ -47,7 +47,6 @@ static void usage(FILE *f)
 
 int main(int argc, char **argv)
 {
-    static const char *const FLAGS[] = {"--no-csv", "--help", "-h", NULL};
     static sim_scenario_t sc;
     sim_summary_t sum;
     const char *scenario = NULL;
@@ -74,7 +73,7 @@ int main(int argc, char **argv)
         (void)fprintf(stderr, "adcs-sim: --scenario FILE is required (--help)\n");
         return 2;
     }
-    if (sim_scenario_args(&sc, argc, argv, FLAGS, "adcs-sim", err, sizeof(err)) != 0) {
+    if (sim_scenario_args(&sc, argc, argv, opts, "adcs-sim", err, sizeof(err)) != 0) {
         (void)fprintf(stderr, "%s\n", err);
         return 2;
     }

@@ -49,7 +49,6 @@ static void usage(FILE *f)
 
 int main(int argc, char **argv)
 {
-    static const char *const FLAGS[] = {"--lockstep", "--no-csv", "--help", "-h", NULL};
     static sim_scenario_t sc;
     uint8_t key[SIM_LINK_KEY_BYTES];
     sim_table_node_opts_t o = {"ADCS", false, 1.0, 5.0, NULL, NULL};
@@ -68,41 +67,39 @@ int main(int argc, char **argv)
     lcm_t *lcm;
     int rc = 0;
     int i;
+    const char *speed_s = NULL;
+    const char *timeout_s = NULL;
+    const sim_cli_option_t opts[] = {{"--key", &key_path, NULL},     {"--lcm-url", &url, NULL},
+                                     {"--prefix", &o.prefix, NULL},  {"--log", &log_path, NULL},
+                                     {"--out", &out_dir, NULL},      {"--scenario", &scenario, NULL},
+                                     {"--speed", &speed_s, NULL},    {"--timeout", &timeout_s, NULL},
+                                     {"--lockstep", NULL, &o.lockstep}, {"--no-csv", NULL, &no_csv},
+                                     {"--set", NULL, NULL},          {"--seed", NULL, NULL},
+                                     {"--duration", NULL, NULL},     {NULL, NULL, NULL}};
+    const char *const names[2] = {"--speed", "--timeout"};
+    double *const values[2] = {&o.speed, &o.timeout_s};
+    int parsed = sim_cli_parse(argc, argv, opts, "adcs-table", NULL);
 
-    {
-        const char *speed_s = NULL;
-        const char *timeout_s = NULL;
-        const sim_cli_option_t opts[] = {{"--key", &key_path, NULL},     {"--lcm-url", &url, NULL},
-                                         {"--prefix", &o.prefix, NULL},  {"--log", &log_path, NULL},
-                                         {"--out", &out_dir, NULL},      {"--scenario", &scenario, NULL},
-                                         {"--speed", &speed_s, NULL},    {"--timeout", &timeout_s, NULL},
-                                         {"--lockstep", NULL, &o.lockstep}, {"--no-csv", NULL, &no_csv},
-                                         {"--set", NULL, NULL},          {"--seed", NULL, NULL},
-                                         {"--duration", NULL, NULL},     {NULL, NULL, NULL}};
-        const char *const names[2] = {"--speed", "--timeout"};
-        double *const values[2] = {&o.speed, &o.timeout_s};
-        int parsed = sim_cli_parse(argc, argv, opts, "adcs-table", NULL);
-        if (parsed == 1) {
-            usage(stdout);
-            return 0;
-        }
-        if (parsed != 0) {
-            return parsed;
-        }
-        for (i = 0; i < 2; i++) {
-            const char *v = (i == 0) ? speed_s : timeout_s;
-            if ((v != NULL) && ((sim_node_parse_number(v, values[i]) != 0) || !(*values[i] > 0.0) ||
-                                !(*values[i] <= 1e6))) {
-                (void)fprintf(stderr, "adcs-table: %s %s: a number in (0, 1e6]\n", names[i], v);
-                return 2;
-            }
+    if (parsed == 1) {
+        usage(stdout);
+        return 0;
+    }
+    if (parsed != 0) {
+        return parsed;
+    }
+    for (i = 0; i < 2; i++) {
+        const char *v = (i == 0) ? speed_s : timeout_s;
+        if ((v != NULL) && ((sim_node_parse_number(v, values[i]) != 0) || !(*values[i] > 0.0) ||
+                            !(*values[i] <= 1e6))) {
+            (void)fprintf(stderr, "adcs-table: %s %s: a number in (0, 1e6]\n", names[i], v);
+            return 2;
         }
     }
     if (scenario == NULL) {
         (void)fprintf(stderr, "adcs-table: --scenario FILE is required (--help)\n");
         return 2;
     }
-    if (sim_scenario_args(&sc, argc, argv, FLAGS, "adcs-table", err, sizeof(err)) != 0) {
+    if (sim_scenario_args(&sc, argc, argv, opts, "adcs-table", err, sizeof(err)) != 0) {
         (void)fprintf(stderr, "%s\n", err);
         return 2;
     }

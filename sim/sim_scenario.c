@@ -571,17 +571,17 @@ int sim_scenario_option(sim_scenario_t *sc, const char *opt, const char *value, 
     return rc;
 }
 
-static bool is_flag(const char *a, const char *const *flags)
+/** Whether a is one of the options without a value. */
+static bool is_flag(const char *a, const sim_cli_option_t *opts)
 {
     bool r = false;
-    size_t i;
-    for (i = 0U; (flags != NULL) && (flags[i] != NULL); i++) {
-        r = r || (strcmp(a, flags[i]) == 0);
+    for (; (opts != NULL) && (opts->name != NULL); opts++) {
+        r = r || ((opts->flag != NULL) && (strcmp(a, opts->name) == 0));
     }
     return r;
 }
 
-int sim_scenario_args(sim_scenario_t *sc, int argc, char **argv, const char *const *flags, const char *prog,
+int sim_scenario_args(sim_scenario_t *sc, int argc, char **argv, const sim_cli_option_t *opts, const char *prog,
                       char *err, size_t err_len)
 {
     char e[480];
@@ -590,7 +590,7 @@ int sim_scenario_args(sim_scenario_t *sc, int argc, char **argv, const char *con
 
     sim_scenario_default(sc);
     for (i = 1; (rc == 0) && (i + 1 < argc); i++) {
-        if (is_flag(argv[i], flags)) {
+        if (is_flag(argv[i], opts)) {
             continue;
         }
         if ((strcmp(argv[i], "--scenario") == 0) && (sim_scenario_load(sc, argv[i + 1], e, sizeof(e)) != 0)) {
@@ -600,7 +600,7 @@ int sim_scenario_args(sim_scenario_t *sc, int argc, char **argv, const char *con
         i++;
     }
     for (i = 1; (rc == 0) && (i + 1 < argc); i++) { /* the overrides, in order, after the file */
-        if (is_flag(argv[i], flags)) {
+        if (is_flag(argv[i], opts)) {
             continue;
         }
         if (sim_scenario_option(sc, argv[i], argv[i + 1], e, sizeof(e)) < 0) {

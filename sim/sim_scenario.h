@@ -142,24 +142,24 @@ int sim_scenario_read(sim_scenario_t *sc, FILE *f, const char *path, char *err, 
  */
 int sim_scenario_option(sim_scenario_t *sc, const char *opt, const char *value, char *err, size_t err_len);
 
-/**
- * @brief A program's scenario from its command line: the defaults, then the file
- *        of `--scenario FILE` (if given), then the overrides of sim_scenario_option()
- *        in order. Every other option is taken to have a value, except those in flags.
- * @param[in]  flags the program's options without a value (NULL-terminated), or NULL
- * @param[in]  prog  the program's name, for messages
- * @param[out] err   "PROG: reason" (a file's reason names FILE:LINE)
- * @return 0, or -1
- */
-int sim_scenario_args(sim_scenario_t *sc, int argc, char **argv, const char *const *flags, const char *prog,
-                      char *err, size_t err_len);
-
 /** One option of a program's command line (a table of them ends with a NULL name). */
 typedef struct {
     const char *name;   /**< "--key" */
     const char **value; /**< where an option with a value puts it; NULL when sim_scenario_args() reads it */
     bool *flag;         /**< for an option without a value: set true; NULL for an option with one */
 } sim_cli_option_t;
+
+/**
+ * @brief A program's scenario from its command line: the defaults, then the file
+ *        of `--scenario FILE` (if given), then the overrides of sim_scenario_option()
+ *        in order, on a command line sim_cli_parse() has read.
+ * @param[in]  opts  the program's options (those without a value are skipped), or NULL: all have one
+ * @param[in]  prog  the program's name, for messages
+ * @param[out] err   "PROG: reason" (a file's reason names FILE:LINE)
+ * @return 0, or -1
+ */
+int sim_scenario_args(sim_scenario_t *sc, int argc, char **argv, const sim_cli_option_t *opts, const char *prog,
+                      char *err, size_t err_len);
 
 /**
  * @brief Read a program's command line against its options. `--help` or `-h` asks for the
