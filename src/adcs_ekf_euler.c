@@ -267,6 +267,15 @@ static adcs_status_t propagate(const adcs_ekf_euler_t *self, adcs_vec3_t torque,
     return st;
 }
 
+/** Take a new state and covariance, roll and yaw wrapped into (-pi, pi]. */
+static void take_state(adcs_ekf_euler_t *self, const double *x, const double *p)
+{
+    (void)memcpy(self->x, x, NX * sizeof(double));
+    self->x[0] = adcs_wrap_pi(x[0]);
+    self->x[2] = adcs_wrap_pi(x[2]);
+    (void)memcpy(self->P, p, NX2 * sizeof(double));
+}
+
 adcs_status_t adcs_ekf_euler_predict(adcs_ekf_euler_t *self, adcs_vec3_t torque_B_Nm,
                                    adcs_vec3_t h_w_B_Nms, double dt_s)
 {
@@ -286,10 +295,7 @@ adcs_status_t adcs_ekf_euler_predict(adcs_ekf_euler_t *self, adcs_vec3_t torque_
         double p[NX2];
         st = propagate(self, torque_B_Nm, h_w_B_Nms, dt_s, x, p);
         if (st == ADCS_OK) {
-            x[0] = adcs_wrap_pi(x[0]);
-            x[2] = adcs_wrap_pi(x[2]);
-            (void)memcpy(self->x, x, sizeof(x));
-            (void)memcpy(self->P, p, sizeof(p));
+            take_state(self, x, p);
         }
     }
     return st;
@@ -377,10 +383,7 @@ adcs_status_t adcs_ekf_euler_update(adcs_ekf_euler_t *self, const double *nu, co
             st = ADCS_ERR_SINGULAR;
         }
         if (st == ADCS_OK) {
-            x[0] = adcs_wrap_pi(x[0]);
-            x[2] = adcs_wrap_pi(x[2]);
-            (void)memcpy(self->x, x, sizeof(x));
-            (void)memcpy(self->P, p, sizeof(p));
+            take_state(self, x, p);
         }
     }
     return st;
