@@ -287,6 +287,32 @@ int sim_table_sample(sim_table_t *tab, adcs_input_t *in)
     return 0;
 }
 
+bool sim_att_nees(adcs_quat_t q_true_BN, const adcs_output_t *out, double *nees)
+{
+    adcs_vec3_t e;
+    double l[9];
+    double x[3];
+    bool ok = out->estimated && ((out->health & ADCS_HEALTH_ESTIMATE_OK) != 0U) &&
+              (adcs_matn_cholesky(&out->att_cov_rad2.m[0][0], 3U, l) == ADCS_OK);
+
+    if (ok) {
+        if (out->estimator == ADCS_EST_MEKF) {
+            e = adcs_quat_to_rotvec(adcs_quat_error(q_true_BN, out->q_BN));
+        } else {
+            adcs_euler321_t t = adcs_quat_to_euler321(q_true_BN);
+            adcs_euler321_t h = adcs_quat_to_euler321(out->q_BN);
+            e = adcs_vec3(adcs_wrap_pi(t.roll_rad - h.roll_rad), t.pitch_rad - h.pitch_rad,
+                          adcs_wrap_pi(t.yaw_rad - h.yaw_rad));
+        }
+        /* P = L L^T (an unobserved axis's large variance makes P too ill-conditioned for a plain inverse) */
+        ok = (adcs_matn_cholesky_solve(l, e.v, 3U, 1U, x) == ADCS_OK);
+    }
+    if (ok) {
+        *nees = (e.v[0] * x[0]) + (e.v[1] * x[1]) + (e.v[2] * x[2]);
+    }
+    return ok;
+}
+
 int sim_table_apply(sim_table_t *tab, adcs_status_t st, const adcs_output_t *out, char *err, size_t err_len)
 {
     const sim_scenario_t *sc = tab->sc;
@@ -329,11 +355,12 @@ int sim_table_apply(sim_table_t *tab, adcs_status_t st, const adcs_output_t *out
         s->max_point_err_deg = fmax(s->max_point_err_deg, point_err);
     }
     if (t >= (sc->rms_from_s - 1e-9)) {
-        adcs_vec3_t e = adcs_quat_to_rotvec(adcs_quat_error(out->q_BN, plant->q_BN));
+        double nees;
         tab->sq += att_err * att_err;
         tab->nsq++;
-        for (i = 0U; i < 3U; i++) {
-            tab->nees += (e.v[i] * e.v[i]) / fmax(out->att_sigma_rad.v[i] * out->att_sigma_rad.v[i], 1e-30);
+        if (sim_att_nees(plant->q_BN, out, &nees)) {
+            tab->nees += nees;
+            tab->n_nees++;
         }
     }
     if ((s->bias_table_rows < 6) && (t >= (tab->next_table_s - 1e-9))) {
@@ -375,7 +402,8 @@ void sim_table_finish(sim_table_t *tab, sim_summary_t *sum)
                            ? ((tab->last_bad_s < 0.0) ? 0.0 : ((tab->last_bad_s + tab->dt_s) - tab->t_target_s))
                            : -1.0;
     s->rms_att_err_est_deg = (tab->nsq > 0L) ? sqrt(tab->sq / (double)tab->nsq) : 0.0;
-    s->nees_att_mean = (tab->nsq > 0L) ? (tab->nees / (double)tab->nsq) : 0.0;
+    s->nees_att_mean = (tab->n_nees > 0L) ? (tab->nees / (double)tab->n_nees) : 0.0;
+    s->nees_att_count = tab->n_nees;
     for (k = 0U; k < 3U; k++) {
         s->mag_bias_err_nT[k] = out->mag_bias_B_nT.v[k] - tab->sens.p.mag_bias_nT.v[k];
         s->com_est_um[k] = out->com_B_m.v[k] * 1e6;
@@ -667,6 +695,7 @@ int sim_run(const sim_scenario_t *sc, const char *csv_dir, sim_summary_t *sum, c
     rc = mc_run_all(sc, csv_dir, all, err, err_len);
     if (rc == 0) {
         double nees = 0.0;
+        long n_nees = 0L;
         *sum = all[0];
         sum->mc_pass = 0U;
         sum->mc_failed = 0U;
@@ -684,7 +713,8 @@ int sim_run(const sim_scenario_t *sc, const char *csv_dir, sim_summary_t *sum, c
             if (r > 0U) {
                 sum->safe_entries += one->safe_entries;
             }
-            nees += one->nees_att_mean;
+            nees += one->nees_att_mean * (double)one->nees_att_count; /* pooled over every instant */
+            n_nees += one->nees_att_count;
             if (mc_passed(sc, one)) {
                 sum->mc_pass++;
             } else {
@@ -694,7 +724,8 @@ int sim_run(const sim_scenario_t *sc, const char *csv_dir, sim_summary_t *sum, c
                 sum->mc_failed++;
             }
         }
-        sum->nees_att_mean = nees / (double)n;
+        sum->nees_att_mean = (n_nees > 0L) ? (nees / (double)n_nees) : 0.0;
+        sum->nees_att_count = n_nees;
         sum->mc_runs = n;
         for (r = 0U; r < n; r++) {
             v[r] = (all[r].settle_time_s < 0.0) ? HUGE_VAL : all[r].settle_time_s;
@@ -763,6 +794,7 @@ void sim_summary_print(FILE *f, const sim_scenario_t *sc, const sim_summary_t *s
     (void)fprintf(f, "safe_entries: %u\n", s->safe_entries);
     (void)fprintf(f, "refused_steps: %u\n", s->refused_steps);
     (void)fprintf(f, "nees_att_mean: %.3f\n", s->nees_att_mean);
+    (void)fprintf(f, "nees_att_count: %ld\n", s->nees_att_count);
     if (s->mc_runs > 0U) {
         unsigned k;
         (void)fprintf(f, "mc_runs: %u\nmc_pass: %u\nsuccess_rate: %.4f\n", s->mc_runs, s->mc_pass,

@@ -36,9 +36,11 @@ typedef struct {
     unsigned safe_entries;       /**< SAFE entries */
     unsigned refused_steps;      /**< steps adcs_step() refused (only after an injected clock jump) */
     double simulated_s;          /**< [s] simulated time */
-    double nees_att_mean;        /**< mean over the steps from rms_from_s of sum_i (e_i / sigma_i)^2, e the
-                                      rotation-vector error (truth to estimate), sigma the executive's
-                                      att_sigma_rad: a diagonal, small-angle NEES (3 when consistent) */
+    double nees_att_mean;        /**< mean NEES of the attitude, e^T P^-1 e, over the estimator instants from
+                                      rms_from_s with a running estimate: e the true attitude's error in the
+                                      estimator's own coordinates (3-2-1 angles for the EKFs, the MEKF's
+                                      rotation vector), P the executive's att_cov_rad2 (3 when consistent) */
+    long nees_att_count;         /**< the estimator instants in that mean (0: no figure) */
     unsigned mc_runs;            /**< Monte Carlo: runs */
     unsigned mc_pass;            /**< Monte Carlo: runs meeting the maneuver's figures (max_point_err_deg <=
                                       settle_tol, every wheel below mc_wheel_limit_rpm, no touch-down) */
@@ -94,11 +96,28 @@ typedef struct {
     double last_bad_s;        /**< [s] the last time the pointing error exceeded the tolerance */
     bool last_ok;             /**< the last step was within the tolerance */
     double sq;                /**< [deg^2] sum of squared estimate errors */
-    double nees;              /**< sum of the NEES terms */
     long nsq;                 /**< their count */
+    double nees;              /**< sum of the attitude NEES at the estimator instants */
+    long n_nees;              /**< their count */
     double next_table_s;      /**< [s] the bias report's next row */
     bool done;                /**< the run is over */
 } sim_table_t;
+
+/**
+ * @brief The attitude's NEES e^T P^-1 e at an estimator instant.
+ *
+ * e is the true attitude's error in the estimator's own error coordinates and P its
+ * att_cov_rad2: for the Euler-angle EKFs the 3-2-1 angles, true minus estimate (roll and yaw
+ * wrapped to (-pi, pi]); for the MEKF dtheta of q_true = dq(dtheta) (x) q_est. P is factored
+ * by Cholesky (an unobserved yaw's variance of pi^2 beside roll's 1e-7 rad^2 is too
+ * ill-conditioned for the adjugate inverse).
+ * @param[in]  q_true_BN the true attitude at the output's time
+ * @param[in]  out       the executive's output
+ * @param[out] nees      the NEES (written only on true)
+ * @return false (no figure) between estimator steps, without a running estimate
+ *         (ADCS_HEALTH_ESTIMATE_OK down) or for a covariance that is not positive definite
+ */
+bool sim_att_nees(adcs_quat_t q_true_BN, const adcs_output_t *out, double *nees);
 
 /** Set up a run's table. @return 0, or -1 (message in err) */
 int sim_table_init(sim_table_t *tab, const sim_scenario_t *sc, FILE *csv, char *err, size_t err_len);

@@ -102,6 +102,7 @@ static void step_body(adcs_t *s, const adcs_input_t *in, double dt, adcs_output_
     bool valid[N_SENSORS];
     adcs_wheels_cmd_t cmd;
     adcs_vec3_t rate;
+    bool estimated = !s->have_time || ((in->t_s - s->t_last_est_s) >= (s->config.estimator_period_s - 1e-9));
 
     validate_inputs(s, in, valid);
     s->gyro_invalid_run = valid[S_GYRO] ? 0U : (s->gyro_invalid_run + 1U);
@@ -109,7 +110,7 @@ static void step_body(adcs_t *s, const adcs_input_t *in, double dt, adcs_output_
         adcs_gate_command(s, &in->command);
     }
     rate = adcs_estimate_integrate_gyro(s, in, valid, dt);
-    if (!s->have_time || ((in->t_s - s->t_last_est_s) >= (s->config.estimator_period_s - 1e-9))) {
+    if (estimated) {
         double dt_est = s->have_time ? (in->t_s - s->t_last_est_s) : s->config.estimator_period_s;
         s->dq_gyro_ok = s->dq_gyro_ok && s->have_time;
         adcs_estimate_step(s, in, valid, dt_est);
@@ -125,7 +126,7 @@ static void step_body(adcs_t *s, const adcs_input_t *in, double dt, adcs_output_
     s->torque_sum_B = adcs_vec3_add(s->torque_sum_B, adcs_vec3_scale(cmd.torque_B_Nm, dt));
     s->t_last_s = in->t_s;
     s->have_time = true;
-    adcs_output_fill(s, &cmd, valid, out);
+    adcs_output_fill(s, &cmd, valid, estimated, out);
 }
 
 adcs_status_t adcs_step(adcs_t *self, const adcs_input_t *in, adcs_output_t *out)

@@ -153,8 +153,10 @@ adcs_vec3_t adcs_modes_torque(adcs_t *s, const bool *valid, double dt);
  * @param[in]  s     executive state after the step
  * @param[in]  cmd   the wheel command of the step
  * @param[in]  valid each sensor's validity this step
+ * @param[in]  estimated whether this step ran the estimator
  * @param[out] out   the output
  */
-void adcs_output_fill(const adcs_t *s, const adcs_wheels_cmd_t *cmd, const bool *valid, adcs_output_t *out);
+void adcs_output_fill(const adcs_t *s, const adcs_wheels_cmd_t *cmd, const bool *valid, bool estimated,
+                      adcs_output_t *out);
 
 #endif /* ADCS_EXEC_H */

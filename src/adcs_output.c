@@ -7,39 +7,45 @@
 #include <math.h>
 #include <string.h>
 
-void adcs_output_fill(const adcs_t *s, const adcs_wheels_cmd_t *cmd, const bool *valid, adcs_output_t *out)
+void adcs_output_fill(const adcs_t *s, const adcs_wheels_cmd_t *cmd, const bool *valid, bool estimated,
+                      adcs_output_t *out)
 {
     adcs_output_t o;
-    const double *p = NULL;
+    const double *p = s->mekf.P; /* the attitude filter's covariance, row-major, nx states */
+    size_t nx = ADCS_MEKF_NX;
 
     (void)memset(&o, 0, sizeof(o));
     (void)memcpy(o.wheel_torque_Nm, cmd->torque_Nm, sizeof(o.wheel_torque_Nm));
     o.mode = s->mode;
     o.estimator = s->estimator;
+    o.estimated = estimated;
     o.q_BN = s->q_est_BN;
     o.euler = adcs_quat_to_euler321(s->q_est_BN);
     o.omega_B_radps = s->omega_est_B;
     if (s->estimator == ADCS_EST_SVD_EKF) {
         p = s->ekf_svd.core.P;
+        nx = ADCS_EKF_EULER_NX;
     } else if (s->estimator == ADCS_EST_CONV_EKF) {
         p = s->ekf_conv.core.P;
+        nx = ADCS_EKF_EULER_NX;
     } else {
-        p = NULL;
+        /* the MEKF's */
     }
     for (size_t i = 0U; i < 3U; i++) {
-        if (p != NULL) {
-            o.att_sigma_rad.v[i] = sqrt(p[(i * 7U)]);
-            o.rate_sigma_radps.v[i] = sqrt(p[((i + 3U) * 7U)]);
+        for (size_t j = 0U; j < 3U; j++) {
+            o.att_cov_rad2.m[i][j] = p[(i * nx) + j]; /* the attitude block leads in every filter */
+        }
+        o.att_sigma_rad.v[i] = sqrt(p[i * (nx + 1U)]);
+        o.rate_sigma_radps.v[i] = sqrt(p[(i + 3U) * (nx + 1U)]); /* the rate's (EKFs), the gyro bias's (MEKF) */
+        if (nx == ADCS_EKF_EULER_NX) {
             o.mag_bias_B_nT.v[i] = s->biaskf.bias_B_nT.v[i];
             o.mag_bias_sigma_nT.v[i] = sqrt(s->biaskf.P_nT2.m[i][i]);
         } else {
-            o.att_sigma_rad.v[i] = sqrt(s->mekf.P[i * 10U]);
-            o.rate_sigma_radps.v[i] = sqrt(s->mekf.P[(i + 3U) * 10U]);
             o.mag_bias_B_nT.v[i] = s->mekf.bias_mag_nT.v[i];
-            o.mag_bias_sigma_nT.v[i] = sqrt(s->mekf.P[(i + 6U) * 10U]);
+            o.mag_bias_sigma_nT.v[i] = sqrt(p[(i + 6U) * (nx + 1U)]);
         }
         o.com_sigma_m.v[i] = sqrt(s->com.P_m2.m[i][i]);
-        o.gyro_bias_sigma_radps.v[i] = s->mekf.started ? sqrt(s->mekf.P[(i + 3U) * 10U]) : 0.0;
+        o.gyro_bias_sigma_radps.v[i] = s->mekf.started ? sqrt(s->mekf.P[(i + 3U) * (ADCS_MEKF_NX + 1U)]) : 0.0;
     }
     o.gyro_bias_B_radps = adcs_estimate_gyro_bias(s);
     o.com_B_m = s->com.r_cm_B_m;

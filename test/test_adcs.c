@@ -571,6 +571,54 @@ static void test_paper_maneuver_with_every_estimator(void **state)
 }
 
 /*
+ * The attitude covariance in the output is the filter's own: the leading 3 x 3 block of the
+ * estimator's P (the Euler-angle EKFs' 6 x 6, the MEKF's 9 x 9), its diagonal the sigmas; and
+ * `estimated` marks the steps that ran the estimator: the first and then every tenth of the
+ * 0.1 s steps (1 Hz), where q_BN is the filter's own posterior.
+ */
+static void test_output_covariance_and_estimator_instants(void **state)
+{
+    static adcs_t a;
+    int e;
+    (void)state;
+    for (e = 0; e < 3; e++) {
+        adcs_config_t cfg;
+        world_t w;
+        int k;
+        int n_est = 0;
+        adcs_config_defaults(&cfg);
+        cfg.estimator = (adcs_estimator_t)e;
+        world_init(&w, adcs_vec3(0.0, 0.0, 0.0), 11U);
+        assert_status(adcs_init(&a, &cfg, NULL), ADCS_OK);
+        for (k = 0; k < 60; k++) {
+            adcs_output_t out = loop_step(&w, &a, NULL);
+            const double *p = (e == (int)ADCS_EST_SVD_EKF)    ? a.ekf_svd.core.P
+                              : (e == (int)ADCS_EST_CONV_EKF) ? a.ekf_conv.core.P
+                                                              : a.mekf.P;
+            size_t nx = (e == (int)ADCS_EST_MEKF) ? ADCS_MEKF_NX : ADCS_EKF_EULER_NX;
+            size_t i;
+            size_t j;
+            assert_true(out.estimated == ((k % 10) == 0));
+            n_est += out.estimated ? 1 : 0;
+            for (i = 0U; i < 3U; i++) {
+                for (j = 0U; j < 3U; j++) {
+                    assert_close(out.att_cov_rad2.m[i][j], p[(i * nx) + j], 0.0);
+                    assert_close(out.att_cov_rad2.m[i][j], out.att_cov_rad2.m[j][i], 1e-18);
+                }
+                assert_close(out.att_sigma_rad.v[i] * out.att_sigma_rad.v[i], out.att_cov_rad2.m[i][i],
+                             1e-12 * out.att_cov_rad2.m[i][i]);
+            }
+            if (out.estimated && (k > 0) && (e != (int)ADCS_EST_MEKF)) {
+                const double *xs = (e == (int)ADCS_EST_SVD_EKF) ? a.ekf_svd.core.x : a.ekf_conv.core.x;
+                adcs_euler321_t x = {xs[0], xs[1], xs[2]};
+                assert_true(adcs_quat_angle_between(out.q_BN, adcs_euler321_to_quat(x)) < 1e-12);
+            }
+        }
+        assert_int_equal(n_est, 6);
+    }
+}
+
+/*
  * A gyro bias of the Monte Carlo's size (2e-4 rad/s is 41 deg/h): with the SVD-aided and the
  * conventional EKF the tracker beside them (the MEKF on the Sun-and-gravity attitude) learns
  * it within the 90 s, as the MEKF estimator does itself; the bias-corrected gyro keeps the
@@ -993,6 +1041,7 @@ int main(void)
         cmocka_unit_test(test_modes_and_transitions),
         cmocka_unit_test(test_every_transition),
         cmocka_unit_test(test_paper_maneuver_with_every_estimator),
+        cmocka_unit_test(test_output_covariance_and_estimator_instants),
         cmocka_unit_test(test_gyro_bias_learnt_in_the_loop),
         cmocka_unit_test(test_gyro_bias_kept_across_resets),
         cmocka_unit_test(test_night_magnetometer_and_gravity),

@@ -91,6 +91,8 @@ static void test_other_types_round_trip_and_refuse_truncation(void **state)
     out.com_B_m = adcs_vec3(28e-6, 22e-6, 17e-6);
     out.counters.safe_entries = 3U;
     out.health = 0x3FU;
+    out.estimated = true;
+    out.att_cov_rad2 = (adcs_mat3_t){{{4e-6, 1e-6, 2e-7}, {1e-6, 2e-6, -3e-7}, {2e-7, -3e-7, 9.0}}};
     sim_lcm_telemetry(&out, NULL, 7, 1.5, &tm);
     n = adcs_telemetry_t_encoded_size(&tm);
     assert_int_equal(adcs_telemetry_t_encode(buf, 0, (int)sizeof(buf), &tm), n);
@@ -99,6 +101,12 @@ static void test_other_types_round_trip_and_refuse_truncation(void **state)
     assert_memory_equal(&tm, &tm2, sizeof(tm));
     assert_int_equal(tm2.counters[7], 3);
     assert_close(tm2.com_B_m[1], 22e-6, 0.0);
+    {
+        adcs_output_t back;
+        sim_lcm_to_output(&tm2, &back);
+        assert_true(back.estimated);
+        assert_memory_equal(&back.att_cov_rad2, &out.att_cov_rad2, sizeof(out.att_cov_rad2)); /* row-major, whole */
+    }
     for (len = 0; len < n; len++) {
         assert_true(adcs_telemetry_t_decode(buf, 0, len, &tm2) < 0);
     }

@@ -76,6 +76,10 @@ static void test_estimators(void **state)
         /* Fig. 9: RMS estimation error <= 1 deg after 30 s */
         assert_true(s.rms_att_err_est_deg <= 1.0);
         assert_true(s.max_point_err_deg <= 0.5);
+        /* the NEES at the 1 Hz estimator's instants from 30 s to 90 s, not at the 10 Hz steps */
+        assert_int_equal(s.nees_att_count, 61);
+        print_message("%-22s attitude NEES %.3f over %ld estimator instants\n", names[i], s.nees_att_mean,
+                      s.nees_att_count);
         if (i < 2U) {
             /* the injected (2000, 3000, 1000) nT bias is learnt in the loop: within 4 x the
              * 0.25 sigma = 25 nT floor of the filter per axis */
@@ -85,6 +89,51 @@ static void test_estimators(void **state)
             }
         }
     }
+}
+
+/*
+ * The consistency figure by hand: e^T P^-1 e in each estimator's own error coordinates with a
+ * covariance that is not diagonal, and no figure between estimator steps, without a running
+ * estimate or for a covariance that is not positive definite.
+ */
+static void test_att_nees_by_hand(void **state)
+{
+    adcs_output_t out;
+    adcs_euler321_t est = {0.1, 0.2, 3.1};
+    adcs_euler321_t tru = {0.102, 0.199, 3.11 - (2.0 * ADCS_PI)}; /* yaw across +-pi: wrapped to +0.01 */
+    adcs_quat_t q_true;
+    double nees = -1.0;
+    (void)state;
+    (void)memset(&out, 0, sizeof(out));
+    out.estimator = ADCS_EST_SVD_EKF;
+    out.estimated = true;
+    out.health = ADCS_HEALTH_ESTIMATE_OK;
+    out.q_BN = adcs_euler321_to_quat(est);
+    out.att_cov_rad2 = (adcs_mat3_t){{{4e-6, 1e-6, 0.0}, {1e-6, 2e-6, 0.0}, {0.0, 0.0, 1e-4}}};
+    /* e = (0.002, -0.001, 0.01): roll-pitch block 16/7 (its inverse [[2, -1], [-1, 4]] / 7e-6), yaw 1 */
+    assert_true(sim_att_nees(adcs_euler321_to_quat(tru), &out, &nees));
+    assert_close(nees, (16.0 / 7.0) + 1.0, 1e-6);
+    /* the MEKF: dtheta = (0.003, -0.002, 0.001) of q_true = dq (x) q_est, P = diag(1, 4, 1) 1e-6 */
+    out.estimator = ADCS_EST_MEKF;
+    out.att_cov_rad2 = (adcs_mat3_t){{{1e-6, 0.0, 0.0}, {0.0, 4e-6, 0.0}, {0.0, 0.0, 1e-6}}};
+    q_true = adcs_quat_mul(adcs_quat_from_rotvec(adcs_vec3(0.003, -0.002, 0.001)), out.q_BN);
+    assert_true(sim_att_nees(q_true, &out, &nees));
+    assert_close(nees, 9.0 + 1.0 + 1.0, 1e-6);
+    /* the same error read as Euler angles would be another figure: the coordinates matter */
+    out.estimator = ADCS_EST_CONV_EKF;
+    assert_true(sim_att_nees(q_true, &out, &nees));
+    assert_true(fabs(nees - 11.0) > 0.5);
+    /* no figure, and nees untouched */
+    nees = -1.0;
+    out.estimated = false;
+    assert_false(sim_att_nees(q_true, &out, &nees));
+    out.estimated = true;
+    out.health = 0U;
+    assert_false(sim_att_nees(q_true, &out, &nees));
+    out.health = ADCS_HEALTH_ESTIMATE_OK;
+    out.att_cov_rad2.m[1][1] = -1e-6;
+    assert_false(sim_att_nees(q_true, &out, &nees));
+    assert_close(nees, -1.0, 0.0);
 }
 
 static void test_mag_calibration_noise_free(void **state)
@@ -287,6 +336,7 @@ int main(void)
         cmocka_unit_test(test_maneuver),
         cmocka_unit_test(test_successive),
         cmocka_unit_test(test_estimators),
+        cmocka_unit_test(test_att_nees_by_hand),
         cmocka_unit_test(test_mag_calibration_noise_free),
         cmocka_unit_test(test_mag_calibration_with_noise),
         cmocka_unit_test(test_friction_compensated),

@@ -241,7 +241,16 @@ typedef struct {
     adcs_quat_t q_BN;                        /**< attitude estimate */
     adcs_euler321_t euler;                   /**< [rad] the same as 3-2-1 angles */
     adcs_vec3_t omega_B_radps;               /**< [rad/s] body rate estimate */
-    adcs_vec3_t att_sigma_rad;               /**< [rad] attitude sigma per axis (covariance diagonal) */
+    bool estimated;                          /**< this step ran the estimator (its period had elapsed): q_BN and
+                                                  att_cov_rad2 are then the filter's posterior at this step's t_s;
+                                                  between estimator steps q_BN is carried with the gyro and
+                                                  att_cov_rad2 stays the last estimator step's */
+    adcs_mat3_t att_cov_rad2;                /**< [rad^2] the attitude error's covariance in the estimator's own
+                                                  error coordinates: for the Euler-angle EKFs the 3-2-1 angles'
+                                                  errors (roll, pitch, yaw: true minus estimate); for the MEKF the
+                                                  body rotation vector dtheta of q_true = dq(dtheta) (x) q_BN */
+    adcs_vec3_t att_sigma_rad;               /**< [rad] attitude sigma per axis: the square roots of
+                                                  att_cov_rad2's diagonal, in the same coordinates */
     adcs_vec3_t rate_sigma_radps;            /**< [rad/s] rate sigma per axis (the EKFs); gyro-bias sigma (the MEKF) */
     adcs_vec3_t mag_bias_B_nT;               /**< [nT] magnetometer bias estimate */
     adcs_vec3_t mag_bias_sigma_nT;           /**< [nT] its sigma */

@@ -90,6 +90,10 @@ void sim_lcm_telemetry(const adcs_output_t *out, const sim_link_counters_t *link
     msg->euler_rad[1] = out->euler.pitch_rad;
     msg->euler_rad[2] = out->euler.yaw_rad;
     put3(msg->omega_B_radps, out->omega_B_radps);
+    msg->estimated = out->estimated ? 1 : 0;
+    for (i = 0U; i < 9U; i++) {
+        msg->att_cov_rad2[i] = out->att_cov_rad2.m[i / 3U][i % 3U];
+    }
     put3(msg->att_sigma_rad, out->att_sigma_rad);
     put3(msg->rate_sigma_radps, out->rate_sigma_radps);
     put3(msg->mag_bias_B_nT, out->mag_bias_B_nT);
@@ -143,6 +147,10 @@ void sim_lcm_to_output(const adcs_telemetry_t *msg, adcs_output_t *out)
     out->euler.pitch_rad = msg->euler_rad[1];
     out->euler.yaw_rad = msg->euler_rad[2];
     out->omega_B_radps = get3(msg->omega_B_radps);
+    out->estimated = msg->estimated != 0;
+    for (i = 0U; i < 9U; i++) {
+        out->att_cov_rad2.m[i / 3U][i % 3U] = msg->att_cov_rad2[i];
+    }
     out->att_sigma_rad = get3(msg->att_sigma_rad);
     out->rate_sigma_radps = get3(msg->rate_sigma_radps);
     out->mag_bias_B_nT = get3(msg->mag_bias_B_nT);
