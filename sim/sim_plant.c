@@ -49,6 +49,8 @@ void sim_plant_params_ideal(sim_plant_params_t *p, adcs_vec3_t r_cm_B_m)
 int sim_plant_init(sim_plant_t *s, const sim_plant_params_t *p, adcs_quat_t q_BN, adcs_vec3_t omega_B_radps,
                    double wheel_radps)
 {
+    adcs_mat3_t J_body;
+    double l[3][3];
     size_t i;
 
     if ((p->dt_s <= 0.0) || (p->wheel.time_constant_s <= 0.0) || (p->wheel.inertia_kgm2 <= 0.0) ||
@@ -57,7 +59,12 @@ int sim_plant_init(sim_plant_t *s, const sim_plant_params_t *p, adcs_quat_t q_BN
     }
     (void)memset(s, 0, sizeof(*s));
     s->p = *p;
-    if (adcs_mat3_inverse(p->J_B_kgm2, &s->J_inv) != ADCS_OK) {
+    J_body = p->J_B_kgm2; /* without the rotors' spin inertia, which W's equations carry */
+    for (i = 0U; i < SIM_WHEELS; i++) {
+        J_body.m[i][i] -= p->wheel.inertia_kgm2;
+    }
+    if ((adcs_matn_cholesky(&J_body.m[0][0], 3U, &l[0][0]) != ADCS_OK) ||
+        (adcs_mat3_inverse(J_body, &s->J_inv) != ADCS_OK)) { /* positive definite, and invertible */
         return -1;
     }
     if (adcs_quat_normalise(q_BN, &s->q_BN) != ADCS_OK) {
@@ -157,6 +164,7 @@ static void deriv(const sim_plant_t *s, const double *x, const double *cmd, doub
     double d[3];
     double L[3];
     double wxL[3];
+    double tau[SIM_WHEELS];
     size_t i;
 
     for (i = 0U; i < SIM_WHEELS; i++) {
@@ -168,13 +176,11 @@ static void deriv(const sim_plant_t *s, const double *x, const double *cmd, doub
         double u = W / wp->coulomb_smooth_radps;
         double f = wp->friction_scale[i] * ((wp->viscous_Nm_per_radps * W) + (wp->coulomb_Nm * (u / sqrt(1.0 + (u * u)))));
         double drive = clamp(tm, emf);
-        double tau;
         if (fabs(W) < wp->deadband_radps) {
             drive *= wp->deadband_gain; /* no commutation: open loop */
         }
-        tau = drive - f;
-        n[i] -= tau; /* the rotor's torque reacts on the body (wheel i on body axis i) */
-        dx[7U + i] = tau * s->inv_inertia;
+        tau[i] = drive - f;
+        n[i] -= tau[i]; /* the rotor's torque reacts on the body (wheel i on body axis i) */
         dx[10U + i] = (target - tm) * s->inv_time_constant;
     }
     /* the local vertical (down) in B, A_BN (0, 0, 1), the third column of A_BN (scalar-last q):
@@ -209,7 +215,11 @@ static void deriv(const sim_plant_t *s, const double *x, const double *cmd, doub
     for (i = 0U; i < 3U; i++) {
         n[i] -= wxL[i];
     }
-    mv(&s->J_inv, n, &dx[4]);
+    mv(&s->J_inv, n, &dx[4]); /* (J - I_w 1)^-1: the body without the rotors' spin inertia */
+    for (i = 0U; i < SIM_WHEELS; i++) {
+        /* I_w (dW/dt + dw_i/dt) = tau: W is relative, the rotor's inertial rate is W + w_i */
+        dx[7U + i] = (tau[i] * s->inv_inertia) - dx[4U + i];
+    }
     /* dq/dt = 1/2 [w; 0] (x) q, scalar last */
     dx[0] = 0.5 * (((w[0] * q[3]) + (w[2] * q[1])) - (w[1] * q[2]));
     dx[1] = 0.5 * (((w[1] * q[3]) + (w[0] * q[2])) - (w[2] * q[0]));

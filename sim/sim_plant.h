@@ -7,13 +7,16 @@
  * Frames: N is local NED at the lab site (Earth rate neglected), B the body;
  * the attitude is q_BN (scalar last, A_BN maps N to B, doc/conventions.md).
  *
- * Dynamics (B components):
- *   J dw/dt  = -w x (J w + h_w) - sum_i tau_i a_i + N_g + N_d
- *   I_w dW_i/dt = tau_i,   tau_i = tau_m,i - f_i(W_i)   (the torque on rotor i)
+ * Dynamics (B components; W_i the speed of rotor i relative to the body, as its
+ * tachometer reads it, a_i = e_i its axis):
+ *   (J - I_w 1) dw/dt = -w x (J w + h_w) - sum_i tau_i a_i + N_g + N_d
+ *   I_w (dW_i/dt + a_i . dw/dt) = tau_i,   tau_i = tau_m,i - f_i(W_i)   (the torque on rotor i)
  *   h_w = I_w sum_i W_i a_i,   dq/dt = 1/2 [w; 0] (x) q
  *   N_g = r_cm x (m g_B),  g_B = A_BN (0, 0, g)
- * The rotor's net torque tau_i reacts on the body (minus sign), so with
- * N_g = N_d = 0 the total angular momentum A_BN^T (J w + h_w) is constant.
+ * J is the whole table's inertia, rotors included; the rotor's inertial rate about
+ * its axis is W_i + w_i. The rotor's net torque tau_i reacts on the body (minus
+ * sign), so with N_g = N_d = 0 the total angular momentum A_BN^T (J w + h_w) is
+ * constant. Friction, the back-EMF and the dead band act on the relative W_i.
  *
  * Wheel motor (the T-Motor U7 KV420 figures of doc/validation.md): the
  * driver's torque set point tau_m follows the command through a first-order
@@ -66,7 +69,8 @@ typedef struct {
 
 /** Table parameters. */
 typedef struct {
-    adcs_mat3_t J_B_kgm2;         /**< [kg m^2] inertia of the table without the rotors' spin */
+    adcs_mat3_t J_B_kgm2;         /**< [kg m^2] inertia of the whole table about the rotation centre, rotors
+                                       included (the paper's figure, the flight software's J) */
     double mass_kg;               /**< [kg] table mass M */
     double balance_mass_kg;       /**< [kg] one fine balance mass m_b */
     bool gravity_torque;          /**< model N_g */
@@ -82,7 +86,7 @@ typedef struct {
 /** Plant state. */
 typedef struct {
     sim_plant_params_t p;            /**< parameters */
-    adcs_mat3_t J_inv;               /**< J^-1 */
+    adcs_mat3_t J_inv;               /**< (J - I_w 1)^-1: the body's inertia without the rotors' spin inertia */
     double inv_inertia;              /**< [1/(kg m^2)] 1 / I_w */
     double inv_time_constant;        /**< [1/s] 1 / the motor's time constant */
     double inv_resistance;           /**< [1/ohm] 1 / R */

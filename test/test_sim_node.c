@@ -267,7 +267,7 @@ static int encode(const adcs_ground_cmd_t *m, uint8_t *buf)
 static void test_gate_refusals(void **state)
 {
     static rig_t r;
-    uint8_t buf[512];
+    uint8_t buf[1024];
     uint8_t other[SIM_LINK_KEY_BYTES];
     adcs_ground_cmd_t m;
     adcs_telemetry_t tm;
@@ -387,7 +387,7 @@ static void test_out_of_range_value_refused_by_the_executive(void **state)
 static void test_no_key_refuses_everything(void **state)
 {
     static rig_t r;
-    uint8_t buf[512];
+    uint8_t buf[1024];
     adcs_ground_cmd_t m;
     int n;
     (void)state;

@@ -73,10 +73,12 @@ static void test_pendulum_period(void **state)
     p.J_B_kgm2 = (adcs_mat3_t){{{0.6953, 0.0, 0.0}, {0.0, 0.6075, 0.0}, {0.0, 0.0, 1.1724}}};
     p.r_cm0_B_m = adcs_vec3(0.0, 0.0, L);
     p.dt_s = 0.001;
+    p.wheel.coulomb_Nm = 0.0; /* free rotors: they keep their inertial rate and do not swing with the body, */
+    p.wheel.viscous_Nm_per_radps = 0.0; /* so the pendulum's inertia is J_xx - I_w */
     assert_int_equal(sim_plant_init(&s, &p, adcs_euler321_to_quat((adcs_euler321_t){1.0 * DEG, 0.0, 0.0}),
                                     adcs_vec3(0.0, 0.0, 0.0), 0.0),
                      0);
-    T_expected = 2.0 * ADCS_PI * sqrt(0.6953 / (p.mass_kg * SIM_G_MPS2 * L)) * (1.0 + ((DEG * DEG) / 16.0));
+    T_expected = 2.0 * ADCS_PI * sqrt((0.6953 - p.wheel.inertia_kgm2) / (p.mass_kg * SIM_G_MPS2 * L)) * (1.0 + ((DEG * DEG) / 16.0));
     roll_prev = adcs_quat_to_euler321(s.q_BN).roll_rad;
     for (k = 0; (k < 200000) && (n < 8); k++) {
         double roll;

@@ -192,10 +192,12 @@ static void test_drag_bearing_deadband_by_hand(void **state)
     sim_plant_params_t p;
     const double zero[3] = {0.0, 0.0, 0.0};
     const double w0 = 0.1;
+    double j_body;
     double expect;
     adcs_vec3_t w;
     (void)state;
-    /* drag alone, diagonal J, spinning about z: J_zz dw/dt = -c w^2 over one 10-ms step */
+    /* drag alone, diagonal J, spinning about z: (J_zz - I_w) dw/dt = -c w^2 over one 10-ms step (the
+     * free rotors keep their inertial rate: the body decelerates without their spin inertia) */
     sim_plant_params_default(&p);
     p.J_B_kgm2 = adcs_mat3_identity();
     p.gravity_torque = false;
@@ -204,15 +206,16 @@ static void test_drag_bearing_deadband_by_hand(void **state)
     p.drag_Nms2 = 1e-3;
     assert_int_equal(sim_plant_init(&s, &p, adcs_quat_identity(), adcs_vec3(0.0, 0.0, w0), 0.0), 0);
     sim_plant_advance(&s, zero, 0.01);
-    expect = w0 / (1.0 + (p.drag_Nms2 * w0 * 0.01)); /* dw/dt = -c w^2: w0 / (1 + c w0 t) */
+    j_body = 1.0 - p.wheel.inertia_kgm2;
+    expect = w0 / (1.0 + (p.drag_Nms2 * w0 * 0.01 / j_body)); /* dw/dt = -(c / J) w^2: w0 / (1 + c w0 t / J) */
     assert_close(s.omega_BN_B_radps.v[2], expect, 1e-12);
-    /* the bearing's torque about the vertical, level and at rest: dw_z/dt = tau_b / J_zz */
+    /* the bearing's torque about the vertical, level and at rest: dw_z/dt = tau_b / (J_zz - I_w) */
     p.drag_Nms2 = 0.0;
     p.bearing_torque_Nm = 1e-5;
     assert_int_equal(sim_plant_init(&s, &p, adcs_quat_identity(), adcs_vec3(0.0, 0.0, 0.0), 0.0), 0);
     sim_plant_advance(&s, zero, 1.0);
     w = s.omega_BN_B_radps;
-    assert_close(w.v[2], 1e-5, 1e-12);
+    assert_close(w.v[2], 1e-5 / j_body, 1e-12);
     assert_close(w.v[0], 0.0, 1e-15);
     /* the dead band: a wheel inside it makes deadband_gain of the torque, outside all of it */
     p.bearing_torque_Nm = 0.0;
@@ -220,7 +223,8 @@ static void test_drag_bearing_deadband_by_hand(void **state)
     p.wheel.deadband_gain = 0.5;
     {
         /* 1e-3 N m: 1.33 rad/s^2 outside the band, half inside, measured from 0.2 s (the driver's
-         * 20-ms lag settled) to 0.6 s; the wheel stays inside (50 RPM + 2.5 RPM) */
+         * 20-ms lag settled) to 0.6 s; the wheel stays inside (50 RPM + 2.5 RPM). Relative to the body,
+         * which turns the other way at tau / (J_xx - I_w) */
         const double cmd[3] = {1e-3, 0.0, 0.0};
         const double w_start[2] = {50.0 * ADCS_RADPS_PER_RPM, 500.0 * ADCS_RADPS_PER_RPM};
         const double gain[2] = {0.5, 1.0};
@@ -231,7 +235,8 @@ static void test_drag_bearing_deadband_by_hand(void **state)
             sim_plant_advance(&s, cmd, 0.2);
             w1 = s.wheel_radps[0];
             sim_plant_advance(&s, cmd, 0.4);
-            assert_close((s.wheel_radps[0] - w1) / 0.4, gain[c] * cmd[0] / p.wheel.inertia_kgm2, 1e-3);
+            assert_close((s.wheel_radps[0] - w1) / 0.4,
+                         gain[c] * cmd[0] * ((1.0 / p.wheel.inertia_kgm2) + (1.0 / j_body)), 1e-3);
         }
     }
 }

@@ -425,12 +425,15 @@ static void check_estimators(ctx_t *c)
 
 /**
  * The recorded adcs_step() sequence (a maneuver with each estimator) replayed,
- * every compared output against the host's: |t - h| <= 1e-9 max(|h|, 1e-6).
+ * every compared output against the host's: |t - h| <= 1e-9 max(|h|, floor), the
+ * floor 1 for the unit quaternion's four components (an element near zero has no
+ * relative figure: 1e-9 of the unit is 2e-9 rad) and 1e-6 for the others.
  */
 static void check_replay(ctx_t *c)
 {
     static adcs_t adcs; /* 6 kB: not on the stack */
     double worst = 0.0;
+    uint32_t worst_at = 0U; /* step * 100 + output index */
     uint32_t bad = 0U;
     int ok = (adcs_init(&adcs, NULL, NULL) == ADCS_OK);
     double last[REPLAY_OUT_DOUBLES];
@@ -443,9 +446,12 @@ static void check_replay(ctx_t *c)
         replay_out_values(&out, last);
         for (uint32_t j = 0U; j < REPLAY_OUT_DOUBLES; j++) {
             double h = replay_steps[k].out[j];
-            double scale = fmax(fabs(h), 1e-6);
+            double scale = fmax(fabs(h), ((j >= 3U) && (j <= 6U)) ? 1.0 : 1e-6); /* q_BN at 3..6 */
             double rel = fabs(last[j] - h) / scale;
-            worst = fmax(worst, rel);
+            if (rel > worst) {
+                worst = rel;
+                worst_at = (k * 100U) + j;
+            }
             if (!(rel <= 1e-9)) {
                 bad++;
             }
@@ -455,6 +461,7 @@ static void check_replay(ctx_t *c)
     emit_value(c, "replay_last_q1", last[3]);
     emit_value(c, "replay_last_torque_x", last[0]);
     emit_info(c, "replay_worst_rel", worst);
+    emit_info(c, "replay_worst_at", (double)worst_at);
     emit_check(c, "replay_matches_host_1e-9", ok && (bad == 0U) && (replay_count >= 600U));
 }
 
