@@ -383,6 +383,9 @@ int sim_table_apply(sim_table_t *tab, adcs_status_t st, const adcs_output_t *out
         if (plant->touched_down) {
             s->touched_down = 1;
             s->touchdown_time_s = plant->t_s;
+            /* the run ends here, perhaps before the check window: its pointing error is the one it fell with */
+            s->max_point_err_deg =
+                fmax(s->max_point_err_deg, adcs_quat_angle_between(plant->q_BN, out->q_target_RN) / DEG);
             tab->done = true;
         }
     } else {
@@ -709,7 +712,9 @@ int sim_run(const sim_scenario_t *sc, const char *csv_dir, sim_summary_t *sum, c
             sum->max_point_err_deg = fmax(sum->max_point_err_deg, one->max_point_err_deg);
             sum->final_point_err_deg = fmax(sum->final_point_err_deg, one->final_point_err_deg);
             sum->final_att_err_est_deg = fmax(sum->final_att_err_est_deg, one->final_att_err_est_deg);
-            sum->touched_down |= one->touched_down;
+            if (r > 0U) {
+                sum->touched_down += one->touched_down; /* the runs that touched down */
+            }
             if (r > 0U) {
                 sum->safe_entries += one->safe_entries;
             }

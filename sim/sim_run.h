@@ -20,7 +20,9 @@ typedef struct {
                                       settle_tol_deg to the end; -1 when it never does or there is no target */
     double max_wheel_rpm;        /**< [RPM] largest |wheel speed| of the run */
     double rms_att_err_est_deg;  /**< [deg] RMS of the estimate's error (truth vs estimate) from rms_from_s */
-    double max_point_err_deg;    /**< [deg] largest pointing error (truth vs target) from point_check_from_s */
+    double max_point_err_deg;    /**< [deg] largest pointing error (truth vs target) from point_check_from_s;
+                                      a run that touches down counts the error it touched down with,
+                                      whenever that was */
     double final_point_err_deg;  /**< [deg] pointing error at the end */
     double final_att_err_est_deg; /**< [deg] estimate error at the end */
     double mag_bias_err_nT[3];   /**< [nT] bias estimate minus truth at the end, per body axis */
@@ -30,7 +32,7 @@ typedef struct {
     double com_initial_um;       /**< [um] |CoM offset| at the start */
     double com_residual_um;      /**< [um] |CoM offset| at the end (after any balance events) */
     double com_est_um[3];        /**< [um] the executive's CoM estimate at the end */
-    int touched_down;            /**< 1 when the bearing reached its tilt limit */
+    int touched_down;            /**< 1 when the bearing reached its tilt limit (Monte Carlo: the runs that did) */
     double touchdown_time_s;     /**< [s] when (-1: never) */
     int final_mode;              /**< adcs_mode_t at the end */
     unsigned safe_entries;       /**< SAFE entries */
