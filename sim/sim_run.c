@@ -172,6 +172,8 @@ void sim_flight_config(const sim_scenario_t *sc, adcs_config_t *cfg)
     cfg->control_period_s = 1.0 / sc->control_rate_hz;
     cfg->com.mass_kg = sc->plant.mass_kg;
     cfg->com.balance_mass_kg = sc->plant.balance_mass_kg;
+    /* the flight software removes the Earth's rate that the simulated gyro senses */
+    cfg->earth_rate_radps = sc->sensors.earth_rate ? ADCS_EARTH_RATE_RADPS : 0.0;
 }
 
 int sim_obc_init(sim_obc_t *obc, const adcs_config_t *cfg, adcs_config_field_t *bad)

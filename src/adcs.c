@@ -96,33 +96,71 @@ static void validate_inputs(adcs_t *s, const adcs_input_t *in, bool *valid)
     }
 }
 
+/**
+ * The gyro less the Earth's rate at the site, in body components by the attitude estimate
+ * (without one, and for a rate of 0, the gyro as it is).
+ */
+static adcs_vec3_t gyro_less_earth_rate(const adcs_t *s, adcs_vec3_t gyro_B_radps)
+{
+    adcs_vec3_t g = gyro_B_radps;
+
+    if (s->estimate_ok && (s->config.earth_rate_radps > 0.0)) {
+        double lat = s->config.site.lat_rad;
+        adcs_vec3_t e_N = adcs_vec3_scale(adcs_vec3(cos(lat), 0.0, -sin(lat)), s->config.earth_rate_radps);
+        g = adcs_vec3_sub(g, adcs_mat3_mul_vec(adcs_quat_to_dcm(s->q_est_BN), e_N));
+    }
+    return g;
+}
+
 /** The step itself, on checked arguments and time. */
-static void step_body(adcs_t *s, const adcs_input_t *in, double dt, adcs_output_t *out)
+static void step_body(adcs_t *s, const adcs_input_t *raw, double dt, adcs_output_t *out)
 {
     bool valid[N_SENSORS];
     adcs_wheels_cmd_t cmd;
     adcs_vec3_t rate;
-    bool estimated = !s->have_time || ((in->t_s - s->t_last_est_s) >= (s->config.estimator_period_s - 1e-9));
+    adcs_input_t corrected = *raw;
+    const adcs_input_t *in = &corrected;
+    bool estimated = !s->have_time || ((raw->t_s - s->t_last_est_s) >= (s->config.estimator_period_s - 1e-9));
 
-    validate_inputs(s, in, valid);
+    validate_inputs(s, raw, valid);
+    corrected.gyro_B_radps = gyro_less_earth_rate(s, raw->gyro_B_radps);
+    if (valid[S_WHEEL] && valid[S_GYRO]) {
+        (void)adcs_wheels_observe(&s->wheels, s->wheel_radps, in->gyro_B_radps, dt);
+    } else {
+        adcs_wheels_commanded(&s->wheels, NULL); /* a gap: the next sample starts again */
+    }
+    if (valid[S_GYRO]) {
+        /* the raw gyro: the Earth's rate and a bias cancel in its differences, and a stuck axis shows */
+        (void)adcs_dob_update(&s->dob, raw->gyro_B_radps, adcs_wheels_momentum(&s->wheels, s->wheel_radps),
+                              s->config.J_B_kgm2, dt);
+    } else {
+        adcs_dob_gap(&s->dob);
+    }
     s->gyro_invalid_run = valid[S_GYRO] ? 0U : (s->gyro_invalid_run + 1U);
     if (in->has_command) {
         adcs_gate_command(s, &in->command);
     }
     rate = adcs_estimate_integrate_gyro(s, in, valid, dt);
+    adcs_estimate_accumulate(s, in, valid, rate, dt);
     if (estimated) {
         double dt_est = s->have_time ? (in->t_s - s->t_last_est_s) : s->config.estimator_period_s;
+        adcs_input_t avg;
         s->dq_gyro_ok = s->dq_gyro_ok && s->have_time;
-        adcs_estimate_step(s, in, valid, dt_est);
+        adcs_estimate_means(s, in, &avg);
+        adcs_estimate_step(s, &avg, valid, dt_est);
         s->t_last_est_s = in->t_s;
     } else {
         adcs_estimate_propagate(s, in, valid, rate, dt);
     }
     adcs_modes_check_safe(s, adcs_estimate_started(s));
-    if (adcs_wheels_allocate(&s->wheels, adcs_modes_torque(s, valid, s->config.control_period_s), s->wheel_radps,
-                             s->config.control_period_s, &cmd) != ADCS_OK) {
+    if ((s->mode == ADCS_MODE_STANDBY) ||
+        (adcs_wheels_allocate(&s->wheels, adcs_modes_torque(s, valid, s->config.control_period_s), s->wheel_radps,
+                              s->config.control_period_s, &cmd) != ADCS_OK)) {
         (void)memset(&cmd, 0, sizeof(cmd));
     }
+    /* what the observer should not find again: the wheels' torque and the CoM torque fed forward */
+    adcs_dob_commanded(&s->dob, adcs_vec3_add(cmd.torque_B_Nm, adcs_modes_known_torque(s)));
+    adcs_wheels_commanded(&s->wheels, &cmd);
     s->torque_sum_B = adcs_vec3_add(s->torque_sum_B, adcs_vec3_scale(cmd.torque_B_Nm, dt));
     s->t_last_s = in->t_s;
     s->have_time = true;

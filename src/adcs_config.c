@@ -24,10 +24,13 @@ void adcs_config_defaults(adcs_config_t *config)
         c.estimator = ADCS_EST_SVD_EKF;
         c.sigma_mag_dir_rad = 0.01;
         c.sigma_sun_dir_rad = 0.005;
-        c.sigma_grav_dir_rad = 0.002;
+        c.sigma_grav_dir_rad = 0.005;
         c.slew_rate_radps = 1.0 * DEG;
         c.slew_accel_radps2 = 0.5 * DEG;
         c.com_feedforward = true;
+        c.disturbance_observer = true;
+        c.earth_rate_radps = ADCS_EARTH_RATE_RADPS;
+        c.dob = adcs_dob_config_default;
         c.wahba = adcs_wahba_config_default;
         c.biaskf = adcs_biaskf_config_default;
         c.ekf_svd = adcs_ekf_svd_config_default;
@@ -73,6 +76,8 @@ const char *adcs_config_field_name(adcs_config_field_t field)
     case ADCS_CFG_PD: name = "pd"; break;
     case ADCS_CFG_WHEELS: name = "wheels"; break;
     case ADCS_CFG_LIMITS: name = "limits"; break;
+    case ADCS_CFG_DOB: name = "dob"; break;
+    case ADCS_CFG_EARTH_RATE: name = "earth_rate_radps"; break;
     default: name = "unknown"; break;
     }
     return name;
@@ -155,6 +160,13 @@ static adcs_status_t init_estimation(adcs_t *next, adcs_config_field_t *bad)
     }
     if (st == ADCS_OK) {
         st = noted(adcs_com_init(&next->com, &next->config.com), ADCS_CFG_COM, bad);
+    }
+    if (st == ADCS_OK) {
+        st = noted(adcs_dob_init(&next->dob, &next->config.dob), ADCS_CFG_DOB, bad);
+    }
+    if ((st == ADCS_OK) && !((next->config.earth_rate_radps >= 0.0) && (next->config.earth_rate_radps < 1e-3))) {
+        st = noted(adcs_isfinite(next->config.earth_rate_radps) ? ADCS_ERR_RANGE : ADCS_ERR_NANINF,
+                   ADCS_CFG_EARTH_RATE, bad);
     }
     return st;
 }

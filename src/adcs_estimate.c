@@ -83,7 +83,7 @@ static bool with_gravity(const adcs_t *s, adcs_vec3_t first_B, adcs_vec3_t first
 {
     adcs_vec3_t b[2];
     adcs_vec3_t r[2];
-    const double sig[2] = {sig_first_rad, s->config.sigma_grav_dir_rad};
+    const double sig[2] = {sig_first_rad, s->sigma_dir_rad[0]};
 
     b[0] = first_B;
     b[1] = up_B;
@@ -169,7 +169,7 @@ static bool run_mekf(adcs_t *s, const adcs_input_t *in, const bool *valid, const
         if (up_B != NULL) {
             /* gravity: roll and pitch that the magnetometer's bias does not enter, and at night (the
              * magnetometer alone leaves the rotation about the field free) the second vector */
-            (void)adcs_mekf_update_gravity(&s->mekf, *up_B, s->config.sigma_grav_dir_rad, &ok);
+            (void)adcs_mekf_update_gravity(&s->mekf, *up_B, s->sigma_dir_rad[0], &ok);
             measured = true;
         }
     }
@@ -251,7 +251,7 @@ static bool attitude_measurement(adcs_t *s, const adcs_input_t *in, adcs_vec3_t 
     if (sun_N != NULL) {
         adcs_vec3_t b[2];
         adcs_vec3_t r[2];
-        const double sig[2] = {s->config.sigma_mag_dir_rad, s->config.sigma_sun_dir_rad};
+        const double sig[2] = {s->sigma_dir_rad[1], s->sigma_dir_rad[2]};
         adcs_status_t st;
         b[0] = mag;
         b[1] = in->sun_B;
@@ -262,7 +262,7 @@ static bool attitude_measurement(adcs_t *s, const adcs_input_t *in, adcs_vec3_t 
         s->svd_degenerate = (st == ADCS_ERR_DEGENERATE);
     } else if (up_B != NULL) {
         /* without the Sun (night, an outage) */
-        have = with_gravity(s, mag, s->mag_N_nT, s->config.sigma_mag_dir_rad, *up_B, svd);
+        have = with_gravity(s, mag, s->mag_N_nT, s->sigma_dir_rad[1], *up_B, svd);
         s->svd_degenerate = !have;
     } else {
         /* one vector: no attitude measurement */
@@ -304,13 +304,15 @@ void adcs_estimate_step(adcs_t *s, const adcs_input_t *in, const bool *valid, do
 
     mag = in->mag_B_nT;
     /* the model's known torque: the wheels', and the CoM offset's as estimated so far */
-    torque = adcs_vec3_add(torque, adcs_com_torque(&s->com, adcs_mat3_mul_vec(adcs_quat_to_dcm(s->q_est_BN),
-                                                                                adcs_vec3(0.0, 0.0, 1.0))));
+    torque = adcs_vec3_add(torque, adcs_modes_known_torque(s));
+    if (s->config.disturbance_observer) {
+        torque = adcs_vec3_add(torque, s->dob.d_B_Nm); /* and the disturbance the observer found */
+    }
     /* the calibration attitude, the Sun and gravity, which the magnetometer does not enter */
     have_up = gravity_up(s, in, valid, &up_B);
     have_cal = false;
     if (sun_usable && have_up) {
-        have_cal = with_gravity(s, in->sun_B, sun_N, s->config.sigma_sun_dir_rad, up_B, &cal);
+        have_cal = with_gravity(s, in->sun_B, sun_N, s->sigma_dir_rad[2], up_B, &cal);
     }
     s->svd_degenerate = false;
     have_svd = false;
@@ -360,6 +362,57 @@ adcs_vec3_t adcs_estimate_integrate_gyro(adcs_t *s, const adcs_input_t *in, cons
     }
     s->gyro_prev_ok = valid[S_GYRO];
     return rate;
+}
+
+/** The magnetometer bias estimate in use [nT]: the MEKF's as the estimator, else the bias KF's. */
+static adcs_vec3_t mag_bias(const adcs_t *s)
+{
+    return (s->estimator == ADCS_EST_MEKF) ? (s->mekf.started ? s->mekf.bias_mag_nT : adcs_vec3(0.0, 0.0, 0.0))
+                                           : s->biaskf.bias_B_nT;
+}
+
+void adcs_estimate_accumulate(adcs_t *s, const adcs_input_t *in, const bool *valid, adcs_vec3_t rate, double dt)
+{
+    const uint32_t sensor[2] = {S_ACCEL, S_MAG};
+    adcs_vec3_t x[2];
+    adcs_mat3_t a_step = adcs_quat_to_dcm(adcs_quat_from_rotvec(adcs_vec3_scale(rate, dt)));
+
+    x[0] = in->accel_B_mps2;
+    x[1] = adcs_vec3_sub(in->mag_B_nT, mag_bias(s));
+    for (size_t k = 0U; k < 2U; k++) {
+        if (!valid[S_GYRO] || !adcs_vec3_isfinite(s->vec_sum_B[k])) {
+            s->vec_n[k] = 0U; /* nothing to carry the sum with: start again */
+        }
+        if (s->vec_n[k] == 0U) {
+            s->vec_sum_B[k] = adcs_vec3(0.0, 0.0, 0.0);
+        }
+        /* a vector fixed in N moves in B as A(dq_step): the sum is carried along */
+        s->vec_sum_B[k] = adcs_mat3_mul_vec(a_step, s->vec_sum_B[k]);
+        if (valid[sensor[k]]) {
+            s->vec_sum_B[k] = adcs_vec3_add(s->vec_sum_B[k], x[k]);
+            s->vec_n[k]++;
+        }
+    }
+}
+
+void adcs_estimate_means(adcs_t *s, const adcs_input_t *in, adcs_input_t *avg)
+{
+    const double sigma[2] = {s->config.sigma_grav_dir_rad, s->config.sigma_mag_dir_rad};
+
+    for (size_t k = 0U; k < 2U; k++) {
+        s->sigma_dir_rad[k] = sigma[k] / sqrt((double)((s->vec_n[k] > 0U) ? s->vec_n[k] : 1U));
+    }
+    s->sigma_dir_rad[2] = s->config.sigma_sun_dir_rad; /* the Sun's latest sample (below) */
+    *avg = *in;
+    if ((s->vec_n[0] > 0U) && in->accel_valid) {
+        avg->accel_B_mps2 = adcs_vec3_scale(s->vec_sum_B[0], 1.0 / (double)s->vec_n[0]);
+    }
+    if ((s->vec_n[1] > 0U) && in->mag_valid) {
+        avg->mag_B_nT = adcs_vec3_add(adcs_vec3_scale(s->vec_sum_B[1], 1.0 / (double)s->vec_n[1]), mag_bias(s));
+    }
+    /* the Sun is not averaged: it moves in N (15 deg/h), and a mean would lag the reference */
+    s->vec_n[0] = 0U;
+    s->vec_n[1] = 0U;
 }
 
 /** Between estimator steps: the attitude carried forward with the step's mean rate, bias removed. */

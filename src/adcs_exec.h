@@ -77,6 +77,31 @@ void adcs_estimate_step(adcs_t *s, const adcs_input_t *in, const bool *valid, do
 adcs_vec3_t adcs_estimate_integrate_gyro(adcs_t *s, const adcs_input_t *in, const bool *valid, double dt);
 
 /**
+ * @brief Every step, after the gyro's integration: the accelerometer's and the magnetometer's valid sample added to
+ *        its sum since the last estimator step, the sum first carried into this step's body
+ *        frame by the step's gyro rotation (the magnetometer's less its bias estimate, which is
+ *        fixed in the body); a step without the gyro starts the sums again.
+ * @param[in,out] s     executive state
+ * @param[in]     in    this step's samples
+ * @param[in]     valid each sensor's validity this step
+ * @param[in]     rate  [rad/s] the step's mean raw rate (adcs_estimate_integrate_gyro)
+ * @param[in]     dt    [s] the step
+ */
+void adcs_estimate_accumulate(adcs_t *s, const adcs_input_t *in, const bool *valid, adcs_vec3_t rate, double dt);
+
+/**
+ * @brief The estimator's view of this step's samples: the accelerometer and magnetometer
+ *        vectors replaced by their means since the last estimator step (in this step's body
+ *        frame, the magnetometer's bias added back), their direction sigmas over sqrt n
+ *        (sigma_dir_rad); then the sums start again. The Sun stays this step's sample: it moves
+ *        in N, and a mean would lag its reference.
+ * @param[in,out] s   executive state
+ * @param[in]     in  this step's samples
+ * @param[out]    avg the same, with the means
+ */
+void adcs_estimate_means(adcs_t *s, const adcs_input_t *in, adcs_input_t *avg);
+
+/**
  * @brief Between estimator steps: the attitude carried forward with the step's mean rate,
  *        the gyro bias removed.
  * @param[in,out] s     executive state
@@ -145,6 +170,15 @@ void adcs_modes_check_safe(adcs_t *s, bool estimator_started);
  * @return [N m] the body torque, body frame; always finite (zero otherwise)
  */
 adcs_vec3_t adcs_modes_torque(adcs_t *s, const bool *valid, double dt);
+
+/**
+ * @brief The torque the executive knows acts on the body besides the wheels': the CoM
+ *        estimate's gravity torque, weighted by how well it is known, when it is fed forward
+ *        (config.com_feedforward) and an attitude estimate exists; else zero.
+ * @param[in] s executive state
+ * @return [N m] body frame
+ */
+adcs_vec3_t adcs_modes_known_torque(const adcs_t *s);
 
 /* ---- adcs_output.c ---------------------------------------------------------------- */
 

@@ -28,6 +28,17 @@ void adcs_modes_check_safe(adcs_t *s, bool estimator_started)
     }
 }
 
+/** The gravity torque of the CoM estimate that is fed forward (zero when it is not). */
+adcs_vec3_t adcs_modes_known_torque(const adcs_t *s)
+{
+    adcs_vec3_t t = adcs_vec3(0.0, 0.0, 0.0);
+
+    if (s->config.com_feedforward && s->estimate_ok) {
+        t = adcs_com_torque_known(&s->com, adcs_mat3_mul_vec(adcs_quat_to_dcm(s->q_est_BN), adcs_vec3(0.0, 0.0, 1.0)));
+    }
+    return t;
+}
+
 /** The body torque the mode asks for. */
 adcs_vec3_t adcs_modes_torque(adcs_t *s, const bool *valid, double dt)
 {
@@ -50,9 +61,9 @@ adcs_vec3_t adcs_modes_torque(adcs_t *s, const bool *valid, double dt)
             omega_RN_B = adcs_mat3_mul_vec(A_BR, omega_RN_R);
             ff = adcs_mat3_mul_vec(s->config.J_B_kgm2, adcs_mat3_mul_vec(A_BR, alpha_RN_R));
         }
-        if (s->config.com_feedforward) {
-            adcs_vec3_t u = adcs_mat3_mul_vec(adcs_quat_to_dcm(s->q_est_BN), adcs_vec3(0.0, 0.0, 1.0));
-            ff = adcs_vec3_sub(ff, adcs_com_torque(&s->com, u));
+        ff = adcs_vec3_sub(ff, adcs_modes_known_torque(s));
+        if (s->config.disturbance_observer) {
+            ff = adcs_vec3_sub(ff, s->dob.d_B_Nm); /* cancel what the commanded torque did not explain */
         }
         (void)adcs_pd_torque(&s->config.pd, s->q_est_BN, s->q_cmd_RN, s->omega_est_B, omega_RN_B,
                              s->config.J_B_kgm2, h_w, ff, &t);

@@ -15,10 +15,18 @@ const adcs_wheels_config_t adcs_wheels_config_default = {
     9240.0 * ADCS_RADPS_PER_RPM, /* max_speed_radps */
     0.0,                         /* friction_coulomb_Nm */
     0.0,                         /* friction_viscous_Nms_per_rad */
+    1.0,                         /* friction_time_constant_s */
 };
 
 /** The speed below which Coulomb friction is smoothed to zero [rad/s]. */
 #define FRICTION_SMOOTH_RADPS 1.0
+
+/** The calibrated friction f(w) [N m] at speed w [rad/s]. */
+static double calibrated_friction(const adcs_wheels_config_t *c, double w)
+{
+    return ((c->friction_coulomb_Nm * w) / sqrt((w * w) + (FRICTION_SMOOTH_RADPS * FRICTION_SMOOTH_RADPS))) +
+           (c->friction_viscous_Nms_per_rad * w);
+}
 
 /** Check a configuration and copy it into c with unit axes. */
 static adcs_status_t wheels_check_config(const adcs_wheels_config_t *cfg, adcs_wheels_config_t *c)
@@ -28,11 +36,12 @@ static adcs_status_t wheels_check_config(const adcs_wheels_config_t *cfg, adcs_w
     *c = *cfg;
     if (!adcs_isfinite(cfg->inertia_kgm2) || !adcs_isfinite(cfg->max_torque_Nm) ||
         !adcs_isfinite(cfg->max_speed_radps) || !adcs_isfinite(cfg->friction_coulomb_Nm) ||
-        !adcs_isfinite(cfg->friction_viscous_Nms_per_rad)) {
+        !adcs_isfinite(cfg->friction_viscous_Nms_per_rad) || !adcs_isfinite(cfg->friction_time_constant_s)) {
         st = ADCS_ERR_NANINF;
     } else if ((cfg->n < 3U) || (cfg->n > ADCS_WHEELS_MAX) || !(cfg->inertia_kgm2 > 0.0) ||
                !(cfg->max_torque_Nm > 0.0) || !(cfg->max_speed_radps > 0.0) ||
-               !(cfg->friction_coulomb_Nm >= 0.0) || !(cfg->friction_viscous_Nms_per_rad >= 0.0)) {
+               !(cfg->friction_coulomb_Nm >= 0.0) || !(cfg->friction_viscous_Nms_per_rad >= 0.0) ||
+               !(cfg->friction_time_constant_s >= 0.0)) {
         st = ADCS_ERR_RANGE;
     } else {
         for (size_t i = 0U; (i < c->n) && (st == ADCS_OK); i++) {
@@ -84,6 +93,7 @@ adcs_status_t adcs_wheels_init(adcs_wheels_t *self, const adcs_wheels_config_t *
         st = allocation_matrix(&c, alloc);
     }
     if (st == ADCS_OK) {
+        (void)memset(self, 0, sizeof(*self));
         self->config = c;
         (void)memcpy(self->alloc, alloc, sizeof(alloc));
         self->ready = true;
@@ -140,9 +150,7 @@ adcs_status_t adcs_wheels_allocate(const adcs_wheels_t *self, adcs_vec3_t torque
         }
         out.torque_B_Nm = adcs_vec3(0.0, 0.0, 0.0);
         for (size_t i = 0U; i < c->n; i++) {
-            const double w = speed_radps[i];
-            const double f = ((c->friction_coulomb_Nm * w) / sqrt((w * w) + (FRICTION_SMOOTH_RADPS * FRICTION_SMOOTH_RADPS))) +
-                             (c->friction_viscous_Nms_per_rad * w);
+            const double f = calibrated_friction(c, speed_radps[i]) + (self->observed ? self->friction_Nm[i] : 0.0);
             out.torque_Nm[i] *= s;
             out.torque_B_Nm = adcs_vec3_sub(out.torque_B_Nm, adcs_vec3_scale(c->axis_B[i], out.torque_Nm[i]));
             /* the motor also overcomes the bearing's friction, within the torque limit */
@@ -154,6 +162,59 @@ adcs_status_t adcs_wheels_allocate(const adcs_wheels_t *self, adcs_vec3_t torque
         *cmd = out;
     }
     return st;
+}
+
+adcs_status_t adcs_wheels_observe(adcs_wheels_t *self, const double *speed_radps, adcs_vec3_t omega_B_radps,
+                                  double dt_s)
+{
+    adcs_status_t st = ADCS_OK;
+
+    if ((self == NULL) || (speed_radps == NULL)) {
+        st = ADCS_ERR_NULL;
+    } else if (!self->ready) {
+        st = ADCS_ERR_NOT_INIT;
+    } else if (!adcs_array_isfinite(speed_radps, self->config.n) || !adcs_vec3_isfinite(omega_B_radps) ||
+               !adcs_isfinite(dt_s)) {
+        st = ADCS_ERR_NANINF;
+        self->have_prev = false;
+        self->observed = false;
+    } else if (!(dt_s > 0.0) || (dt_s > 1.0)) {
+        st = ADCS_ERR_RANGE;
+        self->have_prev = false;
+        self->observed = false;
+    } else {
+        const adcs_wheels_config_t *c = &self->config;
+        self->observed = self->have_prev && (c->friction_time_constant_s > 0.0);
+        if (self->observed) {
+            double g = dt_s / (c->friction_time_constant_s + dt_s);
+            adcs_vec3_t dw = adcs_vec3_sub(omega_B_radps, self->omega_prev_B_radps);
+            for (size_t i = 0U; i < c->n; i++) {
+                double w_mid = 0.5 * (speed_radps[i] + self->speed_prev_radps[i]);
+                double accel = ((speed_radps[i] - self->speed_prev_radps[i]) + adcs_vec3_dot(c->axis_B[i], dw)) / dt_s;
+                double r = (self->cmd_prev_Nm[i] - (c->inertia_kgm2 * accel)) - calibrated_friction(c, w_mid);
+                double next = self->friction_Nm[i] + (g * (r - self->friction_Nm[i]));
+                self->friction_Nm[i] = fmax(-c->max_torque_Nm, fmin(c->max_torque_Nm, next));
+            }
+        }
+        for (size_t i = 0U; i < c->n; i++) {
+            self->speed_prev_radps[i] = speed_radps[i];
+        }
+        self->omega_prev_B_radps = omega_B_radps;
+        self->have_prev = true;
+    }
+    return st;
+}
+
+void adcs_wheels_commanded(adcs_wheels_t *self, const adcs_wheels_cmd_t *cmd)
+{
+    if (self != NULL) {
+        if (cmd == NULL) {
+            self->have_prev = false;
+            self->observed = false;
+        } else {
+            (void)memcpy(self->cmd_prev_Nm, cmd->torque_Nm, sizeof(self->cmd_prev_Nm));
+        }
+    }
 }
 
 adcs_vec3_t adcs_wheels_momentum(const adcs_wheels_t *self, const double *speed_radps)

@@ -69,7 +69,11 @@ static void sense(world_t *w, adcs_input_t *in)
 
     (void)memset(in, 0, sizeof(*in));
     in->t_s = w->t_s;
+    /* the gyro senses the Earth's rotation too (the executive removes it by default) */
+    adcs_vec3_t earth_B = adcs_mat3_mul_vec(a, adcs_vec3_scale(adcs_vec3(cos(site.lat_rad), 0.0, -sin(site.lat_rad)),
+                                                               ADCS_EARTH_RATE_RADPS));
     in->gyro_B_radps = adcs_vec3_add(adcs_vec3_add(w->plant.omega_BN_B_radps, w->gyro_bias_radps), noise3(&w->rng, 1e-4));
+    in->gyro_B_radps = adcs_vec3_add(in->gyro_B_radps, earth_B);
     in->accel_B_mps2 = adcs_vec3_add(adcs_vec3_scale(adcs_mat3_mul_vec(a, adcs_vec3(0.0, 0.0, 1.0)), -9.80665),
                                      noise3(&w->rng, 0.01));
     in->mag_B_nT = adcs_vec3_add(adcs_vec3_add(adcs_mat3_mul_vec(a, w->mag_N_nT), w->mag_bias_nT),
@@ -527,6 +531,7 @@ static void fly_maneuver(adcs_estimator_t est, adcs_vec3_t gyro_bias_radps, doub
     adcs_config_defaults(&cfg);
     cfg.estimator = est;
     cfg.slew_rate_radps = 2.0 * DEG;
+    cfg.sigma_grav_dir_rad = 0.002; /* this world's accelerometer: 0.01 m/s^2, 1e-3 rad per sample */
     world_init(&w, adcs_vec3(0.0, 0.0, 0.0), 5U + (unsigned int)est);
     w.gyro_bias_radps = gyro_bias_radps;
     assert_status(adcs_init(&a, &cfg, NULL), ADCS_OK);

@@ -159,36 +159,54 @@ static void test_mag_calibration_noise_free(void **state)
 
 /*
  * The same hold with the wheels' friction (the simulator's default, 2e-4 N m Coulomb and
- * 2e-7 N m s/rad viscous): uncompensated, the PD holds it as a 2.8 deg error; with the
- * flight software told the friction, within 0.01 deg; told 20% too little, the error is 20%
- * of the uncompensated one.
+ * 2e-7 N m s/rad viscous). With the paper's PD alone (no disturbance observer, no online
+ * friction): uncompensated, the PD holds it as a 2.8 deg error; with the flight software told
+ * the friction, within 0.01 deg; told 20% too little, the error is 20% of the uncompensated
+ * one. With the defaults (the observers on) and nothing told: within 0.01 deg, and each
+ * observer alone within 0.05 deg.
  */
+static void friction_case(double told, const char *dob, const char *tau, double *err)
+{
+    char path[512];
+    char v[64];
+    char err_msg[256];
+    sim_summary_t sum;
+    (void)snprintf(path, sizeof(path), "%s/mag_calibration.scn", ADCS_SIM_SCENARIOS);
+    sim_scenario_default(&sc);
+    assert_int_equal(sim_scenario_load(&sc, path, err_msg, sizeof(err_msg)), 0);
+    (void)snprintf(v, sizeof(v), "%.17g", told * sc.plant.wheel.coulomb_Nm);
+    assert_int_equal(sim_scenario_set(&sc, "flight_wheel_coulomb_Nm", v, err_msg, sizeof(err_msg)), 0);
+    (void)snprintf(v, sizeof(v), "%.17g", told * sc.plant.wheel.viscous_Nm_per_radps);
+    assert_int_equal(sim_scenario_set(&sc, "flight_wheel_viscous_Nmsprad", v, err_msg, sizeof(err_msg)), 0);
+    assert_int_equal(sim_scenario_set(&sc, "disturbance_observer", dob, err_msg, sizeof(err_msg)), 0);
+    assert_int_equal(sim_scenario_set(&sc, "flight_wheel_friction_tau_s", tau, err_msg, sizeof(err_msg)), 0);
+    assert_int_equal(sim_run(&sc, NULL, &sum, err_msg, sizeof(err_msg)), 0);
+    *err = sum.max_point_err_deg;
+}
+
 static void test_friction_compensated(void **state)
 {
     const double told[3] = {0.0, 1.0, 0.8};
     double err[3];
+    double observed[3];
     size_t i;
-    char err_msg[256];
     (void)state;
     for (i = 0U; i < 3U; i++) {
-        char path[512];
-        char v[64];
-        sim_summary_t sum;
-        (void)snprintf(path, sizeof(path), "%s/mag_calibration.scn", ADCS_SIM_SCENARIOS);
-        sim_scenario_default(&sc);
-        assert_int_equal(sim_scenario_load(&sc, path, err_msg, sizeof(err_msg)), 0);
-        (void)snprintf(v, sizeof(v), "%.17g", told[i] * sc.plant.wheel.coulomb_Nm);
-        assert_int_equal(sim_scenario_set(&sc, "flight_wheel_coulomb_Nm", v, err_msg, sizeof(err_msg)), 0);
-        (void)snprintf(v, sizeof(v), "%.17g", told[i] * sc.plant.wheel.viscous_Nm_per_radps);
-        assert_int_equal(sim_scenario_set(&sc, "flight_wheel_viscous_Nmsprad", v, err_msg, sizeof(err_msg)), 0);
-        assert_int_equal(sim_run(&sc, NULL, &sum, err_msg, sizeof(err_msg)), 0);
-        err[i] = sum.max_point_err_deg;
+        friction_case(told[i], "off", "0", &err[i]);
     }
-    print_message("friction: pointing error %.3f deg uncompensated, %.4f deg compensated, %.3f deg told 80%%\n",
-                  err[0], err[1], err[2]);
+    friction_case(0.0, "on", "1", &observed[0]);
+    friction_case(0.0, "off", "1", &observed[1]);
+    friction_case(0.0, "on", "0", &observed[2]);
+    print_message("friction, the paper's PD: pointing error %.3f deg uncompensated, %.4f deg compensated, %.3f deg "
+                  "told 80%%; not told, with both observers %.4f deg, the wheels' alone %.4f, the torque's alone "
+                  "%.4f\n",
+                  err[0], err[1], err[2], observed[0], observed[1], observed[2]);
     assert_true(err[0] > 2.0);
     assert_true(err[1] < 0.01);
     assert_close(err[2], 0.2 * err[0], 0.05 * err[0]);
+    assert_true(observed[0] < 0.01);
+    assert_true(observed[1] < 0.05);
+    assert_true(observed[2] < 0.05);
 }
 
 static void test_mag_calibration_with_noise(void **state)
@@ -260,9 +278,9 @@ static void test_monte_carlo(void **state)
     assert_true(one_job.mc_wheel_rpm[2] < 1000.0);
     assert_true((one_job.mc_point_deg[0] <= one_job.mc_point_deg[1]) &&
                 (one_job.mc_point_deg[1] <= one_job.mc_point_deg[2]));
-    /* a failed run replays from its seed alone: held to 0.2 deg, some of the 20 fail, and the first
+    /* a failed run replays from its seed alone: held to 0.1 deg, some of the 20 fail, and the first
      * of them, run alone from its seed, fails with the same figure */
-    sc.settle_tol_rad = 0.2 * (ADCS_PI / 180.0);
+    sc.settle_tol_rad = 0.1 * (ADCS_PI / 180.0);
     assert_int_equal(sim_run(&sc, NULL, &two_jobs, err, sizeof(err)), 0);
     assert_true(two_jobs.mc_failed > 0U);
     sc.seed = two_jobs.mc_failed_seed[0];
@@ -270,7 +288,7 @@ static void test_monte_carlo(void **state)
     assert_int_equal(sim_run(&sc, NULL, &replay, err, sizeof(err)), 0);
     assert_int_equal(replay.mc_pass, 0U);
     assert_int_equal(replay.mc_failed_seed[0], two_jobs.mc_failed_seed[0]);
-    assert_true(replay.max_point_err_deg > 0.2);
+    assert_true(replay.max_point_err_deg > 0.1);
 }
 
 static void test_deterministic_and_seeded(void **state)

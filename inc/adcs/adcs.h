@@ -47,6 +47,7 @@
 
 #include "adcs/adcs_biaskf.h"
 #include "adcs/adcs_com.h"
+#include "adcs/adcs_dob.h"
 #include "adcs/adcs_ekf_conv.h"
 #include "adcs/adcs_ekf_euler.h"
 #include "adcs/adcs_ekf_svd.h"
@@ -67,7 +68,7 @@ extern "C" {
 
 /** Operating modes. */
 typedef enum {
-    ADCS_MODE_STANDBY = 0,   /**< no torque */
+    ADCS_MODE_STANDBY = 0,   /**< no torque: every motor command zero (no friction compensation either) */
     ADCS_MODE_RATE_DAMP = 1, /**< null the body rates */
     ADCS_MODE_POINT = 2,     /**< track the commanded attitude through a rate-limited slew */
     ADCS_MODE_SAFE = 3       /**< damping only; entered by the executive on a fault */
@@ -138,22 +139,31 @@ typedef struct {
     double control_period_s;        /**< [s] the nominal step, for the first step and the wheel limits */
     double estimator_period_s;      /**< [s] the estimator's period (the paper: 1 s) */
     adcs_estimator_t estimator;     /**< the estimator at start */
-    double sigma_mag_dir_rad;       /**< [rad] magnetometer direction noise, for the Wahba weights */
-    double sigma_sun_dir_rad;       /**< [rad] Sun-sensor direction noise, for the Wahba weights */
-    double sigma_grav_dir_rad;      /**< [rad] accelerometer (gravity) direction noise, for the calibration attitude */
+    double sigma_mag_dir_rad;       /**< [rad] magnetometer direction noise of one sample, for the Wahba weights
+                                         (the estimator's mean of n samples: over sqrt n) */
+    double sigma_sun_dir_rad;       /**< [rad] Sun-sensor direction noise of one sample, the same way */
+    double sigma_grav_dir_rad;      /**< [rad] accelerometer (gravity) direction noise of one sample, the same way
+                                         (the calibration attitude, the MEKF's gravity update) */
     double slew_rate_radps;         /**< [rad/s] the slew rate limit at start */
     double slew_accel_radps2;       /**< [rad/s^2] the set point's angular acceleration limit, >= 0: the set point
                                          follows a trapezoidal rate profile along the eigenaxis (up to the slew rate,
                                          braking to stop on the target) and its rate and acceleration are fed
                                          forward to the PD, so that the table tracks it. 0: the paper's set point,
                                          moved at the slew rate with no feed-forward (the PD lags it) */
-    bool com_feedforward;           /**< feed the estimated CoM torque forward */
+    bool com_feedforward;           /**< feed the estimated CoM torque forward, each component weighted by how
+                                         well it is known (adcs_com_torque_known) */
+    bool disturbance_observer;      /**< cancel the disturbance torque the observer finds (adcs_dob.h) and give
+                                         it to the estimator's model */
+    double earth_rate_radps;        /**< [rad/s] the Earth's rotation rate, removed from the gyro at the site
+                                         (N rotates with the Earth: the gyro senses omega_BN + A_BN omega_E_N,
+                                         omega_E_N = rate (cos lat, 0, -sin lat)); 0: not removed, >= 0 */
     adcs_wahba_config_t wahba;      /**< the SVD's gate */
     adcs_biaskf_config_t biaskf;    /**< magnetometer bias KF */
     adcs_ekf_svd_config_t ekf_svd;  /**< SVD-aided EKF */
     adcs_ekf_conv_config_t ekf_conv; /**< conventional EKF */
     adcs_mekf_config_t mekf;        /**< MEKF */
     adcs_com_config_t com;          /**< CoM estimator */
+    adcs_dob_config_t dob;          /**< disturbance observer */
     adcs_pd_config_t pd;            /**< PD gains */
     adcs_wheels_config_t wheels;    /**< wheel set */
     adcs_limits_t limits;           /**< ranges and limits */
@@ -185,7 +195,9 @@ typedef enum {
     ADCS_CFG_COM,
     ADCS_CFG_PD,
     ADCS_CFG_WHEELS,
-    ADCS_CFG_LIMITS
+    ADCS_CFG_LIMITS,
+    ADCS_CFG_DOB,
+    ADCS_CFG_EARTH_RATE
 } adcs_config_field_t;
 
 /** One step's sensor samples and command. Timestamps in UTC seconds since J2000. */
@@ -288,6 +300,13 @@ typedef struct {
     adcs_quat_t q_est_BN;          /**< attitude estimate at the control rate */
     adcs_vec3_t omega_est_B;       /**< [rad/s] rate estimate at the control rate */
     adcs_vec3_t torque_sum_B;      /**< [N m s] the wheels' body torque integrated since the last estimator step */
+    adcs_vec3_t vec_sum_B[2];      /**< the accelerometer's [m/s^2] and the magnetometer's less its bias [nT] valid
+                                        samples since the last estimator step, summed in the current body frame
+                                        (each step's gyro rotation carries the sum along) */
+    uint32_t vec_n[2];             /**< how many samples each sum holds */
+    double sigma_dir_rad[3];       /**< [rad] this estimator step's direction noise: gravity's and the
+                                        magnetometer's means (the configured per-sample sigma over sqrt n), the
+                                        Sun's latest sample */
     double wheel_radps[ADCS_WHEELS_MAX]; /**< [rad/s] last valid wheel speeds */
     double igrf_year;              /**< [year] the date of mag_N_nT (< 0: none yet) */
     adcs_vec3_t mag_N_nT;          /**< [nT] the IGRF field at the site, NED, refreshed daily */
@@ -296,6 +315,7 @@ typedef struct {
     adcs_ekf_conv_t ekf_conv;      /**< conventional EKF */
     adcs_mekf_t mekf;              /**< MEKF: the estimator, or beside the Euler-angle EKFs the gyro-bias tracker */
     adcs_com_t com;                /**< CoM estimator */
+    adcs_dob_t dob;                /**< disturbance observer */
     adcs_wheels_t wheels;          /**< wheel set */
     adcs_mode_t mode;              /**< current mode */
     adcs_estimator_t estimator;    /**< current estimator */

@@ -30,6 +30,8 @@ extern "C" {
 #define ADCS_WGS84_A_M 6378137.0
 /** WGS-84 inverse flattening. */
 #define ADCS_WGS84_INV_F 298.257223563
+/** The Earth's rotation rate, WGS-84 (NIMA TR8350.2) [rad/s]. */
+#define ADCS_EARTH_RATE_RADPS 7.292115e-5
 
 /** A point given by WGS-84 geodetic coordinates. */
 typedef struct {

@@ -20,6 +20,16 @@
  * axis for the simulated table's 2e-4 N m). With a calibrated c and v the motor
  * command is tau_i + f(w_i), clamped to the torque limit; c = v = 0 (the
  * defaults) is no compensation.
+ *
+ * Online friction (friction_time_constant_s > 0): what the calibration leaves is
+ * observed from the tachometers. Rotor i's inertial rate about a_i is w_i + a_i . omega
+ * (w_i relative to the body), so over a step of dt the torque that did not accelerate it,
+ *   f_i = tau_cmd,i - I_w ((w_i - w_i,prev) + a_i . (omega - omega_prev)) / dt,
+ * less the calibrated f(w), is a sample of the residual friction (and of a motor
+ * driver's lost torque, a dead band near zero speed), low-passed with that time constant
+ * into r_i, each within +- max_torque. The motor command is then tau_i + f(w_i) + r_i,
+ * while the observer is current (its last step learnt; without the tachometers or the
+ * gyro the stale r_i is held back, and the command is tau_i + f(w_i)).
  */
 #ifndef ADCS_WHEELS_H
 #define ADCS_WHEELS_H
@@ -47,15 +57,24 @@ typedef struct {
     double max_speed_radps;               /**< [rad/s] each wheel's speed limit, > 0 */
     double friction_coulomb_Nm;           /**< [N m] each wheel's calibrated Coulomb friction, >= 0 (0: none) */
     double friction_viscous_Nms_per_rad;  /**< [N m s/rad] each wheel's calibrated viscous friction, >= 0 */
+    double friction_time_constant_s;      /**< [s] the online friction observer's low-pass, >= 0 (0: none) */
 } adcs_wheels_config_t;
 
-/** Defaults: three wheels on the body axes, 7.5e-4 kg m^2, 0.05 N m, 9240 RPM, no friction compensation. */
+/** Defaults: three wheels on the body axes, 7.5e-4 kg m^2, 0.05 N m, 9240 RPM, no calibrated friction,
+ *  the online friction observer at 1 s. */
 extern const adcs_wheels_config_t adcs_wheels_config_default;
 
 /** The wheel set: its configuration and allocation matrix; caller-owned. */
 typedef struct {
     adcs_wheels_config_t config;              /**< with unit axes */
     double alloc[ADCS_WHEELS_MAX * 3U];       /**< -A^T (A A^T)^-1, N x 3 row-major */
+    double friction_Nm[ADCS_WHEELS_MAX];      /**< [N m] the observed residual friction r_i (online friction) */
+    double speed_prev_radps[ADCS_WHEELS_MAX]; /**< [rad/s] the previous tachometer sample */
+    double cmd_prev_Nm[ADCS_WHEELS_MAX];      /**< [N m] the motor commands since then */
+    adcs_vec3_t omega_prev_B_radps;           /**< [rad/s] the body rate at that sample */
+    bool have_prev;                           /**< a previous sample and command are held */
+    bool observed;                            /**< the last tachometer step updated friction_Nm: only then is
+                                                   it added to the commands (a gap holds it back, stale) */
     bool ready;                               /**< set by adcs_wheels_init() */
 } adcs_wheels_t;
 
@@ -88,6 +107,27 @@ adcs_status_t adcs_wheels_init(adcs_wheels_t *self, const adcs_wheels_config_t *
  */
 adcs_status_t adcs_wheels_allocate(const adcs_wheels_t *self, adcs_vec3_t torque_B_Nm,
                                    const double *speed_radps, double dt_s, adcs_wheels_cmd_t *cmd);
+
+/**
+ * @brief Online friction: one tachometer sample against the motor commands since the
+ *        previous one (adcs_wheels_commanded), and the low-pass of the residual friction.
+ * @param[in,out] self          wheel set; nothing is learnt without a previous sample, or
+ *                              when friction_time_constant_s is 0
+ * @param[in]     speed_radps   the wheels' speeds relative to the body [rad/s], n values
+ * @param[in]     omega_B_radps the body rate [rad/s]
+ * @param[in]     dt_s          [s] since the previous sample, in (0, 1]
+ * @return ADCS_OK; ADCS_ERR_NULL; ADCS_ERR_NOT_INIT; ADCS_ERR_NANINF; ADCS_ERR_RANGE for dt
+ *         (then the sample starts again)
+ */
+adcs_status_t adcs_wheels_observe(adcs_wheels_t *self, const double *speed_radps, adcs_vec3_t omega_B_radps,
+                                  double dt_s);
+
+/**
+ * @brief The motor commands sent until the next tachometer sample (for adcs_wheels_observe).
+ * @param[in,out] self wheel set (nothing happens for NULL)
+ * @param[in]     cmd  the allocation sent, or NULL for none (a gap: the next sample starts again)
+ */
+void adcs_wheels_commanded(adcs_wheels_t *self, const adcs_wheels_cmd_t *cmd);
 
 /**
  * @brief The wheels' angular momentum in body components: I_w sum w_i a_i [N m s].
