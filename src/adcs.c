@@ -38,6 +38,10 @@ adcs_status_t adcs_init(adcs_t *self, const adcs_config_t *config, adcs_config_f
             next.ready = true;
             next.mode = ADCS_MODE_STANDBY;
             next.estimator = next.config.estimator;
+            if (next.estimator == ADCS_EST_SVD_EKF) {
+                /* both EKFs were checked in one storage, the conventional last: the SVD-aided one again */
+                (void)adcs_ekf_svd_init(&next.ekf.svd, &next.config.ekf_svd);
+            }
             next.slew_rate_radps = next.config.slew_rate_radps;
             next.q_target_RN = adcs_quat_identity();
             next.q_cmd_RN = adcs_quat_identity();
@@ -130,9 +134,8 @@ static void step_body(adcs_t *s, const adcs_input_t *raw, double dt, adcs_output
         adcs_wheels_commanded(&s->wheels, NULL); /* a gap: the next sample starts again */
     }
     if (valid[S_GYRO]) {
-        /* the raw gyro: the Earth's rate and a bias cancel in its differences, and a stuck axis shows */
-        (void)adcs_dob_update(&s->dob, raw->gyro_B_radps, adcs_wheels_momentum(&s->wheels, s->wheel_radps),
-                              s->config.J_B_kgm2, dt);
+        (void)adcs_dob_update(&s->dob, adcs_vec3_sub(in->gyro_B_radps, adcs_estimate_gyro_bias(s)), raw->gyro_B_radps,
+                              adcs_wheels_momentum(&s->wheels, s->wheel_radps), s->config.J_B_kgm2, dt);
     } else {
         adcs_dob_gap(&s->dob);
     }

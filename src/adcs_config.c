@@ -150,10 +150,10 @@ static adcs_status_t init_estimation(adcs_t *next, adcs_config_field_t *bad)
         st = noted(adcs_biaskf_init(&next->biaskf, &next->config.biaskf), ADCS_CFG_BIASKF, bad);
     }
     if (st == ADCS_OK) {
-        st = noted(adcs_ekf_svd_init(&next->ekf_svd, &next->config.ekf_svd), ADCS_CFG_EKF_SVD, bad);
+        st = noted(adcs_ekf_svd_init(&next->ekf.svd, &next->config.ekf_svd), ADCS_CFG_EKF_SVD, bad);
     }
     if (st == ADCS_OK) {
-        st = noted(adcs_ekf_conv_init(&next->ekf_conv, &next->config.ekf_conv), ADCS_CFG_EKF_CONV, bad);
+        st = noted(adcs_ekf_conv_init(&next->ekf.conv, &next->config.ekf_conv), ADCS_CFG_EKF_CONV, bad);
     }
     if (st == ADCS_OK) {
         st = noted(adcs_mekf_init(&next->mekf, &next->config.mekf), ADCS_CFG_MEKF, bad);

@@ -24,9 +24,12 @@ void adcs_estimate_reset(adcs_t *s)
                         adcs_array_isfinite(s->mekf.q_BN.q, 4U) && adcs_vec3_isfinite(s->mekf.bias_gyro_radps) &&
                         adcs_array_isfinite(s->mekf.P, ADCS_MEKF_NX * ADCS_MEKF_NX);
 
-    /* the configurations were validated by adcs_init */
-    (void)adcs_ekf_svd_init(&s->ekf_svd, &s->config.ekf_svd);
-    (void)adcs_ekf_conv_init(&s->ekf_conv, &s->config.ekf_conv);
+    /* the configurations were validated by adcs_init; only the estimator's own EKF is kept */
+    if (s->estimator == ADCS_EST_CONV_EKF) {
+        (void)adcs_ekf_conv_init(&s->ekf.conv, &s->config.ekf_conv);
+    } else {
+        (void)adcs_ekf_svd_init(&s->ekf.svd, &s->config.ekf_svd);
+    }
     if (!keep_tracker) {
         (void)adcs_mekf_init(&s->mekf, &s->config.mekf);
     }
@@ -100,19 +103,19 @@ static bool run_euler_filter(adcs_t *s, const adcs_input_t *in, const bool *vali
     bool measured;
 
     if (s->estimator == ADCS_EST_SVD_EKF) {
-        if (s->ekf_svd.core.started) {
-            (void)adcs_ekf_svd_predict(&s->ekf_svd, torque, h_w, dt);
+        if (s->ekf.svd.core.started) {
+            (void)adcs_ekf_svd_predict(&s->ekf.svd, torque, h_w, dt);
         }
-        (void)adcs_ekf_svd_update(&s->ekf_svd, svd, gyro, NULL);
-        core = &s->ekf_svd.core;
+        (void)adcs_ekf_svd_update(&s->ekf.svd, svd, gyro, NULL);
+        core = &s->ekf.svd.core;
         measured = (svd != NULL);
     } else {
         const adcs_vec3_t *acc = valid[S_ACCEL] ? &in->accel_B_mps2 : NULL;
-        if (s->ekf_conv.core.started) {
-            (void)adcs_ekf_conv_predict(&s->ekf_conv, torque, h_w, dt);
+        if (s->ekf.conv.core.started) {
+            (void)adcs_ekf_conv_predict(&s->ekf.conv, torque, h_w, dt);
         }
-        (void)adcs_ekf_conv_update(&s->ekf_conv, acc, gyro, torque, h_w, NULL);
-        core = &s->ekf_conv.core;
+        (void)adcs_ekf_conv_update(&s->ekf.conv, acc, gyro, torque, h_w, NULL);
+        core = &s->ekf.conv.core;
         measured = (acc != NULL);
     }
     if (core->started && adcs_array_isfinite(core->x, 6U)) {
@@ -283,6 +286,20 @@ static void com_step(adcs_t *s, const bool *valid, adcs_vec3_t gyro, adcs_vec3_t
     }
 }
 
+/**
+ * The model's known torque over the estimator interval of dt [s]: the wheels' mean body torque,
+ * the CoM offset's as estimated so far (as fed forward) and the disturbance the observer found.
+ */
+static adcs_vec3_t model_torque(const adcs_t *s, double dt)
+{
+    adcs_vec3_t torque = adcs_vec3_add(adcs_vec3_scale(s->torque_sum_B, 1.0 / dt), adcs_modes_known_torque(s));
+
+    if (s->config.disturbance_observer) {
+        torque = adcs_vec3_add(torque, s->dob.d_B_Nm);
+    }
+    return torque;
+}
+
 /** The estimator step: references, bias KF, Wahba, the attitude filter, the CoM estimator. */
 void adcs_estimate_step(adcs_t *s, const adcs_input_t *in, const bool *valid, double dt)
 {
@@ -291,7 +308,7 @@ void adcs_estimate_step(adcs_t *s, const adcs_input_t *in, const bool *valid, do
     bool refs = references(s, in->t_s, &sun_N, &sun_up);
     bool sun_usable = refs && valid[S_SUN] && sun_up;
     adcs_vec3_t h_w = adcs_wheels_momentum(&s->wheels, s->wheel_radps);
-    adcs_vec3_t torque = adcs_vec3_scale(s->torque_sum_B, 1.0 / dt); /* the wheels' mean body torque */
+    adcs_vec3_t torque = model_torque(s, dt);
     adcs_vec3_t mag;
     adcs_wahba_result_t svd;
     adcs_wahba_result_t cal;
@@ -303,11 +320,6 @@ void adcs_estimate_step(adcs_t *s, const adcs_input_t *in, const bool *valid, do
     bool measured;
 
     mag = in->mag_B_nT;
-    /* the model's known torque: the wheels', and the CoM offset's as estimated so far */
-    torque = adcs_vec3_add(torque, adcs_modes_known_torque(s));
-    if (s->config.disturbance_observer) {
-        torque = adcs_vec3_add(torque, s->dob.d_B_Nm); /* and the disturbance the observer found */
-    }
     /* the calibration attitude, the Sun and gravity, which the magnetometer does not enter */
     have_up = gravity_up(s, in, valid, &up_B);
     have_cal = false;
@@ -441,9 +453,9 @@ bool adcs_estimate_started(const adcs_t *s)
     bool started = s->mekf.started;
 
     if (s->estimator == ADCS_EST_SVD_EKF) {
-        started = s->ekf_svd.core.started;
+        started = s->ekf.svd.core.started;
     } else if (s->estimator == ADCS_EST_CONV_EKF) {
-        started = s->ekf_conv.core.started;
+        started = s->ekf.conv.core.started;
     } else {
         /* the MEKF */
     }

@@ -23,10 +23,10 @@ void adcs_output_fill(const adcs_t *s, const adcs_wheels_cmd_t *cmd, const bool 
     o.euler = adcs_quat_to_euler321(s->q_est_BN);
     o.omega_B_radps = s->omega_est_B;
     if (s->estimator == ADCS_EST_SVD_EKF) {
-        p = s->ekf_svd.core.P;
+        p = s->ekf.svd.core.P;
         nx = ADCS_EKF_EULER_NX;
     } else if (s->estimator == ADCS_EST_CONV_EKF) {
-        p = s->ekf_conv.core.P;
+        p = s->ekf.conv.core.P;
         nx = ADCS_EKF_EULER_NX;
     } else {
         /* the MEKF's */

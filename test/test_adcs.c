@@ -501,8 +501,8 @@ static void test_every_transition(void **state)
     /* a non-finite estimate: SAFE, and the estimator re-initialised */
     world_init(&w, adcs_vec3(0.0, 0.0, 0.0), 400U);
     reach(&a, &w, ADCS_MODE_POINT);
-    a.ekf_svd.core.x[4] = NAN;
-    a.ekf_svd.core.P[0] = NAN;
+    a.ekf.svd.core.x[4] = NAN;
+    a.ekf.svd.core.P[0] = NAN;
     for (k = 0; k < 15; k++) {
         out = loop_step(&w, &a, NULL);
     }
@@ -597,8 +597,8 @@ static void test_output_covariance_and_estimator_instants(void **state)
         assert_status(adcs_init(&a, &cfg, NULL), ADCS_OK);
         for (k = 0; k < 60; k++) {
             adcs_output_t out = loop_step(&w, &a, NULL);
-            const double *p = (e == (int)ADCS_EST_SVD_EKF)    ? a.ekf_svd.core.P
-                              : (e == (int)ADCS_EST_CONV_EKF) ? a.ekf_conv.core.P
+            const double *p = (e == (int)ADCS_EST_SVD_EKF)    ? a.ekf.svd.core.P
+                              : (e == (int)ADCS_EST_CONV_EKF) ? a.ekf.conv.core.P
                                                               : a.mekf.P;
             size_t nx = (e == (int)ADCS_EST_MEKF) ? ADCS_MEKF_NX : ADCS_EKF_EULER_NX;
             size_t i;
@@ -614,7 +614,7 @@ static void test_output_covariance_and_estimator_instants(void **state)
                              1e-12 * out.att_cov_rad2.m[i][i]);
             }
             if (out.estimated && (k > 0) && (e != (int)ADCS_EST_MEKF)) {
-                const double *xs = (e == (int)ADCS_EST_SVD_EKF) ? a.ekf_svd.core.x : a.ekf_conv.core.x;
+                const double *xs = (e == (int)ADCS_EST_SVD_EKF) ? a.ekf.svd.core.x : a.ekf.conv.core.x;
                 adcs_euler321_t x = {xs[0], xs[1], xs[2]};
                 assert_true(adcs_quat_angle_between(out.q_BN, adcs_euler321_to_quat(x)) < 1e-12);
             }

@@ -107,6 +107,38 @@ static void test_paper_offset_estimated_while_tilting(void **state)
     }
 }
 
+/*
+ * The feed-forward weighted by how well each component is known, by hand: r = (30, 31, 2) um
+ * with sigmas (1, 74, 20) um enters as r_i r_i^2 / (r_i^2 + sigma_i^2): x nearly whole, y
+ * (31 um against a sigma of 74) at 15%, z at 1%.
+ */
+static void test_torque_known_weights_by_sigma(void **state)
+{
+    adcs_com_t com;
+    const adcs_vec3_t r = {{30e-6, 31e-6, 2e-6}};
+    const double sig[3] = {1e-6, 74e-6, 20e-6};
+    const adcs_vec3_t u = adcs_vec3(0.0, 0.5, sqrt(0.75));
+    adcs_vec3_t shrunk;
+    (void)state;
+    assert_status(adcs_com_init(&com, NULL), ADCS_OK);
+    com.r_cm_B_m = r;
+    (void)memset(&com.P_m2, 0, sizeof(com.P_m2));
+    for (size_t i = 0U; i < 3U; i++) {
+        com.P_m2.m[i][i] = sig[i] * sig[i];
+        shrunk.v[i] = r.v[i] * ((r.v[i] * r.v[i]) / ((r.v[i] * r.v[i]) + (sig[i] * sig[i])));
+    }
+    assert_close(shrunk.v[0] / r.v[0], 900.0 / 901.0, 1e-12);
+    assert_close(shrunk.v[1] / r.v[1], 961.0 / (961.0 + 5476.0), 1e-12);
+    assert_vec3_close(adcs_com_torque_known(&com, u),
+                      adcs_vec3_scale(adcs_vec3_cross(shrunk, u), com.config.mass_kg * com.config.g_mps2), 1e-18);
+    /* known exactly (P = 0), it is the whole torque; at zero it is zero */
+    (void)memset(&com.P_m2, 0, sizeof(com.P_m2));
+    assert_vec3_close(adcs_com_torque_known(&com, u), adcs_com_torque(&com, u), 1e-18);
+    com.r_cm_B_m = adcs_vec3(0.0, 0.0, 0.0);
+    assert_vec3_close(adcs_com_torque_known(&com, u), adcs_vec3(0.0, 0.0, 0.0), 0.0);
+    assert_vec3_close(adcs_com_torque_known(NULL, u), adcs_vec3(0.0, 0.0, 0.0), 0.0);
+}
+
 static void test_level_table_cannot_see_the_vertical_offset(void **state)
 {
     /* held level, gravity along body z: r_z does not make a torque, and stays uncertain */
@@ -184,6 +216,7 @@ int main(void)
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_skip_drops_the_interval),
         cmocka_unit_test(test_paper_offset_estimated_while_tilting),
+        cmocka_unit_test(test_torque_known_weights_by_sigma),
         cmocka_unit_test(test_level_table_cannot_see_the_vertical_offset),
         cmocka_unit_test(test_com_statuses),
     };

@@ -273,7 +273,7 @@ static void test_monte_carlo(void **state)
     assert_memory_equal(&one_job, &two_jobs, sizeof(one_job));
     assert_int_equal(one_job.mc_runs, 20U);
     assert_int_equal(one_job.mc_pass + one_job.mc_failed, 20U);
-    /* all 20 of these seeds pass (0.999 over 1000 runs, doc/validation.md) */
+    /* all 20 of these seeds pass (1.000 over 1000 runs, doc/validation.md) */
     assert_int_equal(one_job.mc_pass, 20U);
     assert_true(one_job.mc_wheel_rpm[2] < 1000.0);
     assert_true((one_job.mc_point_deg[0] <= one_job.mc_point_deg[1]) &&
@@ -289,6 +289,38 @@ static void test_monte_carlo(void **state)
     assert_int_equal(replay.mc_pass, 0U);
     assert_int_equal(replay.mc_failed_seed[0], two_jobs.mc_failed_seed[0]);
     assert_true(replay.max_point_err_deg > 0.1);
+}
+
+/*
+ * The Monte Carlo's 20 seeds in the realistic setting (datasheet sensors, the Earth's rate,
+ * wheel friction unknown to the flight software, a 1-um CoM residual with its torque, the
+ * drag, the bearing's torque, the motors' field and dead band), with the SVD-aided EKF and
+ * with the MEKF: every run passes, none touches down (1,000 runs: doc/validation.md).
+ */
+static void test_monte_carlo_realistic(void **state)
+{
+    const char *est[2] = {"svd_ekf", "mekf"};
+    char path[512];
+    char err[256];
+    (void)state;
+    for (size_t e = 0U; e < 2U; e++) {
+        sim_summary_t sum;
+        (void)snprintf(path, sizeof(path), "%s/monte_carlo.scn", ADCS_SIM_SCENARIOS);
+        sim_scenario_default(&sc);
+        assert_int_equal(sim_scenario_load(&sc, path, err, sizeof(err)), 0);
+        assert_int_equal(sim_scenario_set(&sc, "setting", "realistic", err, sizeof(err)), 0);
+        assert_int_equal(sim_scenario_set(&sc, "estimator", est[e], err, sizeof(err)), 0);
+        sc.mc_jobs = 2U;
+        assert_int_equal(sim_run(&sc, NULL, &sum, err, sizeof(err)), 0);
+        print_message("realistic monte carlo, %s: %u of %u pass; pointing p50 %.3f p95 %.3f max %.3f deg; "
+                      "touch-downs %d\n",
+                      est[e], sum.mc_pass, sum.mc_runs, sum.mc_point_deg[0], sum.mc_point_deg[1], sum.mc_point_deg[2],
+                      sum.touched_down);
+        assert_int_equal(sum.mc_runs, 20U);
+        assert_int_equal(sum.mc_pass, 20U);
+        assert_int_equal(sum.touched_down, 0);
+        assert_true(sum.mc_point_deg[2] <= 0.5);
+    }
 }
 
 static void test_deterministic_and_seeded(void **state)
@@ -361,6 +393,7 @@ int main(void)
         cmocka_unit_test(test_balance),
         cmocka_unit_test(test_masses_moved_by_hand),
         cmocka_unit_test(test_monte_carlo),
+        cmocka_unit_test(test_monte_carlo_realistic),
         cmocka_unit_test(test_deterministic_and_seeded),
         cmocka_unit_test(test_csv_log),
     };

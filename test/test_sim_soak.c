@@ -77,12 +77,12 @@ static double asymmetry(const double *P, size_t n)
 static int observe(void *ctx, const sim_plant_t *plant, const adcs_t *a, const adcs_output_t *out)
 {
     soak_t *s = ctx;
-    const double *P = a->ekf_svd.core.P;
+    const double *P = a->ekf.svd.core.P;
     double m3[9];
     size_t i;
 
     /* once per estimator step (a new t_last_est_s), after the filter has started */
-    if (!a->ekf_svd.core.started || (a->t_last_est_s == s->last_est_s) || (plant->t_s < 60.0)) {
+    if (!a->ekf.svd.core.started || (a->t_last_est_s == s->last_est_s) || (plant->t_s < 60.0)) {
         return 0;
     }
     s->last_est_s = a->t_last_est_s;

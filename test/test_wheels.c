@@ -130,6 +130,69 @@ static void test_friction_compensated(void **state)
     assert_status(adcs_wheels_init(&w, &c), ADCS_ERR_NANINF);
 }
 
+/*
+ * Online friction, by hand: a wheel whose true friction is 2e-4 N m (Coulomb, at 500 RPM) and
+ * 1e-4 N m on the other two, held by zero body torque. Its speed falls by f dt / I_w per step
+ * while uncompensated; the observer finds f within 1% in 10 time constants and the commands
+ * then hold every speed. A gap (no tachometer) holds the stale estimate back.
+ */
+static void test_friction_observed(void **state)
+{
+    static adcs_wheels_t w;
+    const double f_true[3] = {2e-4, -1e-4, 1e-4};
+    double speed[3] = {52.36, -52.36, 52.36};
+    const adcs_vec3_t zero = adcs_vec3(0.0, 0.0, 0.0);
+    adcs_wheels_cmd_t cmd;
+    (void)state;
+    assert_status(adcs_wheels_init(&w, NULL), ADCS_OK);
+    assert_close(w.config.friction_time_constant_s, 1.0, 0.0);
+    assert_status(adcs_wheels_observe(&w, speed, zero, 0.1), ADCS_OK);
+    for (int k = 0; k < 100; k++) {
+        assert_status(adcs_wheels_allocate(&w, zero, speed, 0.1, &cmd), ADCS_OK);
+        adcs_wheels_commanded(&w, &cmd);
+        for (size_t i = 0U; i < 3U; i++) {
+            speed[i] += ((cmd.torque_Nm[i] - f_true[i]) * 0.1) / w.config.inertia_kgm2; /* the body does not turn */
+        }
+        assert_status(adcs_wheels_observe(&w, speed, zero, 0.1), ADCS_OK);
+    }
+    print_message("friction observed: %.4g %.4g %.4g N m (true 2, -1, 1 e-4)\n", w.friction_Nm[0], w.friction_Nm[1],
+                  w.friction_Nm[2]);
+    for (size_t i = 0U; i < 3U; i++) {
+        assert_close(w.friction_Nm[i], f_true[i], 0.01 * fabs(f_true[i]));
+    }
+    assert_status(adcs_wheels_allocate(&w, zero, speed, 0.1, &cmd), ADCS_OK);
+    for (size_t i = 0U; i < 3U; i++) {
+        assert_close(cmd.torque_Nm[i], w.friction_Nm[i], 1e-18); /* the command is the friction: speeds held */
+    }
+    /* the body turning at 0.01 rad/s^2 about x: the rotor's inertial acceleration includes it */
+    {
+        adcs_wheels_t turning = w;
+        double sp[3] = {speed[0], speed[1], speed[2]};
+        adcs_wheels_commanded(&turning, &cmd);
+        /* the x rotor keeps its inertial rate less friction: relative to the body it loses 0.001 rad/s more */
+        sp[0] += (((cmd.torque_Nm[0] - f_true[0]) * 0.1) / w.config.inertia_kgm2) - 1e-3;
+        assert_status(adcs_wheels_observe(&turning, sp, adcs_vec3(1e-3, 0.0, 0.0), 0.1), ADCS_OK);
+        assert_close(turning.friction_Nm[0], w.friction_Nm[0], 1e-3 * fabs(f_true[0]));
+    }
+    /* a gap: the estimate is kept but not added to the commands until a sample is observed again */
+    adcs_wheels_commanded(&w, NULL);
+    assert_false(w.observed);
+    assert_status(adcs_wheels_allocate(&w, zero, speed, 0.1, &cmd), ADCS_OK);
+    for (size_t i = 0U; i < 3U; i++) {
+        assert_close(cmd.torque_Nm[i], 0.0, 0.0);
+        assert_true(fabs(w.friction_Nm[i]) > 0.0);
+    }
+    /* statuses */
+    assert_status(adcs_wheels_observe(&w, speed, zero, 0.0), ADCS_ERR_RANGE);
+    assert_status(adcs_wheels_observe(&w, speed, adcs_vec3(NAN, 0.0, 0.0), 0.1), ADCS_ERR_NANINF);
+    assert_status(adcs_wheels_observe(&w, NULL, zero, 0.1), ADCS_ERR_NULL);
+    {
+        adcs_wheels_config_t c = adcs_wheels_config_default;
+        c.friction_time_constant_s = -1.0;
+        assert_status(adcs_wheels_init(&w, &c), ADCS_ERR_RANGE);
+    }
+}
+
 static void test_wheels_statuses(void **state)
 {
     adcs_wheels_config_t c = adcs_wheels_config_default;
@@ -167,6 +230,7 @@ int main(void)
         cmocka_unit_test(test_torque_limit_keeps_the_direction),
         cmocka_unit_test(test_speed_limit),
         cmocka_unit_test(test_four_wheels),
+        cmocka_unit_test(test_friction_observed),
         cmocka_unit_test(test_friction_compensated),
         cmocka_unit_test(test_wheels_statuses),
     };

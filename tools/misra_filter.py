@@ -13,6 +13,10 @@ doc/misra.md:
         of a returned struct that holds an array as a partial array initialisation).
   D-02  misra-c2012-8.7 on a function whose prototype is in the public headers (--api,
         default inc/adcs): the library's API, called by the integrator's code.
+  D-03  misra-c2012-19.2 on a line of a `union { T1 a; T2 b; ... } NAME;` member in a
+        public header whose members are all struct typedefs of the API: the states of
+        modules of which one is in use at a time, sharing storage (never read through
+        another member: no type punning).
 
 Every other finding, and every line of the input that is not a finding (an addon that
 failed, a tool error), is printed and makes the exit status 1. The last line counts them.
@@ -139,6 +143,29 @@ def is_d02(src, lineno, col, api):
     return bool(m) and m.group(0) in api
 
 
+def union_spans(src, structs):
+    """The (first, last) lines of each `union { T a; ... } NAME;` whose members are all of struct types."""
+    spans = []
+    for m in re.finditer(r"\bunion\s*\{", src.text):
+        close = src.text.find("}", m.end())
+        tail = re.match(r"\}\s*" + IDENT + r"\s*;", src.text[close:]) if close >= 0 else None
+        body = src.text[m.end():close] if close >= 0 else ""
+        members = [d.strip() for d in body.split(";") if d.strip()]
+        if tail and members and all(re.fullmatch(r"(" + IDENT + r")\s+" + IDENT, d) and
+                                    re.fullmatch(r"(" + IDENT + r")\s+" + IDENT, d).group(1) in structs
+                                    for d in members):
+            first = src.text.count("\n", 0, m.start()) + 1
+            last = src.text.count("\n", 0, close + tail.end()) + 1
+            spans.append((first, last))
+    return spans
+
+
+def is_d03(src, path, lineno, api_dir, structs):
+    """A line of a union of API struct states in a public header."""
+    in_api = os.path.dirname(os.path.abspath(path)) == os.path.abspath(api_dir)
+    return in_api and any(first <= lineno <= last for first, last in union_spans(src, structs))
+
+
 def api_functions(texts):
     """Names declared with a prototype `T name(...);` in the headers."""
     names = set()
@@ -158,7 +185,7 @@ def main():
     api = api_functions(headers)
     api_structs = struct_types(headers)
     sources = {}
-    counts = {"D-01": 0, "D-02": 0}
+    counts = {"D-01": 0, "D-02": 0, "D-03": 0}
     refused = []
     for raw in open(args.findings, encoding="utf-8"):
         line = raw.rstrip("\n")
@@ -177,12 +204,14 @@ def main():
             counts["D-01"] += 1
         elif rule == "misra-c2012-8.7" and is_d02(src, lineno, col, api):
             counts["D-02"] += 1
+        elif rule == "misra-c2012-19.2" and is_d03(src, path, lineno, args.api, api_structs):
+            counts["D-03"] += 1
         else:
             refused.append(line)
     for r in refused:
         print(r)
-    print("misra: %d findings: D-01 %d, D-02 %d (recorded deviations), %d refused"
-          % (counts["D-01"] + counts["D-02"] + len(refused), counts["D-01"], counts["D-02"], len(refused)))
+    print("misra: %d findings: D-01 %d, D-02 %d, D-03 %d (recorded deviations), %d refused"
+          % (sum(counts.values()) + len(refused), counts["D-01"], counts["D-02"], counts["D-03"], len(refused)))
     return 1 if refused else 0
 
 

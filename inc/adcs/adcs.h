@@ -311,8 +311,11 @@ typedef struct {
     double igrf_year;              /**< [year] the date of mag_N_nT (< 0: none yet) */
     adcs_vec3_t mag_N_nT;          /**< [nT] the IGRF field at the site, NED, refreshed daily */
     adcs_biaskf_t biaskf;          /**< magnetometer bias KF */
-    adcs_ekf_svd_t ekf_svd;        /**< SVD-aided EKF */
-    adcs_ekf_conv_t ekf_conv;      /**< conventional EKF */
+    union {
+        adcs_ekf_svd_t svd;        /**< SVD-aided EKF (estimator ADCS_EST_SVD_EKF) */
+        adcs_ekf_conv_t conv;      /**< conventional EKF (estimator ADCS_EST_CONV_EKF) */
+    } ekf;                         /**< the Euler-angle EKF in use, the one of `estimator` (a switch of estimator
+                                        initialises it): one at a time shares the storage (doc/misra.md, D-03) */
     adcs_mekf_t mekf;              /**< MEKF: the estimator, or beside the Euler-angle EKFs the gyro-bias tracker */
     adcs_com_t com;                /**< CoM estimator */
     adcs_dob_t dob;                /**< disturbance observer */

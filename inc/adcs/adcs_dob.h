@@ -11,13 +11,14 @@
  *   z = J (omega_k - omega_k-1) / dt + omega_m x (J omega_m + h_w) - tau_k-1,
  * omega_m their mean, and the estimate follows it through a first-order low-pass of time
  * constant T: d += dt / (T + dt) (z - d), each component held within +-max_torque_Nm. A
- * constant gyro bias cancels in the difference. The gyro's noise sigma (per sample) leaves
+ * constant gyro bias b cancels in the difference but leaves b x h_w in the gyroscopic term:
+ * the rate given is the bias-corrected one. The gyro's noise sigma (per sample) leaves
  * about J sqrt(2) sigma / T of noise in d: T trades that against how fast a new disturbance
  * (a wheel's friction changing sign) is cancelled.
  *
- * A gyro axis that repeats its reading exactly (stuck_samples samples in a row; a live MEMS
- * gyro's noise does not) would make every commanded torque look cancelled by a disturbance,
- * and the observer would integrate the command away: while one does, d is held.
+ * A gyro axis that repeats its raw reading exactly (stuck_samples samples in a row; a live
+ * MEMS gyro's noise does not) would make every commanded torque look cancelled by a
+ * disturbance, and the observer would integrate the command away: while one does, d is held.
  *
  * The controller adds -d to its torque (adcs_modes.c); the estimator's model adds +d to the
  * known torque. Every torque is in body components [N m].
@@ -49,7 +50,8 @@ extern const adcs_dob_config_t adcs_dob_config_default;
 typedef struct {
     adcs_dob_config_t config;       /**< tunables */
     adcs_vec3_t d_B_Nm;             /**< [N m] the disturbance estimate, body frame */
-    adcs_vec3_t omega_prev_B_radps; /**< [rad/s] the previous gyro sample */
+    adcs_vec3_t omega_prev_B_radps; /**< [rad/s] the previous rate */
+    adcs_vec3_t raw_prev_B_radps;   /**< [rad/s] the previous raw gyro reading (the stuck-axis test) */
     adcs_vec3_t torque_B_Nm;        /**< [N m] the body torque commanded since that sample */
     uint32_t repeat_run;            /**< samples in a row in which an axis repeated its reading */
     bool have_prev;                 /**< a previous sample is held */
@@ -67,15 +69,16 @@ adcs_status_t adcs_dob_init(adcs_dob_t *self, const adcs_dob_config_t *config);
 /**
  * @brief One gyro sample: the disturbance sample since the previous one, and the low-pass.
  * @param[in,out] self          observer; on a non-finite result d is kept and the sample dropped
- * @param[in]     omega_B_radps body rate [rad/s] (a constant bias cancels)
+ * @param[in]     omega_B_radps body rate [rad/s], the gyro corrected by its bias estimate
+ * @param[in]     raw_B_radps   the gyro's reading as it came [rad/s], for the stuck-axis test
  * @param[in]     h_w_B_Nms     wheels' momentum [N m s]
  * @param[in]     J_B_kgm2      inertia [kg m^2]
  * @param[in]     dt_s          [s] since the previous sample, > 0
  * @return ADCS_OK; ADCS_ERR_NULL; ADCS_ERR_NOT_INIT; ADCS_ERR_NANINF for a non-finite input;
  *         ADCS_ERR_RANGE for dt_s not in (0, max_dt_s] (the sample starts again, d kept)
  */
-adcs_status_t adcs_dob_update(adcs_dob_t *self, adcs_vec3_t omega_B_radps, adcs_vec3_t h_w_B_Nms,
-                              adcs_mat3_t J_B_kgm2, double dt_s);
+adcs_status_t adcs_dob_update(adcs_dob_t *self, adcs_vec3_t omega_B_radps, adcs_vec3_t raw_B_radps,
+                              adcs_vec3_t h_w_B_Nms, adcs_mat3_t J_B_kgm2, double dt_s);
 
 /**
  * @brief The body torque commanded from now to the next sample [N m] (what the wheels make).
