@@ -258,6 +258,10 @@ int sim_table_sample(sim_table_t *tab, adcs_input_t *in)
             tab->sens.p.mag_bias_nT = adcs_vec3_add(tab->sens.p.mag_bias_nT, f->vec);
         } else if (f->fault == SIM_FAULT_WHEEL_FAIL) {
             tab->plant.wheel_failed[f->axis] = true;
+        } else if (f->fault == SIM_FAULT_STAMP_GLITCH) {
+            tab->stamp_glitch_s[f->axis] = f->duration_s;
+        } else if (f->fault == SIM_FAULT_STAMP_OFFSET) {
+            tab->stamp_offset_s[f->axis] = f->duration_s;
         } else {
             tab->clock_offset_s += f->duration_s;
         }
@@ -270,6 +274,13 @@ int sim_table_sample(sim_table_t *tab, adcs_input_t *in)
     in->mag_t_s += tab->clock_offset_s;
     in->sun_t_s += tab->clock_offset_s;
     in->wheel_t_s += tab->clock_offset_s;
+    {
+        double *stamp[5] = {&in->gyro_t_s, &in->accel_t_s, &in->mag_t_s, &in->sun_t_s, &in->wheel_t_s};
+        for (size_t k = 0U; k < 5U; k++) {
+            *stamp[k] += tab->stamp_offset_s[k] + tab->stamp_glitch_s[k];
+            tab->stamp_glitch_s[k] = 0.0; /* once */
+        }
+    }
     if ((ev < sc->n_events) && (sc->events[ev].t_s <= t + 1e-9)) {
         in->has_command = true;
         in->command = event_command(&sc->events[ev], ev + 1U);

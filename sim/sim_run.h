@@ -94,6 +94,8 @@ typedef struct {
     double dt_s;              /**< [s] control period */
     uint32_t ev;              /**< next scenario event */
     double clock_offset_s;    /**< [s] the OBC clock's injected offset */
+    double stamp_offset_s[5]; /**< [s] each sensor's clock's injected offset: gyro, accel, mag, sun, tach */
+    double stamp_glitch_s[5]; /**< [s] the next sample's injected time-stamp error, once */
     double t_target_s;        /**< [s] the last target command's time (-1: none) */
     double last_bad_s;        /**< [s] the last time the pointing error exceeded the tolerance */
     bool last_ok;             /**< the last step was within the tolerance */

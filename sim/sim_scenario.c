@@ -338,15 +338,17 @@ static int parse_event(sim_scenario_t *sc, const char *v, char *err, size_t n)
         e.kind = SIM_EV_MASSES;
         e.masses_mm = adcs_vec3(x[0], x[1], x[2]);
     } else if (strcmp(kind, "fault") == 0) {
-        static const char *const FAULTS[9] = {"gyro_off",   "accel_off",     "mag_off",    "sun_off",    "tach_off",
-                                              "gyro_stuck", "mag_bias_jump", "wheel_fail", "clock_jump"};
+        static const char *const FAULTS[11] = {"gyro_off",   "accel_off",     "mag_off",    "sun_off",
+                                               "tach_off",   "gyro_stuck",    "mag_bias_jump", "wheel_fail",
+                                               "clock_jump", "stamp_glitch",  "stamp_offset"};
+        static const char *const SENSORS[5] = {"gyro", "accel", "mag", "sun", "tach"};
         static const char *const AXES[3] = {"x", "y", "z"};
         char axis[8];
         int ax = 0;
         int len = 0;
-        if ((sscanf(rest, "%63s%n", arg, &len) != 1) || (parse_word(arg, FAULTS, 9U, &idx) != 0)) {
+        if ((sscanf(rest, "%63s%n", arg, &len) != 1) || (parse_word(arg, FAULTS, 11U, &idx) != 0)) {
             fail(err, n, "event", "fault needs gyro_off, accel_off, mag_off, sun_off, tach_off, gyro_stuck, "
-                                  "mag_bias_jump, wheel_fail or clock_jump");
+                                  "mag_bias_jump, wheel_fail, clock_jump, stamp_glitch or stamp_offset");
             return -1;
         }
         rest += len;
@@ -376,6 +378,17 @@ static int parse_event(sim_scenario_t *sc, const char *v, char *err, size_t n)
                 fail(err, n, "event", "wheel_fail takes the axis only");
                 return -1;
             }
+        } else if ((idx == (int)SIM_FAULT_STAMP_GLITCH) || (idx == (int)SIM_FAULT_STAMP_OFFSET)) {
+            char sensor[8];
+            int used3 = 0;
+            int which = 0;
+            if ((sscanf(rest, "%7s%n", sensor, &used3) != 1) || (parse_word(sensor, SENSORS, 5U, &which) != 0) ||
+                (parse_doubles(rest + used3, x, 1U) != 0) || (fabs(x[0]) > 1e300)) {
+                fail(err, n, "event", "a time-stamp fault needs gyro, accel, mag, sun or tach, and SECONDS");
+                return -1;
+            }
+            e.axis = (unsigned)which;
+            e.duration_s = x[0];
         } else if (idx == (int)SIM_FAULT_MAG_BIAS_JUMP) {
             if ((parse_doubles(rest, x, 3U) != 0) || (fabs(x[0]) > 1e5) || (fabs(x[1]) > 1e5) || (fabs(x[2]) > 1e5)) {
                 fail(err, n, "event", "mag_bias_jump needs DX DY DZ in nT, each within +-1e5");
@@ -648,6 +661,7 @@ void sim_scenario_help(FILE *f)
                   "                           move the simulated balance masses and tell the executive |\n"
                   "                           fault gyro_off|accel_off|mag_off|sun_off|tach_off SECONDS |\n"
                   "                           fault gyro_stuck x|y|z SECONDS | fault mag_bias_jump DX DY DZ [nT] |\n"
+                  "                           fault stamp_glitch|stamp_offset gyro|accel|mag|sun|tach SECONDS |\n"
                   "                           fault wheel_fail x|y|z | fault clock_jump SECONDS");
 }
 

@@ -14,6 +14,8 @@
  * `masses DX DY DZ` (move them by the given millimetres); both tell the
  * executive how far the masses moved (ADCS_CMD_MASSES_MOVED). `fault KIND ARGS`
  * injects a fault: `gyro_off|accel_off|mag_off|sun_off|tach_off SECONDS`,
+ * `stamp_glitch|stamp_offset gyro|accel|mag|sun|tach SECONDS` (one sample's time stamp, or
+ * that sensor's clock from then on, SECONDS off),
  * `gyro_stuck x|y|z SECONDS`, `mag_bias_jump DX DY DZ` [nT], `wheel_fail x|y|z`,
  * `clock_jump SECONDS`.
  * An unknown key, a malformed or out-of-range value is rejected with the
@@ -54,7 +56,9 @@ typedef enum {
     SIM_FAULT_GYRO_STUCK = 5, /**< gyro axis `axis` repeats its last value for duration_s (flag up) */
     SIM_FAULT_MAG_BIAS_JUMP = 6, /**< the magnetometer's bias jumps by vec */
     SIM_FAULT_WHEEL_FAIL = 7,    /**< wheel `axis`'s driver dies: no motor torque from then on */
-    SIM_FAULT_CLOCK_JUMP = 8     /**< the OBC's clock jumps by duration_s from then on */
+    SIM_FAULT_CLOCK_JUMP = 8,    /**< the OBC's clock jumps by duration_s from then on */
+    SIM_FAULT_STAMP_GLITCH = 9,  /**< sensor `axis`'s next sample is stamped duration_s off (once) */
+    SIM_FAULT_STAMP_OFFSET = 10  /**< sensor `axis`'s clock is off by duration_s from then on */
 } sim_fault_t;
 
 /** One timed event. */
@@ -67,7 +71,8 @@ typedef struct {
     double slew_radps;          /**< SIM_EV_SLEW [rad/s] */
     adcs_vec3_t masses_mm;      /**< SIM_EV_MASSES [mm] along the body axes */
     sim_fault_t fault;          /**< SIM_EV_FAULT: which */
-    unsigned axis;              /**< SIM_EV_FAULT: body axis 0, 1, 2 (x, y, z) for gyro_stuck, wheel_fail */
+    unsigned axis;              /**< SIM_EV_FAULT: body axis 0, 1, 2 (x, y, z) for gyro_stuck, wheel_fail; the
+                                     sensor 0..4 (gyro, accel, mag, sun, tach) for stamp_glitch, stamp_offset */
     double duration_s;          /**< SIM_EV_FAULT [s]: how long (the jump for clock_jump) */
     adcs_vec3_t vec;            /**< SIM_EV_FAULT: the jump for mag_bias_jump [nT] */
 } sim_event_t;

@@ -66,6 +66,44 @@ static bool all_within(adcs_vec3_t v, double max_abs)
            (fabs(v.v[2]) <= max_abs);
 }
 
+/**
+ * A sample's time in the step's time base, *t_k: its stamp less the sensor's learnt clock
+ * offset, usable only within [t - max_sample_age_s, t + max_sample_lead_s] of the step's time
+ * t. A new stamp outside that window counts toward a clock restart when it shows the same
+ * offset (within max_sample_age_s) as the ones before it; stamp_resync_samples of them in a row
+ * and the offset is learnt (the sensor's last accepted time starts again). A single glitch
+ * (an hour ahead, 1e300) is refused and changes nothing else.
+ */
+static bool sample_time(adcs_t *s, size_t k, double stamp, double t, double *t_k)
+{
+    const adcs_limits_t *l = &s->config.limits;
+    double tc = stamp - s->stamp_offset_s[k];
+    bool ok = adcs_isfinite(tc) && (tc >= (t - l->max_sample_age_s)) && (tc <= (t + l->max_sample_lead_s));
+
+    if (ok) {
+        s->stamp_run[k] = 0U;
+    } else if (adcs_isfinite(stamp) && adcs_isfinite(stamp - t) && (stamp != s->stamp_last_s[k])) {
+        double off = stamp - t;
+        bool same = (s->stamp_run[k] > 0U) && (fabs(off - s->stamp_cand_s[k]) <= l->max_sample_age_s);
+        s->stamp_run[k] = same ? (s->stamp_run[k] + 1U) : 1U;
+        s->stamp_cand_s[k] = same ? s->stamp_cand_s[k] : off;
+        s->stamp_last_s[k] = stamp;
+        if (s->stamp_run[k] >= l->stamp_resync_samples) {
+            /* the sensor's clock restarted: its stamps are used from the new offset on */
+            s->stamp_offset_s[k] = off;
+            s->stamp_run[k] = 0U;
+            s->t_sensor_s[k] = -HUGE_VAL;
+            s->counters.stamp_resyncs++;
+            tc = stamp - off;
+            ok = true;
+        }
+    } else {
+        /* a stamp seen before, or not a number: nothing to learn */
+    }
+    *t_k = tc;
+    return ok;
+}
+
 /** Validate the samples; count the rejected ones; remember the accepted times and wheel speeds. */
 static void validate_inputs(adcs_t *s, const adcs_input_t *in, bool *valid)
 {
@@ -86,13 +124,15 @@ static void validate_inputs(adcs_t *s, const adcs_input_t *in, bool *valid)
         range[S_WHEEL] = fabs(in->wheel_radps[i]) <= wheel_max;
     }
     for (size_t k = 0U; k < N_SENSORS; k++) {
-        bool fresh = adcs_isfinite(times[k]) && (!s->have_time || (times[k] > s->t_sensor_s[k]));
+        double t_k = 0.0;
+        bool timed = flags[k] && sample_time(s, k, times[k], in->t_s, &t_k);
+        bool fresh = timed && (!s->have_time || (t_k > s->t_sensor_s[k]));
         valid[k] = flags[k] && range[k] && fresh;
         if (flags[k] && !valid[k]) {
             (*count[k])++;
         }
         if (valid[k]) {
-            s->t_sensor_s[k] = times[k];
+            s->t_sensor_s[k] = t_k;
         }
     }
     if (valid[S_WHEEL]) {
@@ -114,6 +154,23 @@ static adcs_vec3_t gyro_less_earth_rate(const adcs_t *s, adcs_vec3_t gyro_B_radp
         g = adcs_vec3_sub(g, adcs_mat3_mul_vec(adcs_quat_to_dcm(s->q_est_BN), e_N));
     }
     return g;
+}
+
+/**
+ * Without a tachometer sample the wheel speeds are carried forward by the step's net
+ * torques (a rotor's rate changes by tau dt / I_w), so that the wheel-speed SAFE rule and the
+ * allocator's speed limit still see them; no_tach_s counts how long.
+ */
+static void carry_wheel_speeds(adcs_t *s, bool tach_valid, const adcs_wheels_cmd_t *cmd, double dt)
+{
+    if (tach_valid) {
+        s->no_tach_s = 0.0;
+    } else {
+        for (size_t i = 0U; i < s->wheels.config.n; i++) {
+            s->wheel_radps[i] += (cmd->net_Nm[i] * dt) / s->wheels.config.inertia_kgm2;
+        }
+        s->no_tach_s += dt;
+    }
 }
 
 /** The step itself, on checked arguments and time. */
@@ -155,15 +212,15 @@ static void step_body(adcs_t *s, const adcs_input_t *raw, double dt, adcs_output
     } else {
         adcs_estimate_propagate(s, in, valid, rate, dt);
     }
-    adcs_modes_check_safe(s, adcs_estimate_started(s));
+    adcs_modes_check_safe(s, adcs_estimate_started(s), dt);
     if ((s->mode == ADCS_MODE_STANDBY) ||
-        (adcs_wheels_allocate(&s->wheels, adcs_modes_torque(s, valid, s->config.control_period_s), s->wheel_radps,
-                              s->config.control_period_s, &cmd) != ADCS_OK)) {
+        (adcs_wheels_allocate(&s->wheels, adcs_modes_torque(s, valid, dt), s->wheel_radps, dt, &cmd) != ADCS_OK)) {
         (void)memset(&cmd, 0, sizeof(cmd));
     }
     /* what the observer should not find again: the wheels' torque and the CoM torque fed forward */
     adcs_dob_commanded(&s->dob, adcs_vec3_add(cmd.torque_B_Nm, adcs_modes_known_torque(s)));
     adcs_wheels_commanded(&s->wheels, &cmd);
+    carry_wheel_speeds(s, valid[S_WHEEL], &cmd, dt);
     s->torque_sum_B = adcs_vec3_add(s->torque_sum_B, adcs_vec3_scale(cmd.torque_B_Nm, dt));
     s->t_last_s = in->t_s;
     s->have_time = true;

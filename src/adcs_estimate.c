@@ -78,6 +78,21 @@ static bool gravity_up(const adcs_t *s, const adcs_input_t *in, const bool *vali
 }
 
 /**
+ * This estimator step's direction noise [rad]: k = 0 gravity's mean, 1 the magnetometer's mean
+ * (the configured per-sample sigma over sqrt n), 2 the Sun's latest sample.
+ */
+static double dir_sigma(const adcs_t *s, uint32_t k)
+{
+    double sigma = s->config.sigma_sun_dir_rad;
+
+    if (k < 2U) {
+        uint32_t n = (s->vec_n_mean[k] > 0U) ? s->vec_n_mean[k] : 1U;
+        sigma = ((k == 0U) ? s->config.sigma_grav_dir_rad : s->config.sigma_mag_dir_rad) / sqrt((double)n);
+    }
+    return sigma;
+}
+
+/**
  * A Wahba solution of the magnetometer or the Sun (first) and gravity (second), whose
  * directions have the noise sig_first_rad and sigma_grav_dir_rad.
  */
@@ -86,7 +101,7 @@ static bool with_gravity(const adcs_t *s, adcs_vec3_t first_B, adcs_vec3_t first
 {
     adcs_vec3_t b[2];
     adcs_vec3_t r[2];
-    const double sig[2] = {sig_first_rad, s->sigma_dir_rad[0]};
+    const double sig[2] = {sig_first_rad, dir_sigma(s, 0U)};
 
     b[0] = first_B;
     b[1] = up_B;
@@ -172,7 +187,7 @@ static bool run_mekf(adcs_t *s, const adcs_input_t *in, const bool *valid, const
         if (up_B != NULL) {
             /* gravity: roll and pitch that the magnetometer's bias does not enter, and at night (the
              * magnetometer alone leaves the rotation about the field free) the second vector */
-            (void)adcs_mekf_update_gravity(&s->mekf, *up_B, s->sigma_dir_rad[0], &ok);
+            (void)adcs_mekf_update_gravity(&s->mekf, *up_B, dir_sigma(s, 0U), &ok);
             measured = true;
         }
     }
@@ -254,7 +269,7 @@ static bool attitude_measurement(adcs_t *s, const adcs_input_t *in, adcs_vec3_t 
     if (sun_N != NULL) {
         adcs_vec3_t b[2];
         adcs_vec3_t r[2];
-        const double sig[2] = {s->sigma_dir_rad[1], s->sigma_dir_rad[2]};
+        const double sig[2] = {dir_sigma(s, 1U), dir_sigma(s, 2U)};
         adcs_status_t st;
         b[0] = mag;
         b[1] = in->sun_B;
@@ -265,7 +280,7 @@ static bool attitude_measurement(adcs_t *s, const adcs_input_t *in, adcs_vec3_t 
         s->svd_degenerate = (st == ADCS_ERR_DEGENERATE);
     } else if (up_B != NULL) {
         /* without the Sun (night, an outage) */
-        have = with_gravity(s, mag, s->mag_N_nT, s->sigma_dir_rad[1], *up_B, svd);
+        have = with_gravity(s, mag, s->mag_N_nT, dir_sigma(s, 1U), *up_B, svd);
         s->svd_degenerate = !have;
     } else {
         /* one vector: no attitude measurement */
@@ -324,7 +339,7 @@ void adcs_estimate_step(adcs_t *s, const adcs_input_t *in, const bool *valid, do
     have_up = gravity_up(s, in, valid, &up_B);
     have_cal = false;
     if (sun_usable && have_up) {
-        have_cal = with_gravity(s, in->sun_B, sun_N, s->sigma_dir_rad[2], up_B, &cal);
+        have_cal = with_gravity(s, in->sun_B, sun_N, dir_sigma(s, 2U), up_B, &cal);
     }
     s->svd_degenerate = false;
     have_svd = false;
@@ -409,12 +424,8 @@ void adcs_estimate_accumulate(adcs_t *s, const adcs_input_t *in, const bool *val
 
 void adcs_estimate_means(adcs_t *s, const adcs_input_t *in, adcs_input_t *avg)
 {
-    const double sigma[2] = {s->config.sigma_grav_dir_rad, s->config.sigma_mag_dir_rad};
-
-    for (size_t k = 0U; k < 2U; k++) {
-        s->sigma_dir_rad[k] = sigma[k] / sqrt((double)((s->vec_n[k] > 0U) ? s->vec_n[k] : 1U));
-    }
-    s->sigma_dir_rad[2] = s->config.sigma_sun_dir_rad; /* the Sun's latest sample (below) */
+    s->vec_n_mean[0] = s->vec_n[0];
+    s->vec_n_mean[1] = s->vec_n[1];
     *avg = *in;
     if ((s->vec_n[0] > 0U) && in->accel_valid) {
         avg->accel_B_mps2 = adcs_vec3_scale(s->vec_sum_B[0], 1.0 / (double)s->vec_n[0]);

@@ -92,8 +92,8 @@ void adcs_estimate_accumulate(adcs_t *s, const adcs_input_t *in, const bool *val
 /**
  * @brief The estimator's view of this step's samples: the accelerometer and magnetometer
  *        vectors replaced by their means since the last estimator step (in this step's body
- *        frame, the magnetometer's bias added back), their direction sigmas over sqrt n
- *        (sigma_dir_rad); then the sums start again. The Sun stays this step's sample: it moves
+ *        frame, the magnetometer's bias added back), their counts kept for the direction
+ *        sigmas (over sqrt n: vec_n_mean); then the sums start again. The Sun stays this step's sample: it moves
  *        in N, and a mean would lag its reference.
  * @param[in,out] s   executive state
  * @param[in]     in  this step's samples
@@ -156,11 +156,13 @@ bool adcs_guidance_slew(adcs_t *s, double dt, adcs_vec3_t *omega_RN_R, adcs_vec3
 /* ---- adcs_modes.c ----------------------------------------------------------------- */
 
 /**
- * @brief Enter SAFE when a fault persists (the estimators are reset on entry).
+ * @brief Enter SAFE when a fault persists (the estimators are reset on entry); leave it, to
+ *        RATE_DAMP, once no cause has held for limits.safe_recover_s (counted).
  * @param[in,out] s                 executive state
  * @param[in]     estimator_started whether the estimator in use has started
+ * @param[in]     dt                [s] this step
  */
-void adcs_modes_check_safe(adcs_t *s, bool estimator_started);
+void adcs_modes_check_safe(adcs_t *s, bool estimator_started, double dt);
 
 /**
  * @brief The body torque the mode asks for.

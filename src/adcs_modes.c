@@ -8,8 +8,8 @@
 
 #include <math.h>
 
-/** Enter SAFE when a fault persists. */
-void adcs_modes_check_safe(adcs_t *s, bool estimator_started)
+/** Enter SAFE when a fault persists; leave it, to RATE_DAMP, once none has held for safe_recover_s. */
+void adcs_modes_check_safe(adcs_t *s, bool estimator_started, double dt)
 {
     const adcs_limits_t *l = &s->config.limits;
     bool wheel_high = false;
@@ -18,13 +18,23 @@ void adcs_modes_check_safe(adcs_t *s, bool estimator_started)
     for (size_t i = 0U; i < s->wheels.config.n; i++) {
         wheel_high = wheel_high || (fabs(s->wheel_radps[i]) > (l->safe_wheel_fraction * s->wheels.config.max_speed_radps));
     }
-    fault = (s->gyro_invalid_run >= l->safe_after_invalid_steps) ||
+    fault = (s->gyro_invalid_run >= l->safe_after_invalid_steps) || (s->no_tach_s >= l->safe_after_no_tach_s) ||
             (s->att_invalid_run >= l->safe_after_invalid_estimates) || (estimator_started && !s->estimate_ok) ||
             wheel_high;
     if (fault && (s->mode != ADCS_MODE_SAFE)) {
         s->mode = ADCS_MODE_SAFE;
         s->counters.safe_entries++;
+        s->safe_clear_s = 0.0;
         adcs_estimate_reset(s);
+    } else if ((s->mode == ADCS_MODE_SAFE) && (l->safe_recover_s > 0.0)) {
+        s->safe_clear_s = fault ? 0.0 : (s->safe_clear_s + dt);
+        if (s->safe_clear_s >= l->safe_recover_s) {
+            s->mode = ADCS_MODE_RATE_DAMP; /* the cause has cleared: damp, and let the ground point again */
+            s->counters.safe_recoveries++;
+            s->safe_clear_s = 0.0;
+        }
+    } else {
+        /* not in SAFE, or SAFE ends only by command */
     }
 }
 

@@ -155,6 +155,7 @@ adcs_status_t adcs_wheels_allocate(const adcs_wheels_t *self, adcs_vec3_t torque
             out.torque_B_Nm = adcs_vec3_sub(out.torque_B_Nm, adcs_vec3_scale(c->axis_B[i], out.torque_Nm[i]));
             /* the motor also overcomes the bearing's friction, within the torque limit */
             out.torque_Nm[i] = fmax(-c->max_torque_Nm, fmin(c->max_torque_Nm, out.torque_Nm[i] + f));
+            out.net_Nm[i] = out.torque_Nm[i] - f;
         }
         out.shortfall_B_Nm = adcs_vec3_sub(torque_B_Nm, out.torque_B_Nm);
         out.scale = s;

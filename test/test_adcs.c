@@ -835,14 +835,16 @@ static void test_slew_profile(void **state)
     slew_profile(0.5, &t_done, &max_rate, &max_jump);
     print_message("profile: 20 deg in %.1f s, rate <= %.4f deg/s, rate steps <= %.4f deg/s\n", t_done, max_rate,
                   max_jump);
-    assert_true(max_rate <= 2.0 * (1.0 + 1e-9));
+    /* the set point moves by its rate times the step's own dt, the difference of two J2000 times
+     * near 8e8 s (resolution 1.2e-7 s): measured over the nominal 0.1 s, within 2e-6 of the rate */
+    assert_true(max_rate <= 2.0 * (1.0 + 2e-6));
     assert_true(max_rate >= 1.99);
     /* a step's change of rate at most a dt (0.05 deg/s), and at the very end at most 2 a dt */
-    assert_true(max_jump <= (2.0 * 0.05) + 1e-9);
+    assert_true(max_jump <= (2.0 * 0.05) + 1e-5);
     assert_true((t_done >= 13.5) && (t_done <= 14.3));
     /* the paper's set point: 2 deg/s from the first step, 10 s for 20 deg */
     slew_profile(0.0, &t_done, &max_rate, &max_jump);
-    assert_true(max_rate <= 2.0 * (1.0 + 1e-9));
+    assert_true(max_rate <= 2.0 * (1.0 + 2e-6));
     assert_true(max_jump >= 1.99); /* it starts at full rate */
     assert_true((t_done >= 9.9) && (t_done <= 10.2));
 }

@@ -22,6 +22,8 @@ typedef struct {
     double peak_deg;       /* largest pointing error from the fault on */
     double last_bad_s;     /* last time after t_end with the error above 0.5 deg */
     unsigned modes;        /* bit per mode seen from the fault on */
+    unsigned resyncs;      /* sensor clocks the executive re-based */
+    unsigned recoveries;   /* times SAFE ended by itself */
     int nonfinite;
 } fault_obs_t;
 
@@ -37,6 +39,8 @@ static int observe(void *ctx, const sim_plant_t *plant, const adcs_t *a, const a
     o->nonfinite |= !isfinite(out->q_BN.q[0]) || !isfinite(out->q_BN.q[1]) || !isfinite(out->q_BN.q[2]) ||
                     !isfinite(out->q_BN.q[3]) || !isfinite(out->omega_B_radps.v[0]) ||
                     !isfinite(out->mag_bias_B_nT.v[0]) || !isfinite(err);
+    o->resyncs = out->counters.stamp_resyncs;
+    o->recoveries = out->counters.safe_recoveries;
     if (plant->t_s >= T_FAULT) {
         o->peak_deg = fmax(o->peak_deg, err);
         o->modes |= 1U << ((unsigned)out->mode & 3U);
@@ -151,11 +155,109 @@ static void test_forward_clock_jump_resynchronised(void **state)
     assert_int_equal(sum.refused_steps, 10U);
 }
 
+/*
+ * Time-stamp faults on every sensor, with no ground command after them: one sample stamped an
+ * hour ahead, or 1e300, or an hour behind (a glitch), and the sensor's clock off by +-30 s from
+ * then on (a restart). None ends in SAFE; every run ends in POINT within 0.5 deg; a clock
+ * offset is learnt (counted), a glitch is not.
+ */
+static void test_time_stamp_faults_heal(void **state)
+{
+    static const char *const SENSORS[5] = {"gyro", "accel", "mag", "sun", "tach"};
+    static const char *const FAULTS[5] = {"stamp_glitch %s 3600", "stamp_glitch %s 1e300", "stamp_glitch %s -3600",
+                                          "stamp_offset %s 30", "stamp_offset %s -30"};
+    static sim_scenario_t sc;
+    char path[512];
+    char err[256];
+    (void)state;
+    (void)snprintf(path, sizeof(path), "%s/faults.scn", ADCS_SIM_SCENARIOS);
+    for (size_t k = 0U; k < 5U; k++) {
+        for (size_t f = 0U; f < 5U; f++) {
+            fault_obs_t o;
+            sim_summary_t sum;
+            char what[64];
+            char ev[96];
+            sim_scenario_default(&sc);
+            assert_int_equal(sim_scenario_load(&sc, path, err, sizeof(err)), 0);
+            (void)snprintf(what, sizeof(what), FAULTS[f], SENSORS[k]);
+            (void)snprintf(ev, sizeof(ev), "%.0f fault %s", T_FAULT, what);
+            assert_int_equal(sim_scenario_set(&sc, "event", ev, err, sizeof(err)), 0);
+            (void)memset(&o, 0, sizeof(o));
+            o.t_end = T_FAULT;
+            o.last_bad_s = -1.0;
+            assert_int_equal(sim_run_observed(&sc, NULL, &sum, observe, &o, err, sizeof(err)), 0);
+            print_message("| %-27s | %-16s | %6.2f | resyncs %u |\n", what, ((o.modes & 8U) != 0U) ? "SAFE seen" : "POINT",
+                          o.peak_deg, o.resyncs);
+            assert_false(o.nonfinite);
+            assert_int_equal(sum.safe_entries, 0U);
+            assert_int_equal(sum.final_mode, ADCS_MODE_POINT);
+            assert_true(sum.final_point_err_deg <= 0.5);
+            assert_true(o.peak_deg <= 0.5);
+            assert_int_equal(o.resyncs, (f >= 3U) ? 1U : 0U);
+        }
+    }
+}
+
+/*
+ * SAFE ends by itself once its cause has cleared for limits.safe_recover_s (10 s): a 60-s gyro
+ * outage with no ground command afterwards ends in RATE_DAMP, counted, and never touches down.
+ */
+static void test_safe_recovers_by_itself(void **state)
+{
+    static sim_scenario_t sc;
+    sim_summary_t sum;
+    fault_obs_t o;
+    char path[512];
+    char err[256];
+    (void)state;
+    (void)snprintf(path, sizeof(path), "%s/faults.scn", ADCS_SIM_SCENARIOS);
+    sim_scenario_default(&sc);
+    assert_int_equal(sim_scenario_load(&sc, path, err, sizeof(err)), 0);
+    assert_int_equal(sim_scenario_set(&sc, "event", "120 fault gyro_off 60", err, sizeof(err)), 0);
+    (void)memset(&o, 0, sizeof(o));
+    o.t_end = 180.0;
+    o.last_bad_s = -1.0;
+    assert_int_equal(sim_run_observed(&sc, NULL, &sum, observe, &o, err, sizeof(err)), 0);
+    assert_int_equal(sum.safe_entries, 1U);
+    assert_int_equal(sum.final_mode, ADCS_MODE_RATE_DAMP);
+    assert_int_equal(o.recoveries, 1U);
+    assert_int_equal(sum.touched_down, 0);
+}
+
+/*
+ * The tachometers lost for 2,000 s while a 2 mN m disturbance about the vertical fills the z
+ * wheel: the executive carries the wheel speeds forward from its commands, so that the
+ * wheel-speed rule still sends it to SAFE before the wheel saturates; no touch-down (without
+ * the carried speeds the wheel ran to 9,240 RPM and the table touched down at 400 s).
+ */
+static void test_tachometers_lost_under_a_disturbance(void **state)
+{
+    static sim_scenario_t sc;
+    sim_summary_t sum;
+    char path[512];
+    char err[256];
+    (void)state;
+    (void)snprintf(path, sizeof(path), "%s/faults.scn", ADCS_SIM_SCENARIOS);
+    sim_scenario_default(&sc);
+    assert_int_equal(sim_scenario_load(&sc, path, err, sizeof(err)), 0);
+    assert_int_equal(sim_scenario_set(&sc, "disturbance_Nm", "0 0 0.002", err, sizeof(err)), 0);
+    assert_int_equal(sim_scenario_set(&sc, "duration_s", "2200", err, sizeof(err)), 0);
+    assert_int_equal(sim_scenario_set(&sc, "event", "120 fault tach_off 2000", err, sizeof(err)), 0);
+    assert_int_equal(sim_run(&sc, NULL, &sum, err, sizeof(err)), 0);
+    print_message("tachometers lost under 2 mN m: SAFE entries %u, wheels <= %.0f RPM, touched down %d\n",
+                  sum.safe_entries, sum.max_wheel_rpm, sum.touched_down);
+    assert_int_equal(sum.touched_down, 0);
+    assert_true(sum.safe_entries >= 1U);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_faults),
         cmocka_unit_test(test_forward_clock_jump_resynchronised),
+        cmocka_unit_test(test_time_stamp_faults_heal),
+        cmocka_unit_test(test_safe_recovers_by_itself),
+        cmocka_unit_test(test_tachometers_lost_under_a_disturbance),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -130,6 +130,18 @@ typedef struct {
     double safe_wheel_fraction; /**< a wheel above this fraction of its speed limit: SAFE */
     double max_slew_rate_radps; /**< [rad/s] the largest slew rate a command may set */
     double max_target_tilt_rad; /**< [rad] the largest tilt from vertical a target may ask */
+    double max_sample_age_s;    /**< [s] a sample is used only when its time (its stamp less the sensor's
+                                     learnt clock offset) is within this before the step's time, > 0 */
+    double max_sample_lead_s;   /**< [s] and at most this after it, >= 0 */
+    uint32_t stamp_resync_samples; /**< a sensor whose new stamps sit outside that window by the same offset
+                                        (within max_sample_age_s) this many samples in a row has restarted
+                                        its clock: the offset is learnt and its samples used again, >= 2 (a
+                                        single glitch never is, and never moves the last accepted time) */
+    double safe_after_no_tach_s; /**< [s] without a valid tachometer sample this long: SAFE (meanwhile the wheel
+                                      speeds are carried forward from the commands, so that the wheel-speed rule
+                                      still sees them), > 0 */
+    double safe_recover_s;      /**< [s] SAFE ends by itself, to RATE_DAMP, once no SAFE cause has held for
+                                     this long (counted in safe_recoveries); 0: only by command, >= 0 */
 } adcs_limits_t;
 
 /** Every tunable; adcs_config_defaults() fills in the defaults. */
@@ -242,6 +254,8 @@ typedef struct {
     uint32_t commands; /**< rejected commands */
     uint32_t accepted; /**< accepted commands */
     uint32_t safe_entries;   /**< times SAFE was entered */
+    uint32_t safe_recoveries; /**< times SAFE ended by itself (limits.safe_recover_s) */
+    uint32_t stamp_resyncs;  /**< sensor clocks re-based (limits.stamp_resync_samples) */
     uint32_t estimator_resets; /**< estimator re-initialisations */
 } adcs_counters_t;
 
@@ -289,7 +303,13 @@ typedef struct {
     adcs_config_t config;          /**< as validated */
     double t_last_s;               /**< [s] time of the last step */
     double t_last_est_s;           /**< [s] time of the last estimator step */
-    double t_sensor_s[5];          /**< [s] last accepted sample time: gyro, accel, mag, sun, wheel */
+    double t_sensor_s[5];          /**< [s] last accepted sample time: gyro, accel, mag, sun, wheel (step time base) */
+    double stamp_offset_s[5];      /**< [s] each sensor's learnt clock offset (stamp minus step time base) */
+    double stamp_cand_s[5];        /**< [s] the offset its out-of-window stamps show in a row */
+    double stamp_last_s[5];        /**< [s] its last out-of-window stamp (a repeated stamp is not a new sample) */
+    uint32_t stamp_run[5];         /**< how many such stamps in a row */
+    double safe_clear_s;           /**< [s] in SAFE: how long no SAFE cause has held */
+    double no_tach_s;              /**< [s] since the last valid tachometer sample (wheel_radps carried forward) */
     double slew_rate_radps;        /**< [rad/s] current slew rate limit */
     adcs_quat_t q_target_RN;       /**< commanded target */
     adcs_quat_t q_cmd_RN;          /**< slew set point */
@@ -304,10 +324,10 @@ typedef struct {
                                         samples since the last estimator step, summed in the current body frame
                                         (each step's gyro rotation carries the sum along) */
     uint32_t vec_n[2];             /**< how many samples each sum holds */
-    double sigma_dir_rad[3];       /**< [rad] this estimator step's direction noise: gravity's and the
-                                        magnetometer's means (the configured per-sample sigma over sqrt n), the
-                                        Sun's latest sample */
-    double wheel_radps[ADCS_WHEELS_MAX]; /**< [rad/s] last valid wheel speeds */
+    uint32_t vec_n_mean[2];        /**< how many samples this estimator step's means hold (their direction
+                                        sigmas: the configured per-sample sigma over sqrt n) */
+    double wheel_radps[ADCS_WHEELS_MAX]; /**< [rad/s] the wheel speeds: the last valid tachometer sample, carried
+                                              forward by the commanded net torques while there is none */
     double igrf_year;              /**< [year] the date of mag_N_nT (< 0: none yet) */
     adcs_vec3_t mag_N_nT;          /**< [nT] the IGRF field at the site, NED, refreshed daily */
     adcs_biaskf_t biaskf;          /**< magnetometer bias KF */

@@ -81,6 +81,9 @@ typedef struct {
 /** An allocation. */
 typedef struct {
     double torque_Nm[ADCS_WHEELS_MAX]; /**< [N m] motor torque commands (first n used), friction compensation included */
+    double net_Nm[ADCS_WHEELS_MAX];    /**< [N m] the torque that accelerates each wheel: the command less the
+                                            friction it is to overcome (the speeds carried forward without
+                                            tachometers) */
     adcs_vec3_t torque_B_Nm;           /**< [N m] the body torque they make */
     adcs_vec3_t shortfall_B_Nm;        /**< [N m] wanted minus made */
     double scale;                      /**< the common scale applied, 0..1 */

@@ -113,6 +113,8 @@ void sim_lcm_telemetry(const adcs_output_t *out, const sim_link_counters_t *link
     msg->counters[6] = (int32_t)c->accepted;
     msg->counters[7] = (int32_t)c->safe_entries;
     msg->counters[8] = (int32_t)c->estimator_resets;
+    msg->counters[9] = (int32_t)c->safe_recoveries;
+    msg->counters[10] = (int32_t)c->stamp_resyncs;
     msg->last_cmd_id = (int32_t)out->last_cmd_id;
     msg->last_cmd_result = (int8_t)out->last_cmd_result;
     if (link != NULL) {
@@ -170,6 +172,8 @@ void sim_lcm_to_output(const adcs_telemetry_t *msg, adcs_output_t *out)
     c->accepted = (uint32_t)msg->counters[6];
     c->safe_entries = (uint32_t)msg->counters[7];
     c->estimator_resets = (uint32_t)msg->counters[8];
+    c->safe_recoveries = (uint32_t)msg->counters[9];
+    c->stamp_resyncs = (uint32_t)msg->counters[10];
     out->last_cmd_id = (uint32_t)msg->last_cmd_id;
     out->last_cmd_result = (adcs_cmd_result_t)msg->last_cmd_result;
 }
