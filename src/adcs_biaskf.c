@@ -4,6 +4,8 @@
  */
 #include "adcs/adcs_biaskf.h"
 
+#include <math.h>
+
 const adcs_biaskf_config_t adcs_biaskf_config_default = {
     100.0,                    /* sigma_meas_nT */
     0.014518 * 100.0 * 100.0, /* q_ub_nT2_per_s2 */
@@ -87,6 +89,105 @@ adcs_status_t adcs_biaskf_update(adcs_biaskf_t *self, adcs_vec3_t mag_meas_B_nT,
                 /* reported by symmetrise */
             }
         }
+    }
+    return st;
+}
+
+/** The prediction's covariance over dt: P + dt^2 Q_ub I. */
+static adcs_mat3_t predicted(const adcs_biaskf_t *self, double dt_s)
+{
+    return adcs_mat3_add(self->P_nT2,
+                         adcs_mat3_scale(adcs_mat3_identity(), dt_s * dt_s * self->config.q_ub_nT2_per_s2));
+}
+
+/**
+ * One scalar measurement with H = h^T, innovation nu and variance r on the predicted P, in
+ * Joseph form; the state is written only when the result is finite.
+ */
+static adcs_status_t scalar_update(adcs_biaskf_t *self, adcs_mat3_t p_pred, adcs_vec3_t h, double nu, double r)
+{
+    adcs_vec3_t ph = adcs_mat3_mul_vec(p_pred, h);
+    double s_inn = adcs_vec3_dot(h, ph) + r;
+    adcs_status_t st = (s_inn > 0.0) ? ADCS_OK : ADCS_ERR_SINGULAR;
+
+    if (st == ADCS_OK) {
+        adcs_vec3_t k = adcs_vec3_scale(ph, 1.0 / s_inn);
+        adcs_vec3_t b_new = adcs_vec3_add(self->bias_B_nT, adcs_vec3_scale(k, nu));
+        adcs_mat3_t i_kh = adcs_mat3_identity();
+        adcs_mat3_t p_new;
+        for (size_t i = 0U; i < 3U; i++) {
+            for (size_t j = 0U; j < 3U; j++) {
+                i_kh.m[i][j] -= k.v[i] * h.v[j];
+            }
+        }
+        p_new = adcs_mat3_mul(i_kh, adcs_mat3_mul(p_pred, adcs_mat3_transpose(i_kh)));
+        for (size_t i = 0U; i < 3U; i++) {
+            for (size_t j = 0U; j < 3U; j++) {
+                p_new.m[i][j] += k.v[i] * k.v[j] * r;
+            }
+        }
+        st = adcs_matn_symmetrise(&p_new.m[0][0], 3U);
+        if ((st == ADCS_OK) && adcs_vec3_isfinite(b_new) && adcs_mat3_isfinite(p_new)) {
+            self->bias_B_nT = b_new;
+            self->P_nT2 = p_new;
+        } else if (st == ADCS_OK) {
+            st = ADCS_ERR_NANINF;
+        } else {
+            /* reported by symmetrise */
+        }
+    }
+    return st;
+}
+
+adcs_status_t adcs_biaskf_update_magnitude(adcs_biaskf_t *self, adcs_vec3_t mag_meas_B_nT, double ref_norm_nT,
+                                           double dt_s)
+{
+    adcs_status_t st = ADCS_OK;
+
+    if (self == NULL) {
+        st = ADCS_ERR_NULL;
+    } else if (!self->ready) {
+        st = ADCS_ERR_NOT_INIT;
+    } else if (!adcs_vec3_isfinite(mag_meas_B_nT) || !adcs_isfinite(ref_norm_nT) || !adcs_isfinite(dt_s)) {
+        st = ADCS_ERR_NANINF;
+    } else if ((dt_s < 0.0) || (dt_s > self->config.max_dt_s) || !(ref_norm_nT > 0.0)) {
+        st = ADCS_ERR_RANGE;
+    } else {
+        adcs_mat3_t p_pred = predicted(self, dt_s);
+        adcs_vec3_t d = adcs_vec3_sub(mag_meas_B_nT, self->bias_B_nT); /* the field as the estimate has it */
+        double d2 = adcs_vec3_dot(d, d);
+        /* the error e = b - b^ enters as nu = H e - |e|^2: its second-order term has the mean tr P
+         * and the variance 2 tr P^2 (a Gaussian e), taken into the innovation and into R */
+        double tr_p = (p_pred.m[0][0] + p_pred.m[1][1]) + p_pred.m[2][2];
+        adcs_mat3_t p2 = adcs_mat3_mul(p_pred, p_pred);
+        double tr_p2 = (p2.m[0][0] + p2.m[1][1]) + p2.m[2][2];
+        double r = (4.0 * d2 * self->config.sigma_meas_nT * self->config.sigma_meas_nT) + (2.0 * tr_p2);
+        st = (d2 > 0.0) ? scalar_update(self, p_pred, adcs_vec3_scale(d, 2.0),
+                                        (d2 - (ref_norm_nT * ref_norm_nT)) + tr_p, r)
+                        : ADCS_ERR_SINGULAR;
+    }
+    return st;
+}
+
+adcs_status_t adcs_biaskf_update_along(adcs_biaskf_t *self, adcs_vec3_t mag_meas_B_nT, adcs_vec3_t u_B,
+                                       double along_nT, double sigma_c_nT, double dt_s)
+{
+    adcs_status_t st = ADCS_OK;
+
+    if (self == NULL) {
+        st = ADCS_ERR_NULL;
+    } else if (!self->ready) {
+        st = ADCS_ERR_NOT_INIT;
+    } else if (!adcs_vec3_isfinite(mag_meas_B_nT) || !adcs_vec3_isfinite(u_B) || !adcs_isfinite(along_nT) ||
+               !adcs_isfinite(sigma_c_nT) || !adcs_isfinite(dt_s)) {
+        st = ADCS_ERR_NANINF;
+    } else if ((dt_s < 0.0) || (dt_s > self->config.max_dt_s) || !(sigma_c_nT >= 0.0) ||
+               (fabs(adcs_vec3_norm(u_B) - 1.0) > 1e-6)) {
+        st = ADCS_ERR_RANGE;
+    } else {
+        double r = (self->config.sigma_meas_nT * self->config.sigma_meas_nT) + (sigma_c_nT * sigma_c_nT);
+        double nu = adcs_vec3_dot(adcs_vec3_sub(mag_meas_B_nT, self->bias_B_nT), u_B) - along_nT;
+        st = scalar_update(self, predicted(self, dt_s), u_B, nu, r);
     }
     return st;
 }

@@ -239,10 +239,12 @@ adcs_vec3_t adcs_estimate_gyro_bias(const adcs_t *s)
 /**
  * The magnetometer bias KF's step, and the measurement corrected by it into *mag: measured
  * against the calibration attitude when there is one; else, while the Sun is seen, against
- * the filter's estimate (the paper's scheme); else held.
+ * the filter's estimate (the paper's scheme); else (night) with no attitude at all: the
+ * field's up component along gravity's up (up_B, when the accelerometer has it) and the
+ * field's magnitude.
  */
 static void mag_bias_step(adcs_t *s, const adcs_input_t *in, bool sun_usable, const adcs_wahba_result_t *cal,
-                          double dt, adcs_vec3_t *mag)
+                          const adcs_vec3_t *up_B, double dt, adcs_vec3_t *mag)
 {
     if (cal != NULL) {
         (void)adcs_biaskf_update(&s->biaskf, in->mag_B_nT, adcs_mat3_mul_vec(cal->A_BN, s->mag_N_nT), dt);
@@ -250,8 +252,16 @@ static void mag_bias_step(adcs_t *s, const adcs_input_t *in, bool sun_usable, co
         adcs_vec3_t model = adcs_mat3_mul_vec(adcs_quat_to_dcm(s->q_est_BN), s->mag_N_nT);
         (void)adcs_biaskf_update(&s->biaskf, in->mag_B_nT, model, dt);
     } else {
-        /* no attitude yet, or one made of the magnetometer and gravity alone (no Sun),
-         * against which the bias would wander unobserved: the bias waits */
+        /* no attitude yet, or one made of the magnetometer and gravity alone (no Sun), against
+         * which the bias would wander unobserved: what needs no attitude */
+        double dt_mag = dt;
+        if (up_B != NULL) {
+            double field = adcs_vec3_norm(s->mag_N_nT);
+            (void)adcs_biaskf_update_along(&s->biaskf, in->mag_B_nT, *up_B, -s->mag_N_nT.v[2],
+                                           field * dir_sigma(s, 0U), dt);
+            dt_mag = 0.0;
+        }
+        (void)adcs_biaskf_update_magnitude(&s->biaskf, in->mag_B_nT, adcs_vec3_norm(s->mag_N_nT), dt_mag);
     }
     (void)adcs_biaskf_correct(&s->biaskf, in->mag_B_nT, mag);
 }
@@ -329,6 +339,8 @@ void adcs_estimate_step(adcs_t *s, const adcs_input_t *in, const bool *valid, do
     adcs_wahba_result_t cal;
     adcs_vec3_t gyro;
     adcs_vec3_t up_B;
+    const adcs_vec3_t *up;
+    const adcs_wahba_result_t *cal_p;
     bool have_up;
     bool have_cal;
     bool have_svd;
@@ -341,18 +353,20 @@ void adcs_estimate_step(adcs_t *s, const adcs_input_t *in, const bool *valid, do
     if (sun_usable && have_up) {
         have_cal = with_gravity(s, in->sun_B, sun_N, dir_sigma(s, 2U), up_B, &cal);
     }
+    up = have_up ? &up_B : NULL;
+    cal_p = have_cal ? &cal : NULL;
     s->svd_degenerate = false;
     have_svd = false;
     if (refs && valid[S_MAG]) {
-        mag_bias_step(s, in, sun_usable, have_cal ? &cal : NULL, dt, &mag);
-        have_svd = attitude_measurement(s, in, mag, sun_usable ? &sun_N : NULL, have_up ? &up_B : NULL, &svd);
+        mag_bias_step(s, in, sun_usable, cal_p, up, dt, &mag);
+        have_svd = attitude_measurement(s, in, mag, sun_usable ? &sun_N : NULL, up, &svd);
     }
     if (s->estimator != ADCS_EST_MEKF) {
-        track_gyro_bias(s, valid, have_cal ? &cal : NULL, dt);
+        track_gyro_bias(s, valid, cal_p, dt);
     }
     gyro = adcs_vec3_sub(in->gyro_B_radps, adcs_estimate_gyro_bias(s));
     if (s->estimator == ADCS_EST_MEKF) {
-        measured = run_mekf(s, in, valid, have_svd ? &svd : NULL, sun_N, sun_usable, have_up ? &up_B : NULL, dt);
+        measured = run_mekf(s, in, valid, have_svd ? &svd : NULL, sun_N, sun_usable, up, dt);
     } else {
         measured = run_euler_filter(s, in, valid, have_svd ? &svd : NULL, valid[S_GYRO] ? &gyro : NULL, torque,
                                     h_w, dt);

@@ -716,9 +716,10 @@ static void test_gyro_bias_kept_across_resets(void **state)
 
 /*
  * Night (the Sun sensor sees nothing for 10 minutes): the executive stays in POINT. For the
- * SVD-aided EKF the Wahba solution is the magnetometer's and gravity's, and the magnetometer
- * bias is held (that attitude is made of the magnetometer itself); the MEKF takes gravity's
- * direction in the Sun's place.
+ * SVD-aided EKF the Wahba solution is the magnetometer's and gravity's; the magnetometer bias
+ * is not measured against that attitude (it is made of the magnetometer itself) but by the
+ * field's magnitude and its up component, which need none: it stays within 150 nT of the truth
+ * and of its value at dusk. The MEKF takes gravity's direction in the Sun's place.
  */
 static void fly_night(adcs_estimator_t est, double *worst_deg)
 {
@@ -751,7 +752,10 @@ static void fly_night(adcs_estimator_t est, double *worst_deg)
         assert_int_equal(out.health & ADCS_HEALTH_SUN_OK, 0U);
         if (est == ADCS_EST_SVD_EKF) {
             assert_int_equal(out.health & ADCS_HEALTH_SVD_DEGENERATE, 0U);
-            assert_memory_equal(&out.mag_bias_B_nT, &bias_at_dusk, sizeof(bias_at_dusk));
+            for (size_t i = 0U; i < 3U; i++) {
+                assert_true(fabs(out.mag_bias_B_nT.v[i] - w.mag_bias_nT.v[i]) < 150.0);
+                assert_true(fabs(out.mag_bias_B_nT.v[i] - bias_at_dusk.v[i]) < 150.0);
+            }
         }
     }
     assert_int_equal(out.counters.safe_entries, 0U);

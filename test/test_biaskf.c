@@ -9,6 +9,7 @@
 #include <string.h>
 
 #include "adcs/adcs_biaskf.h"
+#include "adcs/adcs_quat.h"
 #include "sim_rng.h"
 
 /* The paper's Table 1: absolute error [nT] at t = 10, 20, ... 60 s. */
@@ -180,6 +181,86 @@ static void test_correct_and_errors(void **state)
     assert_status(adcs_biaskf_update(&f, adcs_vec3(0.0, 0.0, 0.0), adcs_vec3(0.0, 0.0, 0.0), 0.0), ADCS_OK);
 }
 
+/*
+ * With no attitude at all (night): the paper's bias (2000, 3000, 1000) nT learnt from the field's
+ * magnitude and its up component along gravity, the table turning slowly through +-30 deg of
+ * tilt and a full turn of yaw, 100 nT of noise, 1 Hz for 10 minutes: within 4 sigma and 100 nT
+ * per axis. From the magnitude alone a level table cannot see the bias across the vertical;
+ * the up component alone sees only the vertical one.
+ */
+static void night_run(bool magnitude, bool along, adcs_vec3_t *err, adcs_mat3_t *P)
+{
+    adcs_biaskf_t kf;
+    sim_rng_t rng;
+    const adcs_vec3_t b = {{2000.0, 3000.0, 1000.0}};
+    const adcs_vec3_t B_N = {{24605.1, 2576.5, 41180.6}}; /* the lab's IGRF field, NED [nT] */
+    const double deg = ADCS_PI / 180.0;
+    assert_status(adcs_biaskf_init(&kf, NULL), ADCS_OK);
+    sim_rng_seed(&rng, 7U);
+    for (int k = 0; k < 600; k++) {
+        double t = (double)k;
+        adcs_euler321_t e = {30.0 * deg * sin(2.0 * ADCS_PI * t / 200.0), 30.0 * deg * cos(2.0 * ADCS_PI * t / 150.0),
+                             2.0 * ADCS_PI * t / 600.0};
+        adcs_mat3_t A = adcs_quat_to_dcm(adcs_euler321_to_quat(e));
+        adcs_vec3_t m = adcs_vec3_add(adcs_mat3_mul_vec(A, B_N), b);
+        adcs_vec3_t up = adcs_mat3_mul_vec(A, adcs_vec3(0.0, 0.0, -1.0));
+        for (size_t i = 0U; i < 3U; i++) {
+            m.v[i] += 100.0 * sim_rng_normal(&rng);
+        }
+        if (along) {
+            assert_status(adcs_biaskf_update_along(&kf, m, up, -B_N.v[2], 0.0, 1.0), ADCS_OK);
+        }
+        if (magnitude) {
+            assert_status(adcs_biaskf_update_magnitude(&kf, m, adcs_vec3_norm(B_N), along ? 0.0 : 1.0), ADCS_OK);
+        }
+    }
+    *err = adcs_vec3_sub(kf.bias_B_nT, b);
+    *P = kf.P_nT2;
+}
+
+static void test_night_without_attitude(void **state)
+{
+    adcs_vec3_t err;
+    adcs_mat3_t P;
+    (void)state;
+    night_run(true, true, &err, &P);
+    print_message("night, magnitude and up component: bias error %.1f %.1f %.1f nT (sigma %.1f %.1f %.1f)\n", err.v[0],
+                  err.v[1], err.v[2], sqrt(P.m[0][0]), sqrt(P.m[1][1]), sqrt(P.m[2][2]));
+    for (size_t i = 0U; i < 3U; i++) {
+        assert_true(fabs(err.v[i]) < 100.0);
+        assert_true(fabs(err.v[i]) < 4.0 * sqrt(P.m[i][i]));
+    }
+    night_run(true, false, &err, &P);
+    print_message("night, magnitude alone: bias error %.1f %.1f %.1f nT\n", err.v[0], err.v[1], err.v[2]);
+    assert_true(adcs_vec3_norm(err) < 500.0); /* the turning table makes it observable, more slowly */
+}
+
+static void test_attitude_free_updates_statuses(void **state)
+{
+    adcs_biaskf_t kf;
+    adcs_biaskf_t before;
+    const adcs_vec3_t m = adcs_vec3(20000.0, 0.0, 40000.0);
+    const adcs_vec3_t up = adcs_vec3(0.0, 0.0, -1.0);
+    (void)state;
+    assert_status(adcs_biaskf_init(&kf, NULL), ADCS_OK);
+    before = kf;
+    assert_status(adcs_biaskf_update_magnitude(&kf, m, -1.0, 1.0), ADCS_ERR_RANGE);
+    assert_status(adcs_biaskf_update_magnitude(&kf, m, NAN, 1.0), ADCS_ERR_NANINF);
+    assert_status(adcs_biaskf_update_magnitude(&kf, m, 45000.0, 100.0), ADCS_ERR_RANGE);
+    assert_status(adcs_biaskf_update_magnitude(&kf, adcs_vec3(0.0, 0.0, 0.0), 45000.0, 1.0), ADCS_ERR_SINGULAR);
+    assert_status(adcs_biaskf_update_along(&kf, m, adcs_vec3(0.0, 0.0, -2.0), 40000.0, 0.0, 1.0), ADCS_ERR_RANGE);
+    assert_status(adcs_biaskf_update_along(&kf, m, up, 40000.0, -1.0, 1.0), ADCS_ERR_RANGE);
+    assert_status(adcs_biaskf_update_along(&kf, m, up, INFINITY, 0.0, 1.0), ADCS_ERR_NANINF);
+    assert_memory_equal(&before, &kf, sizeof(kf));
+    assert_status(adcs_biaskf_update_magnitude(NULL, m, 45000.0, 1.0), ADCS_ERR_NULL);
+    assert_status(adcs_biaskf_update_along(NULL, m, up, 0.0, 0.0, 1.0), ADCS_ERR_NULL);
+    /* the up component by hand: a level table, P0 = (5000)^2, R = 100^2: the gain along z is
+     * P0 / (P0 + R), the innovation (m - b) . up - c = -40000 + 41000 = 1000 nT */
+    assert_status(adcs_biaskf_update_along(&kf, m, up, -41000.0, 0.0, 0.0), ADCS_OK);
+    assert_close(kf.bias_B_nT.v[2], -1000.0 * (25e6 / (25e6 + 1e4)), 1e-6);
+    assert_close(kf.bias_B_nT.v[0], 0.0, 0.0);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -187,6 +268,8 @@ int main(void)
         cmocka_unit_test(test_defaults_at_or_below_table1),
         cmocka_unit_test(test_noise_floor_and_honest_sigma),
         cmocka_unit_test(test_correct_and_errors),
+        cmocka_unit_test(test_night_without_attitude),
+        cmocka_unit_test(test_attitude_free_updates_statuses),
     };
 
     return cmocka_run_group_tests_name("biaskf", tests, NULL, NULL);

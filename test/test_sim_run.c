@@ -323,6 +323,41 @@ static void test_monte_carlo_realistic(void **state)
     }
 }
 
+/*
+ * Started at night (23:00 UTC at the lab) with the paper's magnetometer bias (2000, 3000, 1000)
+ * nT in the realistic setting: no Sun, so no calibration attitude; the bias KF learns from the
+ * field's magnitude and its up component (no attitude), and the SVD-aided EKF holds the
+ * maneuver (4.2 deg RMS before, when the bias waited for the Sun). The MEKF learns its own.
+ */
+static void test_night_with_the_papers_bias(void **state)
+{
+    const char *est[2] = {"svd_ekf", "mekf"};
+    char path[512];
+    char err[256];
+    (void)state;
+    for (size_t e = 0U; e < 2U; e++) {
+        sim_summary_t sum;
+        (void)snprintf(path, sizeof(path), "%s/maneuver.scn", ADCS_SIM_SCENARIOS);
+        sim_scenario_default(&sc);
+        assert_int_equal(sim_scenario_load(&sc, path, err, sizeof(err)), 0);
+        assert_int_equal(sim_scenario_set(&sc, "setting", "realistic", err, sizeof(err)), 0);
+        assert_int_equal(sim_scenario_set(&sc, "estimator", est[e], err, sizeof(err)), 0);
+        assert_int_equal(sim_scenario_set(&sc, "start_utc", "2024-06-20T23:00:00", err, sizeof(err)), 0);
+        assert_int_equal(sim_scenario_set(&sc, "mag_bias_nT", "2000 3000 1000", err, sizeof(err)), 0);
+        assert_int_equal(sim_run(&sc, NULL, &sum, err, sizeof(err)), 0);
+        print_message("night, the paper's bias, %s: estimate RMS %.3f deg, pointing <= %.3f deg from 60 s, bias error "
+                      "%.0f %.0f %.0f nT\n",
+                      est[e], sum.rms_att_err_est_deg, sum.max_point_err_deg, sum.mag_bias_err_nT[0],
+                      sum.mag_bias_err_nT[1], sum.mag_bias_err_nT[2]);
+        assert_true(sum.rms_att_err_est_deg <= 1.0);
+        assert_true(sum.max_point_err_deg <= 0.5);
+        assert_int_equal(sum.touched_down, 0);
+        for (size_t i = 0U; i < 3U; i++) {
+            assert_true(fabs(sum.mag_bias_err_nT[i]) < 200.0);
+        }
+    }
+}
+
 static void test_deterministic_and_seeded(void **state)
 {
     sim_summary_t a;
@@ -394,6 +429,7 @@ int main(void)
         cmocka_unit_test(test_masses_moved_by_hand),
         cmocka_unit_test(test_monte_carlo),
         cmocka_unit_test(test_monte_carlo_realistic),
+        cmocka_unit_test(test_night_with_the_papers_bias),
         cmocka_unit_test(test_deterministic_and_seeded),
         cmocka_unit_test(test_csv_log),
     };

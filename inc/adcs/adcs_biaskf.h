@@ -70,6 +70,49 @@ adcs_status_t adcs_biaskf_update(adcs_biaskf_t *self, adcs_vec3_t mag_meas_B_nT,
                                  adcs_vec3_t mag_model_B_nT, double dt_s);
 
 /**
+ * @brief Predict over dt and update with one sample by the field's magnitude alone, with no
+ *        attitude: the constraint |B_m - b| = |B_o| (the IGRF field's strength at the site).
+ *
+ * The scalar measurement y = |B_m|^2 - |B_o|^2 = 2 B_m . b - |b|^2 + v is linearised at the
+ * estimate (an extended Kalman update, the sequential form of the attitude-independent
+ * calibration of Alonso and Shuster, "TWOSTEP", J. Astronaut. Sci. 50(4), 2002, and of
+ * Crassidis, Lai and Harman, J. Guid. Control Dyn. 28(1), 2005, reduced to the bias):
+ *   innovation  nu = |B_m - b^|^2 - |B_o|^2 + tr P,   H = 2 (B_m - b^)^T,
+ *   R = 4 |B_m - b^|^2 sigma^2 + 2 tr P^2
+ * (the estimate's error e enters as H e - |e|^2, whose mean tr P and variance 2 tr P^2 are
+ * the second-order terms; the noise's own sigma^4 term is dropped),
+ * with the same prediction and Joseph form as adcs_biaskf_update(). One sample sees the
+ * bias along the field only; the table's turning makes the other two components observable.
+ * @param[in,out] self          filter state; untouched on failure
+ * @param[in]     mag_meas_B_nT magnetometer measurement B_m, body frame [nT]
+ * @param[in]     ref_norm_nT   the reference field's magnitude |B_o| [nT], > 0
+ * @param[in]     dt_s          time since the previous sample [s], 0..max_dt_s
+ * @return ADCS_OK; ADCS_ERR_NULL; ADCS_ERR_NOT_INIT; ADCS_ERR_NANINF; ADCS_ERR_RANGE for dt or
+ *         a reference that is not positive; ADCS_ERR_SINGULAR for a measurement at the bias
+ *         itself (B_m = b^: no direction to learn along)
+ */
+adcs_status_t adcs_biaskf_update_magnitude(adcs_biaskf_t *self, adcs_vec3_t mag_meas_B_nT, double ref_norm_nT,
+                                           double dt_s);
+
+/**
+ * @brief Predict over dt and update with the field's component along one known body direction,
+ *        with no attitude: (B_m - b) . u = c, for example u gravity's up from the accelerometer
+ *        and c the reference field's up component (the dip of the field, which a rotation about
+ *        the vertical does not change). Linear in b: H = u^T, nu = (B_m - b^) . u - c,
+ *        R = sigma^2 + sigma_c^2.
+ * @param[in,out] self          filter state; untouched on failure
+ * @param[in]     mag_meas_B_nT magnetometer measurement B_m, body frame [nT]
+ * @param[in]     u_B           the direction, body frame, unit
+ * @param[in]     along_nT      c, the reference field's component along it [nT]
+ * @param[in]     sigma_c_nT    [nT] c's own uncertainty (the direction's error times the field), >= 0
+ * @param[in]     dt_s          time since the previous sample [s], 0..max_dt_s
+ * @return ADCS_OK; ADCS_ERR_NULL; ADCS_ERR_NOT_INIT; ADCS_ERR_NANINF; ADCS_ERR_RANGE for dt, sigma_c or
+ *         a direction that is not unit (within 1e-6)
+ */
+adcs_status_t adcs_biaskf_update_along(adcs_biaskf_t *self, adcs_vec3_t mag_meas_B_nT, adcs_vec3_t u_B,
+                                       double along_nT, double sigma_c_nT, double dt_s);
+
+/**
  * @brief The measurement corrected for the estimated bias: B_m - b^.
  * @param[in]  self          filter state
  * @param[in]  mag_meas_B_nT magnetometer measurement [nT]
