@@ -156,14 +156,16 @@ adcs_status_t adcs_biaskf_update_magnitude(adcs_biaskf_t *self, adcs_vec3_t mag_
         adcs_mat3_t p_pred = predicted(self, dt_s);
         adcs_vec3_t d = adcs_vec3_sub(mag_meas_B_nT, self->bias_B_nT); /* the field as the estimate has it */
         double d2 = adcs_vec3_dot(d, d);
-        /* the error e = b - b^ enters as nu = H e - |e|^2: its second-order term has the mean tr P
-         * and the variance 2 tr P^2 (a Gaussian e), taken into the innovation and into R */
-        double tr_p = (p_pred.m[0][0] + p_pred.m[1][1]) + p_pred.m[2][2];
+        /* the error e = b - b^ enters as nu = H e - |e|^2: its second-order term's variance,
+         * 2 tr P^2 (a Gaussian e), is taken into R; its mean, tr P, is not added to the
+         * innovation (with the prior's P it pushed the first updates thousands of nT along the
+         * field, and at a site whose field is nearly vertical the estimate ran to the mirror
+         * solution) */
         adcs_mat3_t p2 = adcs_mat3_mul(p_pred, p_pred);
         double tr_p2 = (p2.m[0][0] + p2.m[1][1]) + p2.m[2][2];
         double r = (4.0 * d2 * self->config.sigma_meas_nT * self->config.sigma_meas_nT) + (2.0 * tr_p2);
         st = (d2 > 0.0) ? scalar_update(self, p_pred, adcs_vec3_scale(d, 2.0),
-                                        (d2 - (ref_norm_nT * ref_norm_nT)) + tr_p, r)
+                                        (d2 - (ref_norm_nT * ref_norm_nT)), r)
                         : ADCS_ERR_SINGULAR;
     }
     return st;

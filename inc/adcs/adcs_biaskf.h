@@ -77,10 +77,10 @@ adcs_status_t adcs_biaskf_update(adcs_biaskf_t *self, adcs_vec3_t mag_meas_B_nT,
  * estimate (an extended Kalman update, the sequential form of the attitude-independent
  * calibration of Alonso and Shuster, "TWOSTEP", J. Astronaut. Sci. 50(4), 2002, and of
  * Crassidis, Lai and Harman, J. Guid. Control Dyn. 28(1), 2005, reduced to the bias):
- *   innovation  nu = |B_m - b^|^2 - |B_o|^2 + tr P,   H = 2 (B_m - b^)^T,
+ *   innovation  nu = |B_m - b^|^2 - |B_o|^2,   H = 2 (B_m - b^)^T,
  *   R = 4 |B_m - b^|^2 sigma^2 + 2 tr P^2
- * (the estimate's error e enters as H e - |e|^2, whose mean tr P and variance 2 tr P^2 are
- * the second-order terms; the noise's own sigma^4 term is dropped),
+ * (the estimate's error e enters as H e - |e|^2, whose variance 2 tr P^2 is taken into R; the
+ * noise's own sigma^4 term is dropped),
  * with the same prediction and Joseph form as adcs_biaskf_update(). One sample sees the
  * bias along the field only; the table's turning makes the other two components observable.
  * @param[in,out] self          filter state; untouched on failure
