@@ -50,6 +50,22 @@ adcs_status_t adcs_biaskf_init(adcs_biaskf_t *self, const adcs_biaskf_config_t *
     return st;
 }
 
+/** Write a symmetrised update into the state when it is finite; the status of the attempt. */
+static adcs_status_t biaskf_commit(adcs_biaskf_t *self, adcs_vec3_t b_new, adcs_mat3_t p_new)
+{
+    adcs_status_t st = adcs_matn_symmetrise(&p_new.m[0][0], 3U);
+
+    if ((st == ADCS_OK) && adcs_vec3_isfinite(b_new) && adcs_mat3_isfinite(p_new)) {
+        self->bias_B_nT = b_new;
+        self->P_nT2 = p_new;
+    } else if (st == ADCS_OK) {
+        st = ADCS_ERR_NANINF;
+    } else {
+        /* reported by symmetrise */
+    }
+    return st;
+}
+
 adcs_status_t adcs_biaskf_update(adcs_biaskf_t *self, adcs_vec3_t mag_meas_B_nT,
                                  adcs_vec3_t mag_model_B_nT, double dt_s)
 {
@@ -78,16 +94,7 @@ adcs_status_t adcs_biaskf_update(adcs_biaskf_t *self, adcs_vec3_t mag_meas_B_nT,
             adcs_mat3_t p_new = adcs_mat3_add(
                 adcs_mat3_mul(i_k, adcs_mat3_mul(p_pred, adcs_mat3_transpose(i_k))),
                 adcs_mat3_scale(adcs_mat3_mul(k, adcs_mat3_transpose(k)), r));
-            adcs_vec3_t b_new = adcs_vec3_add(self->bias_B_nT, adcs_mat3_mul_vec(k, innov));
-            st = adcs_matn_symmetrise(&p_new.m[0][0], 3U);
-            if ((st == ADCS_OK) && adcs_vec3_isfinite(b_new)) {
-                self->bias_B_nT = b_new;
-                self->P_nT2 = p_new;
-            } else if (st == ADCS_OK) {
-                st = ADCS_ERR_NANINF;
-            } else {
-                /* reported by symmetrise */
-            }
+            st = biaskf_commit(self, adcs_vec3_add(self->bias_B_nT, adcs_mat3_mul_vec(k, innov)), p_new);
         }
     }
     return st;
@@ -126,15 +133,7 @@ static adcs_status_t scalar_update(adcs_biaskf_t *self, adcs_mat3_t p_pred, adcs
                 p_new.m[i][j] += k.v[i] * k.v[j] * r;
             }
         }
-        st = adcs_matn_symmetrise(&p_new.m[0][0], 3U);
-        if ((st == ADCS_OK) && adcs_vec3_isfinite(b_new) && adcs_mat3_isfinite(p_new)) {
-            self->bias_B_nT = b_new;
-            self->P_nT2 = p_new;
-        } else if (st == ADCS_OK) {
-            st = ADCS_ERR_NANINF;
-        } else {
-            /* reported by symmetrise */
-        }
+        st = biaskf_commit(self, b_new, p_new);
     }
     return st;
 }

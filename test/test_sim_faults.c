@@ -202,18 +202,25 @@ static void test_time_stamp_faults_heal(void **state)
  * SAFE ends by itself once its cause has cleared for limits.safe_recover_s (10 s): a 60-s gyro
  * outage with no ground command afterwards ends in RATE_DAMP, counted, and never touches down.
  */
+/** faults.scn into *sc, with one more key. */
+static void load_faults(sim_scenario_t *sc, const char *key, const char *value)
+{
+    char path[512];
+    char err[256];
+    (void)snprintf(path, sizeof(path), "%s/faults.scn", ADCS_SIM_SCENARIOS);
+    sim_scenario_default(sc);
+    assert_int_equal(sim_scenario_load(sc, path, err, sizeof(err)), 0);
+    assert_int_equal(sim_scenario_set(sc, key, value, err, sizeof(err)), 0);
+}
+
 static void test_safe_recovers_by_itself(void **state)
 {
     static sim_scenario_t sc;
     sim_summary_t sum;
     fault_obs_t o;
-    char path[512];
     char err[256];
     (void)state;
-    (void)snprintf(path, sizeof(path), "%s/faults.scn", ADCS_SIM_SCENARIOS);
-    sim_scenario_default(&sc);
-    assert_int_equal(sim_scenario_load(&sc, path, err, sizeof(err)), 0);
-    assert_int_equal(sim_scenario_set(&sc, "event", "120 fault gyro_off 60", err, sizeof(err)), 0);
+    load_faults(&sc, "event", "120 fault gyro_off 60");
     (void)memset(&o, 0, sizeof(o));
     o.t_end = 180.0;
     o.last_bad_s = -1.0;
@@ -234,13 +241,9 @@ static void test_tachometers_lost_under_a_disturbance(void **state)
 {
     static sim_scenario_t sc;
     sim_summary_t sum;
-    char path[512];
     char err[256];
     (void)state;
-    (void)snprintf(path, sizeof(path), "%s/faults.scn", ADCS_SIM_SCENARIOS);
-    sim_scenario_default(&sc);
-    assert_int_equal(sim_scenario_load(&sc, path, err, sizeof(err)), 0);
-    assert_int_equal(sim_scenario_set(&sc, "disturbance_Nm", "0 0 0.002", err, sizeof(err)), 0);
+    load_faults(&sc, "disturbance_Nm", "0 0 0.002");
     assert_int_equal(sim_scenario_set(&sc, "duration_s", "2200", err, sizeof(err)), 0);
     assert_int_equal(sim_scenario_set(&sc, "event", "120 fault tach_off 2000", err, sizeof(err)), 0);
     assert_int_equal(sim_run(&sc, NULL, &sum, err, sizeof(err)), 0);

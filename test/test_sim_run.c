@@ -291,6 +291,18 @@ static void test_monte_carlo(void **state)
     assert_true(replay.max_point_err_deg > 0.1);
 }
 
+/** A shipped scenario into sc, in the realistic setting, with the given estimator. */
+static void load_realistic(const char *name, const char *estimator)
+{
+    char path[512];
+    char err[256];
+    (void)snprintf(path, sizeof(path), "%s/%s.scn", ADCS_SIM_SCENARIOS, name);
+    sim_scenario_default(&sc);
+    assert_int_equal(sim_scenario_load(&sc, path, err, sizeof(err)), 0);
+    assert_int_equal(sim_scenario_set(&sc, "setting", "realistic", err, sizeof(err)), 0);
+    assert_int_equal(sim_scenario_set(&sc, "estimator", estimator, err, sizeof(err)), 0);
+}
+
 /*
  * The Monte Carlo's 20 seeds in the realistic setting (datasheet sensors, the Earth's rate,
  * wheel friction unknown to the flight software, a 1-um CoM residual with its torque, the
@@ -300,16 +312,11 @@ static void test_monte_carlo(void **state)
 static void test_monte_carlo_realistic(void **state)
 {
     const char *est[2] = {"svd_ekf", "mekf"};
-    char path[512];
     char err[256];
     (void)state;
     for (size_t e = 0U; e < 2U; e++) {
         sim_summary_t sum;
-        (void)snprintf(path, sizeof(path), "%s/monte_carlo.scn", ADCS_SIM_SCENARIOS);
-        sim_scenario_default(&sc);
-        assert_int_equal(sim_scenario_load(&sc, path, err, sizeof(err)), 0);
-        assert_int_equal(sim_scenario_set(&sc, "setting", "realistic", err, sizeof(err)), 0);
-        assert_int_equal(sim_scenario_set(&sc, "estimator", est[e], err, sizeof(err)), 0);
+        load_realistic("monte_carlo", est[e]);
         sc.mc_jobs = 2U;
         assert_int_equal(sim_run(&sc, NULL, &sum, err, sizeof(err)), 0);
         print_message("realistic monte carlo, %s: %u of %u pass; pointing p50 %.3f p95 %.3f max %.3f deg; "
@@ -332,16 +339,11 @@ static void test_monte_carlo_realistic(void **state)
 static void test_night_with_the_papers_bias(void **state)
 {
     const char *est[2] = {"svd_ekf", "mekf"};
-    char path[512];
     char err[256];
     (void)state;
     for (size_t e = 0U; e < 2U; e++) {
         sim_summary_t sum;
-        (void)snprintf(path, sizeof(path), "%s/maneuver.scn", ADCS_SIM_SCENARIOS);
-        sim_scenario_default(&sc);
-        assert_int_equal(sim_scenario_load(&sc, path, err, sizeof(err)), 0);
-        assert_int_equal(sim_scenario_set(&sc, "setting", "realistic", err, sizeof(err)), 0);
-        assert_int_equal(sim_scenario_set(&sc, "estimator", est[e], err, sizeof(err)), 0);
+        load_realistic("maneuver", est[e]);
         assert_int_equal(sim_scenario_set(&sc, "start_utc", "2024-06-20T23:00:00", err, sizeof(err)), 0);
         assert_int_equal(sim_scenario_set(&sc, "mag_bias_nT", "2000 3000 1000", err, sizeof(err)), 0);
         assert_int_equal(sim_run(&sc, NULL, &sum, err, sizeof(err)), 0);
