@@ -82,7 +82,7 @@ static bool sample_time(adcs_t *s, size_t k, double stamp, double t, double *t_k
 
     if (ok) {
         s->stamp_run[k] = 0U;
-    } else if (adcs_isfinite(stamp) && adcs_isfinite(stamp - t) && (stamp != s->stamp_last_s[k])) {
+    } else if (adcs_isfinite(stamp) && (stamp != s->stamp_last_s[k])) {
         double off = stamp - t;
         bool same = (s->stamp_run[k] > 0U) && (fabs(off - s->stamp_cand_s[k]) <= l->max_sample_age_s);
         s->stamp_run[k] = same ? (s->stamp_run[k] + 1U) : 1U;
@@ -204,10 +204,8 @@ static void step_body(adcs_t *s, const adcs_input_t *raw, double dt, adcs_output
     adcs_estimate_accumulate(s, in, valid, rate, dt);
     if (estimated) {
         double dt_est = s->have_time ? (in->t_s - s->t_last_est_s) : s->config.estimator_period_s;
-        adcs_input_t avg;
         s->dq_gyro_ok = s->dq_gyro_ok && s->have_time;
-        adcs_estimate_means(s, in, &avg);
-        adcs_estimate_step(s, &avg, valid, dt_est);
+        adcs_estimate_step(s, in, valid, dt_est);
         s->t_last_est_s = in->t_s;
     } else {
         adcs_estimate_propagate(s, in, valid, rate, dt);

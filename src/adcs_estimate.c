@@ -86,7 +86,7 @@ static double dir_sigma(const adcs_t *s, uint32_t k)
     double sigma = s->config.sigma_sun_dir_rad;
 
     if (k < 2U) {
-        uint32_t n = (s->vec_n_mean[k] > 0U) ? s->vec_n_mean[k] : 1U;
+        uint32_t n = (s->vec_n[k] > 0U) ? s->vec_n[k] : 1U;
         sigma = ((k == 0U) ? s->config.sigma_grav_dir_rad : s->config.sigma_mag_dir_rad) / sqrt((double)n);
     }
     return sigma;
@@ -325,9 +325,33 @@ static adcs_vec3_t model_torque(const adcs_t *s, double dt)
     return torque;
 }
 
-/** The estimator step: references, bias KF, Wahba, the attitude filter, the CoM estimator. */
-void adcs_estimate_step(adcs_t *s, const adcs_input_t *in, const bool *valid, double dt)
+/** The magnetometer bias estimate in use [nT]: the MEKF's as the estimator, else the bias KF's. */
+static adcs_vec3_t mag_bias(const adcs_t *s)
 {
+    return (s->estimator == ADCS_EST_MEKF) ? (s->mekf.started ? s->mekf.bias_mag_nT : adcs_vec3(0.0, 0.0, 0.0))
+                                           : s->biaskf.bias_B_nT;
+}
+
+/**
+ * The interval's means in place of this step's accelerometer and magnetometer samples (in this
+ * step's body frame, the magnetometer's bias added back; adcs_estimate_accumulate). The Sun stays
+ * this step's sample: it moves in N (15 deg/h), and a mean would lag its reference.
+ */
+static void interval_means(const adcs_t *s, adcs_input_t *in)
+{
+    if ((s->vec_n[0] > 0U) && in->accel_valid) {
+        in->accel_B_mps2 = adcs_vec3_scale(s->vec_sum_B[0], 1.0 / (double)s->vec_n[0]);
+    }
+    if ((s->vec_n[1] > 0U) && in->mag_valid) {
+        in->mag_B_nT = adcs_vec3_add(adcs_vec3_scale(s->vec_sum_B[1], 1.0 / (double)s->vec_n[1]), mag_bias(s));
+    }
+}
+
+/** The estimator step: references, bias KF, Wahba, the attitude filter, the CoM estimator. */
+void adcs_estimate_step(adcs_t *s, const adcs_input_t *sample, const bool *valid, double dt)
+{
+    adcs_input_t mean = *sample;
+    const adcs_input_t *in = &mean;
     adcs_vec3_t sun_N = adcs_vec3(0.0, 0.0, -1.0);
     bool sun_up = false;
     bool refs = references(s, in->t_s, &sun_N, &sun_up);
@@ -346,6 +370,7 @@ void adcs_estimate_step(adcs_t *s, const adcs_input_t *in, const bool *valid, do
     bool have_svd;
     bool measured;
 
+    interval_means(s, &mean);
     mag = in->mag_B_nT;
     /* the calibration attitude, the Sun and gravity, which the magnetometer does not enter */
     have_up = gravity_up(s, in, valid, &up_B);
@@ -376,6 +401,8 @@ void adcs_estimate_step(adcs_t *s, const adcs_input_t *in, const bool *valid, do
     s->torque_sum_B = adcs_vec3(0.0, 0.0, 0.0);
     s->dq_gyro = adcs_quat_identity();
     s->dq_gyro_ok = true;
+    s->vec_n[0] = 0U; /* the means' sums start again */
+    s->vec_n[1] = 0U;
 }
 
 /**
@@ -405,13 +432,6 @@ adcs_vec3_t adcs_estimate_integrate_gyro(adcs_t *s, const adcs_input_t *in, cons
     return rate;
 }
 
-/** The magnetometer bias estimate in use [nT]: the MEKF's as the estimator, else the bias KF's. */
-static adcs_vec3_t mag_bias(const adcs_t *s)
-{
-    return (s->estimator == ADCS_EST_MEKF) ? (s->mekf.started ? s->mekf.bias_mag_nT : adcs_vec3(0.0, 0.0, 0.0))
-                                           : s->biaskf.bias_B_nT;
-}
-
 void adcs_estimate_accumulate(adcs_t *s, const adcs_input_t *in, const bool *valid, adcs_vec3_t rate, double dt)
 {
     const uint32_t sensor[2] = {S_ACCEL, S_MAG};
@@ -434,22 +454,6 @@ void adcs_estimate_accumulate(adcs_t *s, const adcs_input_t *in, const bool *val
             s->vec_n[k]++;
         }
     }
-}
-
-void adcs_estimate_means(adcs_t *s, const adcs_input_t *in, adcs_input_t *avg)
-{
-    s->vec_n_mean[0] = s->vec_n[0];
-    s->vec_n_mean[1] = s->vec_n[1];
-    *avg = *in;
-    if ((s->vec_n[0] > 0U) && in->accel_valid) {
-        avg->accel_B_mps2 = adcs_vec3_scale(s->vec_sum_B[0], 1.0 / (double)s->vec_n[0]);
-    }
-    if ((s->vec_n[1] > 0U) && in->mag_valid) {
-        avg->mag_B_nT = adcs_vec3_add(adcs_vec3_scale(s->vec_sum_B[1], 1.0 / (double)s->vec_n[1]), mag_bias(s));
-    }
-    /* the Sun is not averaged: it moves in N (15 deg/h), and a mean would lag the reference */
-    s->vec_n[0] = 0U;
-    s->vec_n[1] = 0U;
 }
 
 /** Between estimator steps: the attitude carried forward with the step's mean rate, bias removed. */

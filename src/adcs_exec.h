@@ -58,13 +58,15 @@ void adcs_estimate_reset(adcs_t *s);
 
 /**
  * @brief The estimator step: references, calibration attitude, magnetometer bias, the
- *        Wahba attitude, the gyro-bias tracker, the attitude filter, the CoM estimator.
- * @param[in,out] s     executive state
- * @param[in]     in    this step's samples
- * @param[in]     valid each sensor's validity this step (N_SENSORS)
- * @param[in]     dt    [s] the time since the last estimator step
+ *        Wahba attitude, the gyro-bias tracker, the attitude filter, the CoM estimator, on
+ *        the accelerometer's and magnetometer's means over the interval (their direction
+ *        sigmas over sqrt n), whose sums then start again with the interval's other ones.
+ * @param[in,out] s      executive state
+ * @param[in]     sample this step's samples
+ * @param[in]     valid  each sensor's validity this step (N_SENSORS)
+ * @param[in]     dt     [s] the time since the last estimator step
  */
-void adcs_estimate_step(adcs_t *s, const adcs_input_t *in, const bool *valid, double dt);
+void adcs_estimate_step(adcs_t *s, const adcs_input_t *sample, const bool *valid, double dt);
 
 /**
  * @brief The gyro's rotation over one step (the trapezoid), accumulated for the estimator.
@@ -89,17 +91,6 @@ adcs_vec3_t adcs_estimate_integrate_gyro(adcs_t *s, const adcs_input_t *in, cons
  */
 void adcs_estimate_accumulate(adcs_t *s, const adcs_input_t *in, const bool *valid, adcs_vec3_t rate, double dt);
 
-/**
- * @brief The estimator's view of this step's samples: the accelerometer and magnetometer
- *        vectors replaced by their means since the last estimator step (in this step's body
- *        frame, the magnetometer's bias added back), their counts kept for the direction
- *        sigmas (over sqrt n: vec_n_mean); then the sums start again. The Sun stays this step's sample: it moves
- *        in N, and a mean would lag its reference.
- * @param[in,out] s   executive state
- * @param[in]     in  this step's samples
- * @param[out]    avg the same, with the means
- */
-void adcs_estimate_means(adcs_t *s, const adcs_input_t *in, adcs_input_t *avg);
 
 /**
  * @brief Between estimator steps: the attitude carried forward with the step's mean rate,

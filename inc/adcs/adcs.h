@@ -323,9 +323,8 @@ typedef struct {
     adcs_vec3_t vec_sum_B[2];      /**< the accelerometer's [m/s^2] and the magnetometer's less its bias [nT] valid
                                         samples since the last estimator step, summed in the current body frame
                                         (each step's gyro rotation carries the sum along) */
-    uint32_t vec_n[2];             /**< how many samples each sum holds */
-    uint32_t vec_n_mean[2];        /**< how many samples this estimator step's means hold (their direction
-                                        sigmas: the configured per-sample sigma over sqrt n) */
+    uint32_t vec_n[2];             /**< how many samples each sum holds (the estimator step's means, whose
+                                        direction sigmas are the configured per-sample sigma over sqrt n) */
     double wheel_radps[ADCS_WHEELS_MAX]; /**< [rad/s] the wheel speeds: the last valid tachometer sample, carried
                                               forward by the commanded net torques while there is none */
     double igrf_year;              /**< [year] the date of mag_N_nT (< 0: none yet) */
