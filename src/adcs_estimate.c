@@ -22,7 +22,7 @@ void adcs_estimate_reset(adcs_t *s)
 {
     bool keep_tracker = (s->estimator != ADCS_EST_MEKF) && s->mekf.started &&
                         adcs_array_isfinite(s->mekf.q_BN.q, 4U) && adcs_vec3_isfinite(s->mekf.bias_gyro_radps) &&
-                        adcs_array_isfinite(s->mekf.P, ADCS_MEKF_NX * ADCS_MEKF_NX);
+                        adcs_array_isfinite(s->mekf.P_upper, ADCS_MEKF_NP);
 
     /* the configurations were validated by adcs_init; only the estimator's own EKF is kept */
     if (s->estimator == ADCS_EST_CONV_EKF) {

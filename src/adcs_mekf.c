@@ -22,6 +22,34 @@ const adcs_mekf_config_t adcs_mekf_config_default = {
     10.0,    /* max_dt_s */
 };
 
+/** The position of P_ij (i <= j) in the stored upper triangle. */
+static size_t upper_index(size_t i, size_t j)
+{
+    return ((i * ((2U * NX) + 1U - i)) / 2U) + (j - i); /* row i starts after the rows of NX, NX - 1, ... */
+}
+
+/** The whole 9 x 9 from the stored triangle. */
+static void unpack(const double *upper, double *p)
+{
+    for (size_t i = 0U; i < NX; i++) {
+        for (size_t j = i; j < NX; j++) {
+            double v = upper[upper_index(i, j)];
+            p[(i * NX) + j] = v;
+            p[(j * NX) + i] = v;
+        }
+    }
+}
+
+/** The stored triangle of a symmetric 9 x 9 (every update leaves it symmetric to the bit). */
+static void pack(const double *p, double *upper)
+{
+    for (size_t i = 0U; i < NX; i++) {
+        for (size_t j = i; j < NX; j++) {
+            upper[upper_index(i, j)] = p[(i * NX) + j];
+        }
+    }
+}
+
 static adcs_status_t mekf_check_config(const adcs_mekf_config_t *c)
 {
     adcs_status_t st = ADCS_OK;
@@ -85,13 +113,13 @@ adcs_status_t adcs_mekf_start(adcs_mekf_t *self, adcs_quat_t q_BN, adcs_mat3_t P
         self->q_BN = q;
         self->bias_gyro_radps = adcs_vec3(0.0, 0.0, 0.0);
         self->bias_mag_nT = adcs_vec3(0.0, 0.0, 0.0);
-        (void)memset(self->P, 0, sizeof(self->P));
+        (void)memset(self->P_upper, 0, sizeof(self->P_upper));
         for (size_t i = 0U; i < 3U; i++) {
-            for (size_t j = 0U; j < 3U; j++) {
-                self->P[(i * NX) + j] = 0.5 * (P_B_rad2.m[i][j] + P_B_rad2.m[j][i]);
+            for (size_t j = i; j < 3U; j++) {
+                self->P_upper[upper_index(i, j)] = 0.5 * (P_B_rad2.m[i][j] + P_B_rad2.m[j][i]);
             }
-            self->P[((3U + i) * NX) + 3U + i] = sb * sb;
-            self->P[((6U + i) * NX) + 6U + i] = sm * sm;
+            self->P_upper[upper_index(3U + i, 3U + i)] = sb * sb;
+            self->P_upper[upper_index(6U + i, 6U + i)] = sm * sm;
         }
         self->started = true;
     }
@@ -152,8 +180,8 @@ adcs_status_t adcs_mekf_restart_attitude(adcs_mekf_t *self, adcs_quat_t q_BN, ad
             next.bias_gyro_radps = self->bias_gyro_radps;
             next.bias_mag_nT = self->bias_mag_nT;
             for (size_t i = 3U; i < NX; i++) {
-                for (size_t j = 3U; j < NX; j++) {
-                    next.P[(i * NX) + j] = self->P[(i * NX) + j];
+                for (size_t j = i; j < NX; j++) {
+                    next.P_upper[upper_index(i, j)] = self->P_upper[upper_index(i, j)];
                 }
             }
             *self = next;
@@ -181,10 +209,12 @@ adcs_status_t adcs_mekf_predict(adcs_mekf_t *self, adcs_vec3_t gyro_radps, doubl
         adcs_vec3_t w = adcs_vec3_sub(gyro_radps, self->bias_gyro_radps);
         adcs_quat_t q;
         adcs_mat3_t a_step = adcs_quat_to_dcm(adcs_quat_from_rotvec(adcs_vec3_scale(w, dt_s)));
+        double p_in[NX2];
         double p[NX2];
         st = adcs_quat_propagate(self->q_BN, w, dt_s, &q);
         if (st == ADCS_OK) {
-            phi_p_phi_t(self->P, a_step, dt_s, p);
+            unpack(self->P_upper, p_in);
+            phi_p_phi_t(p_in, a_step, dt_s, p);
             for (size_t i = 0U; i < 3U; i++) {
                 p[(i * NX) + i] += (sv2 * dt_s) + ((su2 * dt_s * dt_s * dt_s) / 3.0);
                 p[(i * NX) + 3U + i] -= 0.5 * su2 * dt_s * dt_s;
@@ -196,7 +226,7 @@ adcs_status_t adcs_mekf_predict(adcs_mekf_t *self, adcs_vec3_t gyro_radps, doubl
         }
         if (st == ADCS_OK) {
             self->q_BN = q;
-            (void)memcpy(self->P, p, sizeof(p));
+            pack(p, self->P_upper);
         }
     }
     return st;
@@ -218,7 +248,7 @@ static adcs_status_t apply_correction(adcs_mekf_t *self, const double *k, const 
         self->q_BN = q;
         self->bias_gyro_radps = adcs_vec3_add(self->bias_gyro_radps, adcs_vec3(dx[3], dx[4], dx[5]));
         self->bias_mag_nT = adcs_vec3_add(self->bias_mag_nT, adcs_vec3(dx[6], dx[7], dx[8]));
-        (void)memcpy(self->P, p, sizeof(self->P));
+        pack(p, self->P_upper);
     }
     return st;
 }
@@ -233,7 +263,11 @@ static adcs_status_t gated_update(adcs_mekf_t *self, const double *nu, const dou
     double k[NX * 3U];
     double l[9];
     double sinv_nu[3];
-    adcs_status_t st = adcs_matn_kalman_gain(self->P, h, r, NX, 3U, k, l);
+    double p_now[NX2];
+    adcs_status_t st;
+
+    unpack(self->P_upper, p_now);
+    st = adcs_matn_kalman_gain(p_now, h, r, NX, 3U, k, l);
 
     if (st == ADCS_OK) {
         st = adcs_matn_cholesky_solve(l, nu, 3U, 1U, sinv_nu);
@@ -244,7 +278,7 @@ static adcs_status_t gated_update(adcs_mekf_t *self, const double *nu, const dou
     }
     if ((st == ADCS_OK) && *accepted) {
         double p[NX2];
-        st = adcs_matn_joseph(self->P, k, h, r, NX, 3U, p);
+        st = adcs_matn_joseph(p_now, k, h, r, NX, 3U, p);
         if (st == ADCS_OK) {
             st = apply_correction(self, k, nu, p);
         }
@@ -402,6 +436,18 @@ adcs_status_t adcs_mekf_update_attitude(adcs_mekf_t *self, adcs_quat_t q_meas_BN
     }
     if ((st == ADCS_OK) && (accepted != NULL)) {
         *accepted = ok;
+    }
+    return st;
+}
+
+adcs_status_t adcs_mekf_covariance(const adcs_mekf_t *self, double *P)
+{
+    adcs_status_t st = ADCS_OK;
+
+    if ((self == NULL) || (P == NULL)) {
+        st = ADCS_ERR_NULL;
+    } else {
+        unpack(self->P_upper, P);
     }
     return st;
 }

@@ -11,9 +11,11 @@ void adcs_output_fill(const adcs_t *s, const adcs_wheels_cmd_t *cmd, const bool 
                       adcs_output_t *out)
 {
     adcs_output_t o;
-    const double *p = s->mekf.P; /* the attitude filter's covariance, row-major, nx states */
+    double p_mekf[ADCS_MEKF_NX * ADCS_MEKF_NX];
+    const double *p = p_mekf; /* the attitude filter's covariance, row-major, nx states */
     size_t nx = ADCS_MEKF_NX;
 
+    (void)adcs_mekf_covariance(&s->mekf, p_mekf);
     (void)memset(&o, 0, sizeof(o));
     (void)memcpy(o.wheel_torque_Nm, cmd->torque_Nm, sizeof(o.wheel_torque_Nm));
     o.mode = s->mode;
@@ -45,7 +47,7 @@ void adcs_output_fill(const adcs_t *s, const adcs_wheels_cmd_t *cmd, const bool 
             o.mag_bias_sigma_nT.v[i] = sqrt(p[(i + 6U) * (nx + 1U)]);
         }
         o.com_sigma_m.v[i] = sqrt(s->com.P_m2.m[i][i]);
-        o.gyro_bias_sigma_radps.v[i] = s->mekf.started ? sqrt(s->mekf.P[(i + 3U) * (ADCS_MEKF_NX + 1U)]) : 0.0;
+        o.gyro_bias_sigma_radps.v[i] = s->mekf.started ? sqrt(p_mekf[(i + 3U) * (ADCS_MEKF_NX + 1U)]) : 0.0;
     }
     o.gyro_bias_B_radps = adcs_estimate_gyro_bias(s);
     o.com_B_m = s->com.r_cm_B_m;

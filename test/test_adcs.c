@@ -597,12 +597,14 @@ static void test_output_covariance_and_estimator_instants(void **state)
         assert_status(adcs_init(&a, &cfg, NULL), ADCS_OK);
         for (k = 0; k < 60; k++) {
             adcs_output_t out = loop_step(&w, &a, NULL);
+            double p_mekf[81];
             const double *p = (e == (int)ADCS_EST_SVD_EKF)    ? a.ekf.svd.core.P
                               : (e == (int)ADCS_EST_CONV_EKF) ? a.ekf.conv.core.P
-                                                              : a.mekf.P;
+                                                              : p_mekf;
             size_t nx = (e == (int)ADCS_EST_MEKF) ? ADCS_MEKF_NX : ADCS_EKF_EULER_NX;
             size_t i;
             size_t j;
+            assert_status(adcs_mekf_covariance(&a.mekf, p_mekf), ADCS_OK);
             assert_true(out.estimated == ((k % 10) == 0));
             n_est += out.estimated ? 1 : 0;
             for (i = 0U; i < 3U; i++) {

@@ -28,12 +28,23 @@ static adcs_vec3_t sun_n(void)
     return s;
 }
 
-static double quad_form(const double *p, adcs_vec3_t u)
+/** P_ij of the filter's covariance. */
+static double cov(const adcs_mekf_t *f, size_t i, size_t j)
 {
+    double p[81];
+    assert_status(adcs_mekf_covariance(f, p), ADCS_OK);
+    return p[(i * 9U) + j];
+}
+
+/** u^T P_aa u over the attitude block. */
+static double quad_form(const adcs_mekf_t *f, adcs_vec3_t u)
+{
+    double p[81];
     double v = 0.0;
     size_t i;
     size_t j;
 
+    assert_status(adcs_mekf_covariance(f, p), ADCS_OK);
     for (i = 0U; i < 3U; i++) {
         for (j = 0U; j < 3U; j++) {
             v += u.v[i] * p[(i * 9U) + j] * u.v[j];
@@ -55,14 +66,54 @@ static void test_single_vector_corrects_two_axes(void **state)
     assert_status(adcs_mekf_init(&f, NULL), ADCS_OK);
     assert_status(adcs_mekf_start(&f, q, adcs_mat3_scale(adcs_mat3_identity(), 0.01)), ADCS_OK);
     (void)adcs_vec3_normalise(adcs_vec3_cross(s_b, adcs_vec3(0.0, 0.0, 1.0)), &perp);
-    along0 = quad_form(f.P, s_b);
-    perp0 = quad_form(f.P, perp);
+    along0 = quad_form(&f, s_b);
+    perp0 = quad_form(&f, perp);
     assert_status(adcs_mekf_update_sun(&f, s_b, sun_n(), &accepted), ADCS_OK);
     assert_true(accepted);
     /* rotations about the Sun line are not seen; those across it are */
-    assert_close(quad_form(f.P, s_b), along0, 1e-12);
-    assert_true(quad_form(f.P, perp) < 0.01 * perp0);
+    assert_close(quad_form(&f, s_b), along0, 1e-12);
+    assert_true(quad_form(&f, perp) < 0.01 * perp0);
     assert_close(adcs_quat_angle_between(f.q_BN, q), 0.0, 1e-12); /* no error, no change */
+}
+
+/* The covariance is stored as its upper triangle: what comes out is the whole matrix, each element
+ * where the start put it, symmetric to the bit after a propagation and an update, and SPD. */
+static void test_covariance_whole_and_symmetric(void **state)
+{
+    adcs_mekf_t f;
+    adcs_quat_t q = adcs_euler321_to_quat((adcs_euler321_t){0.2, -0.1, 1.0});
+    adcs_mat3_t p0 = {{{0.01, 0.002, -0.001}, {0.002, 0.02, 0.003}, {-0.001, 0.003, 0.03}}};
+    double p[81];
+    double l[81];
+    bool ok = false;
+    size_t i;
+    size_t j;
+    (void)state;
+    assert_status(adcs_mekf_covariance(NULL, p), ADCS_ERR_NULL);
+    assert_status(adcs_mekf_init(&f, NULL), ADCS_OK);
+    assert_status(adcs_mekf_covariance(&f, NULL), ADCS_ERR_NULL);
+    assert_status(adcs_mekf_start(&f, q, p0), ADCS_OK);
+    assert_status(adcs_mekf_covariance(&f, p), ADCS_OK);
+    for (i = 0U; i < 3U; i++) {
+        for (j = 0U; j < 3U; j++) {
+            assert_close(p[(i * 9U) + j], p0.m[i][j], 0.0);
+        }
+        assert_close(p[((3U + i) * 9U) + 3U + i], 5e-4 * 5e-4, 0.0);
+        assert_close(p[((6U + i) * 9U) + 6U + i], 5000.0 * 5000.0, 0.0);
+        assert_close(p[((6U + i) * 9U) + i], 0.0, 0.0);
+    }
+    assert_status(adcs_mekf_predict(&f, adcs_vec3(0.01, -0.02, 0.03), 1.0), ADCS_OK);
+    assert_status(adcs_mekf_update_mag(&f, adcs_mat3_mul_vec(adcs_quat_to_dcm(q), mag_n()), mag_n(), &ok),
+                  ADCS_OK);
+    assert_true(ok);
+    assert_status(adcs_mekf_covariance(&f, p), ADCS_OK);
+    for (i = 0U; i < 9U; i++) {
+        for (j = 0U; j < 9U; j++) {
+            assert_true(p[(i * 9U) + j] == p[(j * 9U) + i]);
+        }
+    }
+    assert_true(fabs(p[(6U * 9U) + 0U]) > 0.0); /* the update correlated the attitude and the mag bias */
+    assert_status(adcs_matn_cholesky(p, 9U, l), ADCS_OK);
 }
 
 static void test_gate_rejects_an_outlier(void **state)
@@ -126,6 +177,7 @@ static double run_once(sim_rng_t *rng, const adcs_mekf_config_t *cfg, adcs_vec3_
     adcs_quat_t q0;
     double e[9];
     double pinv[81];
+    double p[81];
     double v = 0.0;
     int k;
     size_t i;
@@ -166,7 +218,8 @@ static double run_once(sim_rng_t *rng, const adcs_mekf_config_t *cfg, adcs_vec3_
             e[6U + i] = dm.v[i];
         }
     }
-    assert_status(adcs_matn_spd_inverse(f->P, 9U, pinv), ADCS_OK);
+    assert_status(adcs_mekf_covariance(f, p), ADCS_OK);
+    assert_status(adcs_matn_spd_inverse(p, 9U, pinv), ADCS_OK);
     for (i = 0U; i < 9U; i++) {
         for (j = 0U; j < 9U; j++) {
             v += e[i] * pinv[(i * 9U) + j] * e[j];
@@ -279,9 +332,9 @@ static void test_attitude_measurement_learns_the_gyro_bias(void **state)
     }
     print_message("after 90 s: gyro bias error (%.2g, %.2g, %.2g) rad/s, sigma %.2g rad/s\n",
                   f.bias_gyro_radps.v[0] - t.bias_gyro.v[0], f.bias_gyro_radps.v[1] - t.bias_gyro.v[1],
-                  f.bias_gyro_radps.v[2] - t.bias_gyro.v[2], sqrt(f.P[30]));
+                  f.bias_gyro_radps.v[2] - t.bias_gyro.v[2], sqrt(cov(&f, 3U, 3U)));
     for (i = 0U; i < 3U; i++) {
-        double sigma = sqrt(f.P[(3U + i) * 10U]);
+        double sigma = sqrt(cov(&f, 3U + i, 3U + i));
         /* the slope of 90 noisy attitudes: 0.005 rad sqrt(12 / 90^3) = 2e-5 rad/s */
         assert_true(sigma < 4e-5);
         assert_true(fabs(f.bias_gyro_radps.v[i] - t.bias_gyro.v[i]) < 3.0 * sigma);
@@ -316,7 +369,7 @@ static void test_attitude_measurement_gate_and_statuses(void **state)
     assert_memory_equal(&f, &before, sizeof(f));
     /* a measurement that agrees, of any norm, is taken; NULL for `accepted` is allowed */
     assert_status(adcs_mekf_update_attitude(&f, adcs_quat(0.0, 0.0, 0.0, 2.0), p, NULL), ADCS_OK);
-    assert_true(f.P[0] < before.P[0]);
+    assert_true(cov(&f, 0U, 0U) < cov(&before, 0U, 0U));
 }
 
 static void test_gravity_corrects_roll_and_pitch(void **state)
@@ -335,8 +388,8 @@ static void test_gravity_corrects_roll_and_pitch(void **state)
     assert_status(adcs_mekf_update_gravity(&f, up_b, 0.002, &accepted), ADCS_ERR_NOT_INIT);
     assert_status(adcs_mekf_start(&f, q, adcs_mat3_scale(adcs_mat3_identity(), 0.01)), ADCS_OK);
     (void)adcs_vec3_normalise(adcs_vec3_cross(up_b, adcs_vec3(1.0, 0.0, 0.0)), &across);
-    along0 = quad_form(f.P, up_b);
-    across0 = quad_form(f.P, across);
+    along0 = quad_form(&f, up_b);
+    across0 = quad_form(&f, across);
     before = f;
     assert_status(adcs_mekf_update_gravity(&f, up_b, 0.0, &accepted), ADCS_ERR_RANGE);
     assert_status(adcs_mekf_update_gravity(&f, up_b, NAN, &accepted), ADCS_ERR_NANINF);
@@ -348,8 +401,8 @@ static void test_gravity_corrects_roll_and_pitch(void **state)
     assert_status(adcs_mekf_update_gravity(&f, adcs_vec3_scale(up_b, 9.81), 0.002, &accepted), ADCS_OK);
     assert_true(accepted);
     /* rotations about the vertical (yaw) are not seen; roll and pitch are */
-    assert_close(quad_form(f.P, up_b), along0, 1e-12);
-    assert_true(quad_form(f.P, across) < 0.01 * across0);
+    assert_close(quad_form(&f, up_b), along0, 1e-12);
+    assert_true(quad_form(&f, across) < 0.01 * across0);
     assert_close(adcs_quat_angle_between(f.q_BN, q), 0.0, 1e-12);
     /* 20 deg off with the attitude known to 0.1 rad and sigma 0.002 rad: gated out, counted */
     {
@@ -401,6 +454,7 @@ int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_single_vector_corrects_two_axes),
+        cmocka_unit_test(test_covariance_whole_and_symmetric),
         cmocka_unit_test(test_gate_rejects_an_outlier),
         cmocka_unit_test(test_nees_static_and_slewing),
         cmocka_unit_test(test_biases_converge_while_slewing),

@@ -79,6 +79,7 @@ static int observe(void *ctx, const sim_plant_t *plant, const adcs_t *a, const a
     soak_t *s = ctx;
     const double *P = a->ekf.svd.core.P;
     double m3[9];
+    double m9[81]; /* the tracker's, stored as its upper triangle: symmetric by construction */
     size_t i;
 
     /* once per estimator step (a new t_last_est_s), after the filter has started */
@@ -109,7 +110,8 @@ static int observe(void *ctx, const sim_plant_t *plant, const adcs_t *a, const a
         s->failed = 1;
     }
     /* the gyro-bias tracker beside the EKF (the MEKF, 9 x 9) */
-    if (a->mekf.started && (!positive_definite(a->mekf.P, 9U) || (asymmetry(a->mekf.P, 9U) > 1e-12) ||
+    (void)adcs_mekf_covariance(&a->mekf, m9);
+    if (a->mekf.started && (!positive_definite(m9, 9U) ||
                             !(adcs_vec3_norm(out->gyro_bias_B_radps) < 1e-3))) {
         (void)snprintf(s->why, sizeof(s->why), "gyro-bias tracker bad at %.1f s", plant->t_s);
         s->failed = 1;

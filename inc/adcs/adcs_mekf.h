@@ -47,6 +47,9 @@ extern "C" {
 /** Number of error states. */
 #define ADCS_MEKF_NX ((size_t)9U)
 
+/** The covariance's stored elements: its upper triangle (it is symmetric to the bit). */
+#define ADCS_MEKF_NP ((size_t)45U)
+
 /** Tunables of the MEKF. */
 typedef struct {
     double sigma_mag_nT;            /**< [nT] magnetometer noise per axis, > 0 */
@@ -73,7 +76,8 @@ typedef struct {
     adcs_quat_t q_BN;            /**< attitude estimate, unit */
     adcs_vec3_t bias_gyro_radps; /**< [rad/s] gyro bias estimate, body frame */
     adcs_vec3_t bias_mag_nT;     /**< [nT] magnetometer bias estimate, body frame */
-    double P[81];                /**< covariance of [dtheta (rad), dbeta (rad/s), db (nT)], 9 x 9 */
+    double P_upper[ADCS_MEKF_NP]; /**< covariance of [dtheta (rad), dbeta (rad/s), db (nT)], 9 x 9 and exactly
+                                       symmetric: its upper triangle row by row (adcs_mekf_covariance) */
     uint32_t rejected_mag;       /**< magnetometer samples refused by the gate */
     uint32_t rejected_sun;       /**< Sun samples refused by the gate */
     uint32_t rejected_grav;      /**< gravity directions refused by the gate */
@@ -168,6 +172,15 @@ adcs_status_t adcs_mekf_update_gravity(adcs_mekf_t *self, adcs_vec3_t up_B, doub
  */
 adcs_status_t adcs_mekf_update_attitude(adcs_mekf_t *self, adcs_quat_t q_meas_BN, adcs_mat3_t P_B_rad2,
                                         bool *accepted);
+
+/**
+ * @brief The covariance, whole.
+ * @param[in]  self filter
+ * @param[out] P    [rad^2, rad^2/s, rad nT, ...] 9 x 9 row-major, the order of the state
+ *                  [dtheta, dbeta, db] (zero before adcs_mekf_start)
+ * @return ADCS_OK; ADCS_ERR_NULL
+ */
+adcs_status_t adcs_mekf_covariance(const adcs_mekf_t *self, double *P);
 
 #ifdef __cplusplus
 }
