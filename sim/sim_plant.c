@@ -70,7 +70,7 @@ int sim_plant_init(sim_plant_t *s, const sim_plant_params_t *p, adcs_quat_t q_BN
     if (adcs_quat_normalise(q_BN, &s->q_BN) != ADCS_OK) {
         return -1;
     }
-    s->omega_BN_B_radps = omega_B_radps;
+    s->omega_BN_B_radps = (p->rest_s > 0.0) ? adcs_vec3(0.0, 0.0, 0.0) : omega_B_radps; /* resting: still */
     s->inv_inertia = 1.0 / p->wheel.inertia_kgm2;
     s->inv_time_constant = 1.0 / p->wheel.time_constant_s;
     s->inv_resistance = 1.0 / p->wheel.resistance_ohm;
@@ -216,6 +216,11 @@ static void deriv(const sim_plant_t *s, const double *x, const double *cmd, doub
         n[i] -= wxL[i];
     }
     mv(&s->J_inv, n, &dx[4]); /* (J - I_w 1)^-1: the body without the rotors' spin inertia */
+    if (s->t_s < s->p.rest_s) {
+        dx[4] = 0.0; /* on its supports: the ground holds the body */
+        dx[5] = 0.0;
+        dx[6] = 0.0;
+    }
     for (i = 0U; i < SIM_WHEELS; i++) {
         /* I_w (dW/dt + dw_i/dt) = tau: W is relative, the rotor's inertial rate is W + w_i */
         dx[7U + i] = (tau[i] * s->inv_inertia) - dx[4U + i];

@@ -79,6 +79,9 @@ typedef struct {
     double drag_Nms2;             /**< [N m s^2] aerodynamic drag of the table: N_drag = -c |w| w */
     double bearing_torque_Nm;     /**< [N m] the air bearing's residual torque about the local vertical (down, z_N) */
     double tilt_limit_rad;        /**< [rad] the bearing touches down at this tilt from vertical */
+    double rest_s;                /**< [s] until this time the table rests on its supports: the body held still
+                                       at its initial attitude (its torques go to the ground), the rotors free;
+                                       then the air lifts it, at rest (0: floating from the start) */
     double dt_s;                  /**< [s] RK4 step */
     sim_wheel_params_t wheel;     /**< the wheels */
 } sim_plant_params_t;

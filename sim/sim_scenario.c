@@ -60,6 +60,8 @@ static const scn_key_t KEYS[] = {
      "the flight software's online wheel-friction observer's time constant [s] (0: none)"},
     {"slew_accel_degps2", K_DOUBLE, OFF(adcs.slew_accel_radps2), DEG, 0.0, 10.0,
      "the set point's acceleration limit, rate and acceleration fed forward [deg/s^2] (0: the paper's set point)"},
+    {"gyro_cal_s", K_DOUBLE, OFF(adcs.gyro_cal.duration_s), 1.0, 0.0, 3600.0,
+     "the flight software averages the gyro this long in STANDBY, the table at rest, for its turn-on bias [s] (0: none)"},
     {"com_feedforward", K_BOOL, OFF(adcs.com_feedforward), 1.0, 0.0, 0.0,
      "feed the estimated CoM torque forward, weighted by how well it is known"},
     {"disturbance_observer", K_BOOL, OFF(adcs.disturbance_observer), 1.0, 0.0, 0.0,
@@ -80,6 +82,9 @@ static const scn_key_t KEYS[] = {
     {"com_offset_um", K_VEC3, OFF(plant.r_cm0_B_m), 1e-6, -1e5, 1e5, "CoM offset from the rotation centre [um]"},
     {"disturbance_Nm", K_VEC3, OFF(plant.disturbance_B_Nm), 1.0, -1.0, 1.0, "constant disturbance torque [N m]"},
     {"tilt_limit_deg", K_DOUBLE, OFF(plant.tilt_limit_rad), DEG, 1.0, 180.0, "bearing touch-down tilt [deg]"},
+    {"rest_s", K_DOUBLE, OFF(plant.rest_s), 1.0, 0.0, 86400.0,
+     "the table rests on its supports, held still at its initial attitude, until this time, then floats [s] "
+     "(the initial rate is then zero)"},
     {"wheel_inertia_kgm2", K_DOUBLE, OFF(plant.wheel.inertia_kgm2), 1.0, 1e-6, 1.0, "rotor inertia [kg m^2]"},
     {"motor_kt_NmpA", K_DOUBLE, OFF(plant.wheel.kt_NmpA), 1.0, 1e-4, 1.0, "motor torque constant [N m/A]"},
     {"motor_current_max_A", K_DOUBLE, OFF(plant.wheel.current_max_A), 1.0, 0.01, 1000.0, "driver current limit [A]"},

@@ -156,6 +156,76 @@ static adcs_vec3_t gyro_less_earth_rate(const adcs_t *s, adcs_vec3_t gyro_B_radp
     return g;
 }
 
+/** The angle between two vectors [rad]; pi when either is zero (never "unchanged"). */
+static double angle_between(adcs_vec3_t a, adcs_vec3_t b)
+{
+    double angle = ADCS_PI;
+
+    if ((adcs_vec3_norm(a) > 0.0) && (adcs_vec3_norm(b) > 0.0)) {
+        angle = atan2(adcs_vec3_norm(adcs_vec3_cross(a, b)), adcs_vec3_dot(a, b));
+    }
+    return angle;
+}
+
+/** The calibration's end: the window's mean is the turn-on bias; what was built on the old gyro starts again. */
+static void apply_gyro_calibration(adcs_t *s)
+{
+    s->gyro_cal_B_radps =
+        adcs_vec3_add(s->gyro_cal_B_radps, adcs_vec3_scale(s->cal_sum_B_radps, 1.0 / (double)s->cal_n));
+    s->gyro_calibrated = true;
+    s->cal_n = 0U;
+    /* the tracker's bias, the magnetometer bias, the CoM and the disturbance were learnt on the old gyro */
+    (void)adcs_mekf_init(&s->mekf, &s->config.mekf);
+    (void)adcs_biaskf_init(&s->biaskf, &s->config.biaskf);
+    (void)adcs_com_init(&s->com, &s->config.com);
+    (void)adcs_dob_init(&s->dob, &s->config.dob);
+    adcs_estimate_reset(s);
+    adcs_wheels_commanded(&s->wheels, NULL);
+    s->gyro_prev_ok = false;
+}
+
+/**
+ * The turn-on gyro calibration (adcs_gyro_cal_config_t). In STANDBY, until it has run, a window
+ * opens on a step with the gyro, the accelerometer and the magnetometer (and, when the Earth's
+ * rate is removed, an attitude estimate to remove it with) and sums the gyro less the Earth's
+ * rate; after duration_s it closes on such a step: if the accelerometer's and the magnetometer's
+ * samples lie within rest_tol_rad of the ones at its opening the table was at rest and the mean is
+ * the turn-on bias, else a new window opens. Leaving STANDBY drops an open window.
+ */
+static void calibrate_gyro(adcs_t *s, const adcs_input_t *raw, const bool *valid, double dt)
+{
+    const adcs_gyro_cal_config_t *c = &s->config.gyro_cal;
+    bool all = valid[S_GYRO] && valid[S_ACCEL] && valid[S_MAG] && (s->estimate_ok || !(s->config.earth_rate_radps > 0.0));
+    adcs_vec3_t g = gyro_less_earth_rate(s, raw->gyro_B_radps);
+
+    if (!(c->duration_s > 0.0) || s->gyro_calibrated || (s->mode != ADCS_MODE_STANDBY)) {
+        s->cal_n = 0U;
+    } else if (s->cal_n == 0U) {
+        if (all) {
+            s->cal_sum_B_radps = g;
+            s->cal_n = 1U;
+            s->cal_window_s = 0.0;
+            s->cal_accel0_B_mps2 = raw->accel_B_mps2;
+            s->cal_mag0_B_nT = raw->mag_B_nT;
+        }
+    } else {
+        s->cal_window_s += dt;
+        if (valid[S_GYRO]) {
+            s->cal_sum_B_radps = adcs_vec3_add(s->cal_sum_B_radps, g);
+            s->cal_n++;
+        }
+        if ((s->cal_window_s >= (c->duration_s - 1e-9)) && all) {
+            bool rest = (angle_between(raw->accel_B_mps2, s->cal_accel0_B_mps2) <= c->rest_tol_rad) &&
+                        (angle_between(raw->mag_B_nT, s->cal_mag0_B_nT) <= c->rest_tol_rad);
+            if (rest) {
+                apply_gyro_calibration(s);
+            } else {
+                s->cal_n = 0U; /* it moved: the next step opens a new window */
+            }
+        }
+    }
+}
+
 /**
  * Without a tachometer sample the wheel speeds are carried forward by the step's net
  * torques (a rotor's rate changes by tau dt / I_w), so that the wheel-speed SAFE rule and the
@@ -184,7 +254,8 @@ static void step_body(adcs_t *s, const adcs_input_t *raw, double dt, adcs_output
     bool estimated = !s->have_time || ((raw->t_s - s->t_last_est_s) >= (s->config.estimator_period_s - 1e-9));
 
     validate_inputs(s, raw, valid);
-    corrected.gyro_B_radps = gyro_less_earth_rate(s, raw->gyro_B_radps);
+    calibrate_gyro(s, raw, valid, dt);
+    corrected.gyro_B_radps = adcs_vec3_sub(gyro_less_earth_rate(s, raw->gyro_B_radps), s->gyro_cal_B_radps);
     if (valid[S_WHEEL] && valid[S_GYRO]) {
         (void)adcs_wheels_observe(&s->wheels, s->wheel_radps, in->gyro_B_radps, dt);
     } else {

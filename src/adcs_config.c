@@ -30,6 +30,8 @@ void adcs_config_defaults(adcs_config_t *config)
         c.com_feedforward = true;
         c.disturbance_observer = true;
         c.earth_rate_radps = ADCS_EARTH_RATE_RADPS;
+        c.gyro_cal.duration_s = 10.0;
+        c.gyro_cal.rest_tol_rad = 0.03;
         c.dob = adcs_dob_config_default;
         c.wahba = adcs_wahba_config_default;
         c.biaskf = adcs_biaskf_config_default;
@@ -83,6 +85,7 @@ const char *adcs_config_field_name(adcs_config_field_t field)
     case ADCS_CFG_LIMITS: name = "limits"; break;
     case ADCS_CFG_DOB: name = "dob"; break;
     case ADCS_CFG_EARTH_RATE: name = "earth_rate_radps"; break;
+    case ADCS_CFG_GYRO_CAL: name = "gyro_cal"; break;
     default: name = "unknown"; break;
     }
     return name;
@@ -131,6 +134,10 @@ static adcs_status_t check_own(const adcs_config_t *c, adcs_config_field_t *bad)
                !(c->slew_accel_radps2 >= 0.0) || !adcs_isfinite(c->slew_accel_radps2)) {
         st = ADCS_ERR_RANGE;
         *bad = ADCS_CFG_SLEW_RATE;
+    } else if (!(c->gyro_cal.duration_s >= 0.0) || !(c->gyro_cal.duration_s <= 86400.0) ||
+               !(c->gyro_cal.rest_tol_rad > 0.0) || !(c->gyro_cal.rest_tol_rad <= ADCS_PI)) {
+        st = ADCS_ERR_RANGE;
+        *bad = ADCS_CFG_GYRO_CAL;
     } else {
         /* valid */
     }

@@ -49,7 +49,7 @@ void adcs_output_fill(const adcs_t *s, const adcs_wheels_cmd_t *cmd, const bool 
         o.com_sigma_m.v[i] = sqrt(s->com.P_m2.m[i][i]);
         o.gyro_bias_sigma_radps.v[i] = s->mekf.started ? sqrt(p_mekf[(i + 3U) * (ADCS_MEKF_NX + 1U)]) : 0.0;
     }
-    o.gyro_bias_B_radps = adcs_estimate_gyro_bias(s);
+    o.gyro_bias_B_radps = adcs_vec3_add(s->gyro_cal_B_radps, adcs_estimate_gyro_bias(s));
     o.com_B_m = s->com.r_cm_B_m;
     o.balance_mm = adcs_com_balance_mm(&s->com);
     o.q_cmd_RN = s->q_cmd_RN;
@@ -61,7 +61,8 @@ void adcs_output_fill(const adcs_t *s, const adcs_wheels_cmd_t *cmd, const bool 
                (valid[S_MAG] ? ADCS_HEALTH_MAG_OK : 0U) | (valid[S_SUN] ? ADCS_HEALTH_SUN_OK : 0U) |
                (valid[S_WHEEL] ? ADCS_HEALTH_WHEELS_OK : 0U) | (s->estimate_ok ? ADCS_HEALTH_ESTIMATE_OK : 0U) |
                (s->svd_degenerate ? ADCS_HEALTH_SVD_DEGENERATE : 0U) |
-               (cmd->limited ? ADCS_HEALTH_TORQUE_LIMITED : 0U);
+               (cmd->limited ? ADCS_HEALTH_TORQUE_LIMITED : 0U) |
+               (s->gyro_calibrated ? ADCS_HEALTH_GYRO_CALIBRATED : 0U);
     o.counters = s->counters;
     o.last_cmd_id = s->last_cmd_id;
     o.last_cmd_result = s->last_cmd_result;

@@ -664,6 +664,91 @@ static void test_gyro_bias_learnt_in_the_loop(void **state)
     }
 }
 
+/* Run n steps of STANDBY; whether the turn-on gyro calibration has run. */
+static bool standby_calibrates(adcs_t *a, world_t *w, const adcs_config_t *cfg, int n, adcs_output_t *out)
+{
+    int k;
+
+    assert_status(adcs_init(a, cfg, NULL), ADCS_OK);
+    for (k = 0; k < n; k++) {
+        *out = loop_step(w, a, NULL);
+    }
+    return (out->health & ADCS_HEALTH_GYRO_CALIBRATED) != 0U;
+}
+
+/*
+ * The turn-on gyro calibration. A table resting in STANDBY with a MEMS gyro's turn-on bias
+ * (0.3 rad/s, far beyond the tracker's 5e-4 rad/s prior) is calibrated once the 10-s window
+ * closes: the bias comes out within 1e-4 rad/s (the window's mean of 100 samples of 1e-4 rad/s
+ * noise, the Earth's rate removed with an attitude the uncalibrated gyro smeared, the tracker's
+ * own start: 4.3e-5 measured), and the table, lifted, then points. A floating table
+ * turning at 0.01 rad/s fails the rest test (its accelerometer and magnetometer turn 0.1 rad
+ * over the window); STANDBY left before the window closes, or a duration of 0, calibrates
+ * nothing.
+ */
+static void test_gyro_turn_on_calibration(void **state)
+{
+    static adcs_t a;
+    const adcs_vec3_t bias = {{0.3, -0.25, 0.2}};
+    adcs_config_t cfg;
+    adcs_output_t out;
+    adcs_command_t c;
+    world_t w;
+    double worst = 0.0;
+    int k;
+    size_t i;
+    (void)state;
+    adcs_config_defaults(&cfg);
+    cfg.sigma_grav_dir_rad = 0.002;
+    /* at rest: calibrated, then pointing */
+    world_init(&w, adcs_vec3(0.0, 0.0, 0.0), 31U);
+    w.plant.p.rest_s = 1e12;
+    w.gyro_bias_radps = bias;
+    assert_false(standby_calibrates(&a, &w, &cfg, 95, &out)); /* the window is not yet closed */
+    assert_true(standby_calibrates(&a, &w, &cfg, 120, &out));
+    for (i = 0U; i < 3U; i++) {
+        assert_true(fabs(out.gyro_bias_B_radps.v[i] - bias.v[i]) < 1e-4);
+    }
+    print_message("turn-on gyro bias (0.3, -0.25, 0.2) rad/s, calibrated at rest to (%.1f, %.1f, %.1f)e-6 rad/s\n",
+                  (out.gyro_bias_B_radps.v[0] - bias.v[0]) * 1e6, (out.gyro_bias_B_radps.v[1] - bias.v[1]) * 1e6,
+                  (out.gyro_bias_B_radps.v[2] - bias.v[2]) * 1e6);
+    w.plant.p.rest_s = 0.0; /* the air on */
+    c = target_cmd(20.0 * DEG, 10.0 * DEG, 0.0, 1U);
+    (void)loop_step(&w, &a, &c);
+    c = mode_cmd(ADCS_MODE_POINT, 2U);
+    (void)loop_step(&w, &a, &c);
+    for (k = 0; k < 900; k++) {
+        out = loop_step(&w, &a, NULL);
+        if (k >= 600) {
+            worst = fmax(worst, adcs_quat_angle_between(w.plant.q_BN, out.q_target_RN) / DEG);
+        }
+    }
+    assert_int_equal(out.mode, ADCS_MODE_POINT);
+    assert_true(worst < 0.5);
+    /* turning: never at rest */
+    world_init(&w, adcs_vec3(0.0, 0.0, 0.0), 32U);
+    w.plant.omega_BN_B_radps = adcs_vec3(0.006, 0.0, 0.008);
+    w.gyro_bias_radps = bias;
+    assert_false(standby_calibrates(&a, &w, &cfg, 300, &out));
+    assert_close(adcs_vec3_norm(a.gyro_cal_B_radps), 0.0, 0.0);
+    /* STANDBY left after 5 s: the window dropped, nothing calibrated */
+    world_init(&w, adcs_vec3(0.0, 0.0, 0.0), 33U);
+    w.plant.p.rest_s = 1e12;
+    w.gyro_bias_radps = bias;
+    (void)standby_calibrates(&a, &w, &cfg, 50, &out);
+    c = mode_cmd(ADCS_MODE_RATE_DAMP, 3U);
+    (void)loop_step(&w, &a, &c);
+    for (k = 0; k < 150; k++) {
+        out = loop_step(&w, &a, NULL);
+    }
+    assert_true((out.health & ADCS_HEALTH_GYRO_CALIBRATED) == 0U);
+    /* no calibration configured */
+    cfg.gyro_cal.duration_s = 0.0;
+    world_init(&w, adcs_vec3(0.0, 0.0, 0.0), 34U);
+    w.plant.p.rest_s = 1e12;
+    assert_false(standby_calibrates(&a, &w, &cfg, 200, &out));
+}
+
 /*
  * The bias is the gyro's: a new time base (adcs_resync_time) or a switch between the
  * Euler-angle EKFs re-initialises the attitude filters but keeps it; the MEKF, switched to
@@ -1056,6 +1141,7 @@ int main(void)
         cmocka_unit_test(test_paper_maneuver_with_every_estimator),
         cmocka_unit_test(test_output_covariance_and_estimator_instants),
         cmocka_unit_test(test_gyro_bias_learnt_in_the_loop),
+        cmocka_unit_test(test_gyro_turn_on_calibration),
         cmocka_unit_test(test_gyro_bias_kept_across_resets),
         cmocka_unit_test(test_night_magnetometer_and_gravity),
         cmocka_unit_test(test_slew_profile),

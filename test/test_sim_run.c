@@ -331,6 +331,46 @@ static void test_monte_carlo_realistic(void **state)
 }
 
 /*
+ * The turn-on gyro calibration's Monte Carlo (turn_on.scn): each run's gyro has a turn-on bias
+ * within the MPU-6050's +-20 deg/s; the table rests 15 s in STANDBY, then slews. With the
+ * SVD-aided EKF and with the MEKF the 20 runs pass, none touches down (1,000 runs:
+ * doc/validation.md); without the calibration none would (the tracker's prior is 5e-4 rad/s).
+ */
+static void test_monte_carlo_turn_on_bias(void **state)
+{
+    const char *est[2] = {"svd_ekf", "mekf"};
+    char path[512];
+    char err[256];
+    (void)state;
+    (void)snprintf(path, sizeof(path), "%s/turn_on.scn", ADCS_SIM_SCENARIOS);
+    for (size_t e = 0U; e < 2U; e++) {
+        sim_summary_t sum;
+        sim_scenario_default(&sc);
+        assert_int_equal(sim_scenario_load(&sc, path, err, sizeof(err)), 0);
+        assert_int_equal(sim_scenario_set(&sc, "estimator", est[e], err, sizeof(err)), 0);
+        sc.mc_jobs = 2U;
+        assert_int_equal(sim_run(&sc, NULL, &sum, err, sizeof(err)), 0);
+        print_message("turn-on gyro bias monte carlo, %s: %u of %u pass; pointing p50 %.3f max %.3f deg; "
+                      "touch-downs %d\n",
+                      est[e], sum.mc_pass, sum.mc_runs, sum.mc_point_deg[0], sum.mc_point_deg[2], sum.touched_down);
+        assert_int_equal(sum.mc_runs, 20U);
+        assert_int_equal(sum.mc_pass, 20U);
+        assert_int_equal(sum.touched_down, 0);
+    }
+    /* the same without the calibration: the bias is beyond the tracker */
+    sim_scenario_default(&sc);
+    assert_int_equal(sim_scenario_load(&sc, path, err, sizeof(err)), 0);
+    assert_int_equal(sim_scenario_set(&sc, "gyro_cal_s", "0", err, sizeof(err)), 0);
+    sc.mc_runs = 4U;
+    {
+        sim_summary_t sum;
+        assert_int_equal(sim_run(&sc, NULL, &sum, err, sizeof(err)), 0);
+        print_message("without the calibration: %u of %u pass\n", sum.mc_pass, sum.mc_runs);
+        assert_int_equal(sum.mc_pass, 0U);
+    }
+}
+
+/*
  * Started at night (23:00 UTC at the lab) with the paper's magnetometer bias (2000, 3000, 1000)
  * nT in the realistic setting: no Sun, so no calibration attitude; the bias KF learns from the
  * field's magnitude and its up component (no attitude), and the SVD-aided EKF holds the
@@ -431,6 +471,7 @@ int main(void)
         cmocka_unit_test(test_masses_moved_by_hand),
         cmocka_unit_test(test_monte_carlo),
         cmocka_unit_test(test_monte_carlo_realistic),
+        cmocka_unit_test(test_monte_carlo_turn_on_bias),
         cmocka_unit_test(test_night_with_the_papers_bias),
         cmocka_unit_test(test_deterministic_and_seeded),
         cmocka_unit_test(test_csv_log),

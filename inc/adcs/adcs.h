@@ -144,6 +144,19 @@ typedef struct {
                                      this long (counted in safe_recoveries); 0: only by command, >= 0 */
 } adcs_limits_t;
 
+/** The turn-on gyro calibration: a MEMS gyro's bias at turn-on (the MPU-6050's datasheet allows +-20 deg/s)
+ *  is far beyond what the gyro-bias tracker can follow, so the executive measures it while the table rests. */
+typedef struct {
+    double duration_s;   /**< [s] in STANDBY, before the first calibration, the gyro (less the Earth's rate) is
+                              averaged this long; if the table was at rest the mean is the turn-on bias, removed
+                              from every later sample, and the estimators start again on the corrected gyro
+                              (the tracker then follows what remains). 0: no calibration, >= 0 */
+    double rest_tol_rad; /**< [rad] the table was at rest when the accelerometer's and the magnetometer's
+                              samples at the end of the window lie within this angle of those at its start
+                              (else the window starts again); a rotation slower than rest_tol_rad /
+                              duration_s is not seen and stays in the bias, > 0 */
+} adcs_gyro_cal_config_t;
+
 /** Every tunable; adcs_config_defaults() fills in the defaults. */
 typedef struct {
     adcs_geodetic_t site;           /**< the table's site: N is local NED there */
@@ -169,6 +182,7 @@ typedef struct {
     double earth_rate_radps;        /**< [rad/s] the Earth's rotation rate, removed from the gyro at the site
                                          (N rotates with the Earth: the gyro senses omega_BN + A_BN omega_E_N,
                                          omega_E_N = rate (cos lat, 0, -sin lat)); 0: not removed, >= 0 */
+    adcs_gyro_cal_config_t gyro_cal; /**< the turn-on gyro calibration at rest */
     adcs_wahba_config_t wahba;      /**< the SVD's gate */
     adcs_biaskf_config_t biaskf;    /**< magnetometer bias KF */
     adcs_ekf_svd_config_t ekf_svd;  /**< SVD-aided EKF */
@@ -209,7 +223,8 @@ typedef enum {
     ADCS_CFG_WHEELS,
     ADCS_CFG_LIMITS,
     ADCS_CFG_DOB,
-    ADCS_CFG_EARTH_RATE
+    ADCS_CFG_EARTH_RATE,
+    ADCS_CFG_GYRO_CAL
 } adcs_config_field_t;
 
 /** One step's sensor samples and command. Timestamps in UTC seconds since J2000. */
@@ -243,6 +258,7 @@ typedef struct {
 #define ADCS_HEALTH_ESTIMATE_OK 0x20U    /**< the estimator is started and finite */
 #define ADCS_HEALTH_SVD_DEGENERATE 0x40U /**< the last Wahba solution was refused by its gate */
 #define ADCS_HEALTH_TORQUE_LIMITED 0x80U /**< the wheel command was scaled down this step */
+#define ADCS_HEALTH_GYRO_CALIBRATED 0x100U /**< the turn-on gyro calibration has run (adcs_gyro_cal_config_t) */
 
 /** Counters of rejected inputs. */
 typedef struct {
@@ -280,10 +296,10 @@ typedef struct {
     adcs_vec3_t rate_sigma_radps;            /**< [rad/s] rate sigma per axis (the EKFs); gyro-bias sigma (the MEKF) */
     adcs_vec3_t mag_bias_B_nT;               /**< [nT] magnetometer bias estimate */
     adcs_vec3_t mag_bias_sigma_nT;           /**< [nT] its sigma */
-    adcs_vec3_t gyro_bias_B_radps;           /**< [rad/s] gyro bias estimate, subtracted from the gyro (the MEKF's,
-                                                  as the estimator or as the tracker beside the Euler-angle EKFs);
-                                                  zero before it starts */
-    adcs_vec3_t gyro_bias_sigma_radps;       /**< [rad/s] its sigma (zero before it starts) */
+    adcs_vec3_t gyro_bias_B_radps;           /**< [rad/s] gyro bias estimate, subtracted from the gyro: the turn-on
+                                                  calibration's bias plus the MEKF's (as the estimator or as the
+                                                  tracker beside the Euler-angle EKFs; zero before it starts) */
+    adcs_vec3_t gyro_bias_sigma_radps;       /**< [rad/s] the MEKF's bias sigma (zero before it starts) */
     adcs_vec3_t com_B_m;                     /**< [m] CoM offset estimate */
     adcs_vec3_t com_sigma_m;                 /**< [m] its sigma */
     adcs_vec3_t balance_mm;                  /**< [mm] balancing correction per body axis */
@@ -310,6 +326,13 @@ typedef struct {
     uint32_t stamp_run[5];         /**< how many such stamps in a row */
     double safe_clear_s;           /**< [s] in SAFE: how long no SAFE cause has held */
     double no_tach_s;              /**< [s] since the last valid tachometer sample (wheel_radps carried forward) */
+    adcs_vec3_t gyro_cal_B_radps;  /**< [rad/s] the turn-on bias the calibration found, removed from every gyro
+                                        sample (zero before it runs) */
+    adcs_vec3_t cal_sum_B_radps;   /**< [rad/s] the calibration window's sum of gyro samples less the Earth's rate */
+    adcs_vec3_t cal_accel0_B_mps2; /**< [m/s^2] the accelerometer's sample at the window's start (the rest test) */
+    adcs_vec3_t cal_mag0_B_nT;     /**< [nT] the magnetometer's sample there */
+    double cal_window_s;           /**< [s] the window's length so far */
+    uint32_t cal_n;                /**< the gyro samples in it (0: no window open) */
     double slew_rate_radps;        /**< [rad/s] current slew rate limit */
     adcs_quat_t q_target_RN;       /**< commanded target */
     adcs_quat_t q_cmd_RN;          /**< slew set point */
@@ -354,6 +377,7 @@ typedef struct {
     bool dq_gyro_ok;               /**< every step since the last estimator step had one */
     bool estimate_ok;              /**< an estimate exists and is finite */
     bool svd_degenerate;           /**< the last Wahba solution was refused */
+    bool gyro_calibrated;          /**< the turn-on gyro calibration has run */
 } adcs_t;
 
 /**
