@@ -20,7 +20,7 @@ void adcs_modes_check_safe(adcs_t *s, bool estimator_started, double dt)
     }
     fault = (s->gyro_invalid_run >= l->safe_after_invalid_steps) || (s->no_tach_s >= l->safe_after_no_tach_s) ||
             (s->att_invalid_run >= l->safe_after_invalid_estimates) || (estimator_started && !s->estimate_ok) ||
-            wheel_high;
+            wheel_high || (s->wheels.failed != 0U);
     if (fault && (s->mode != ADCS_MODE_SAFE)) {
         s->mode = ADCS_MODE_SAFE;
         s->counters.safe_entries++;

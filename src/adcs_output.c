@@ -62,7 +62,8 @@ void adcs_output_fill(const adcs_t *s, const adcs_wheels_cmd_t *cmd, const bool 
                (valid[S_WHEEL] ? ADCS_HEALTH_WHEELS_OK : 0U) | (s->estimate_ok ? ADCS_HEALTH_ESTIMATE_OK : 0U) |
                (s->svd_degenerate ? ADCS_HEALTH_SVD_DEGENERATE : 0U) |
                (cmd->limited ? ADCS_HEALTH_TORQUE_LIMITED : 0U) |
-               (s->gyro_calibrated ? ADCS_HEALTH_GYRO_CALIBRATED : 0U);
+               (s->gyro_calibrated ? ADCS_HEALTH_GYRO_CALIBRATED : 0U) |
+               ((s->wheels.failed != 0U) ? ADCS_HEALTH_WHEEL_FAILED : 0U);
     o.counters = s->counters;
     o.last_cmd_id = s->last_cmd_id;
     o.last_cmd_result = s->last_cmd_result;

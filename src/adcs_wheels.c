@@ -16,6 +16,7 @@ const adcs_wheels_config_t adcs_wheels_config_default = {
     0.0,                         /* friction_coulomb_Nm */
     0.0,                         /* friction_viscous_Nms_per_rad */
     1.0,                         /* friction_time_constant_s */
+    0.01,                        /* fail_residual_Nm */
 };
 
 /** The speed below which Coulomb friction is smoothed to zero [rad/s]. */
@@ -36,12 +37,13 @@ static adcs_status_t wheels_check_config(const adcs_wheels_config_t *cfg, adcs_w
     *c = *cfg;
     if (!adcs_isfinite(cfg->inertia_kgm2) || !adcs_isfinite(cfg->max_torque_Nm) ||
         !adcs_isfinite(cfg->max_speed_radps) || !adcs_isfinite(cfg->friction_coulomb_Nm) ||
-        !adcs_isfinite(cfg->friction_viscous_Nms_per_rad) || !adcs_isfinite(cfg->friction_time_constant_s)) {
+        !adcs_isfinite(cfg->friction_viscous_Nms_per_rad) || !adcs_isfinite(cfg->friction_time_constant_s) ||
+        !adcs_isfinite(cfg->fail_residual_Nm)) {
         st = ADCS_ERR_NANINF;
     } else if ((cfg->n < 3U) || (cfg->n > ADCS_WHEELS_MAX) || !(cfg->inertia_kgm2 > 0.0) ||
                !(cfg->max_torque_Nm > 0.0) || !(cfg->max_speed_radps > 0.0) ||
                !(cfg->friction_coulomb_Nm >= 0.0) || !(cfg->friction_viscous_Nms_per_rad >= 0.0) ||
-               !(cfg->friction_time_constant_s >= 0.0)) {
+               !(cfg->friction_time_constant_s >= 0.0) || !(cfg->fail_residual_Nm >= 0.0)) {
         st = ADCS_ERR_RANGE;
     } else {
         for (size_t i = 0U; (i < c->n) && (st == ADCS_OK); i++) {
@@ -151,6 +153,7 @@ adcs_status_t adcs_wheels_allocate(const adcs_wheels_t *self, adcs_vec3_t torque
         out.torque_B_Nm = adcs_vec3(0.0, 0.0, 0.0);
         for (size_t i = 0U; i < c->n; i++) {
             const double f = calibrated_friction(c, speed_radps[i]) + (self->observed ? self->friction_Nm[i] : 0.0);
+            /* (a failed wheel's friction_Nm is held at zero) */
             out.torque_Nm[i] *= s;
             out.torque_B_Nm = adcs_vec3_sub(out.torque_B_Nm, adcs_vec3_scale(c->axis_B[i], out.torque_Nm[i]));
             /* the motor also overcomes the bearing's friction, within the torque limit */
@@ -195,6 +198,12 @@ adcs_status_t adcs_wheels_observe(adcs_wheels_t *self, const double *speed_radps
                 double r = (self->cmd_prev_Nm[i] - (c->inertia_kgm2 * accel)) - calibrated_friction(c, w_mid);
                 double next = self->friction_Nm[i] + (g * (r - self->friction_Nm[i]));
                 self->friction_Nm[i] = fmax(-c->max_torque_Nm, fmin(c->max_torque_Nm, next));
+                if ((c->fail_residual_Nm > 0.0) && (fabs(self->friction_Nm[i]) >= c->fail_residual_Nm)) {
+                    self->failed |= (uint32_t)1U << i; /* commanded torque that does not accelerate it */
+                }
+                if ((self->failed & ((uint32_t)1U << i)) != 0U) {
+                    self->friction_Nm[i] = 0.0;
+                }
             }
         }
         for (size_t i = 0U; i < c->n; i++) {

@@ -123,7 +123,6 @@ static void test_faults(void **state)
         {"tach_off 60", NULL, 60.0, 0, 0.5, 0.0},
         {"gyro_stuck x 60", NULL, 60.0, 0, 1.0, 0.0},
         {"mag_bias_jump 3000 -2000 1000", NULL, 0.0, 0, 4.0, 60.0},
-        {"wheel_fail x", NULL, 0.0, 0, 0.5, 0.0},
         {"clock_jump -5", NULL, 0.0, 0, 0.5, 0.0},
     };
     size_t i;
@@ -253,6 +252,61 @@ static void test_tachometers_lost_under_a_disturbance(void **state)
     assert_true(sum.safe_entries >= 1U);
 }
 
+/* When the wheel-failed bit and SAFE first show. */
+typedef struct {
+    double t_flag_s;
+    double t_safe_s;
+} wheel_fail_obs_t;
+
+static int observe_wheel_fail(void *ctx, const sim_plant_t *plant, const adcs_t *a, const adcs_output_t *out)
+{
+    wheel_fail_obs_t *o = ctx;
+    (void)a;
+    if ((o->t_flag_s < 0.0) && ((out->health & ADCS_HEALTH_WHEEL_FAILED) != 0U)) {
+        o->t_flag_s = plant->t_s;
+    }
+    if ((o->t_safe_s < 0.0) && (out->mode == ADCS_MODE_SAFE)) {
+        o->t_safe_s = plant->t_s;
+    }
+    return 0;
+}
+
+/*
+ * The x wheel's driver dies at 120 s. The commanded torque that no longer accelerates it is
+ * found by the friction observer, the wheel is flagged failed and the executive goes to SAFE
+ * and stays (the failure is latched). On the idealised table (no friction, no CoM torque) the
+ * commands are small and detection takes about 90 s; the table does not touch down. On the
+ * realistic table the dead rotor's own friction hands its momentum to the body about x, which
+ * no other wheel can counter: detected within 15 s, SAFE before the table touches down
+ * (doc/reliability.md).
+ */
+static void test_failed_wheel_detected(void **state)
+{
+    const char *settings[2] = {"ideal", "realistic"};
+    const double max_detect_s[2] = {120.0, 15.0};
+    char err[256];
+    (void)state;
+    for (size_t k = 0U; k < 2U; k++) {
+        static sim_scenario_t sc;
+        sim_summary_t sum;
+        wheel_fail_obs_t o = {-1.0, -1.0};
+        load_faults(&sc, "setting", settings[k]);
+        assert_int_equal(sim_scenario_set(&sc, "event", "120 fault wheel_fail x", err, sizeof(err)), 0);
+        assert_int_equal(sim_run_observed(&sc, NULL, &sum, observe_wheel_fail, &o, err, sizeof(err)), 0);
+        print_message("wheel x failed at 120 s, %s: flagged at %.1f s, SAFE at %.1f s, touched down %d (at %.1f s)\n",
+                      settings[k], o.t_flag_s, o.t_safe_s, sum.touched_down, sum.touchdown_time_s);
+        assert_true((o.t_flag_s > 120.0) && (o.t_flag_s < (120.0 + max_detect_s[k])));
+        assert_true((o.t_safe_s >= o.t_flag_s) && (o.t_safe_s < (o.t_flag_s + 0.2)));
+        assert_int_equal(sum.final_mode, ADCS_MODE_SAFE);
+        assert_int_equal(sum.safe_entries, 1U);
+        if (k == 0U) {
+            assert_int_equal(sum.touched_down, 0);
+        } else {
+            assert_true(!sum.touched_down || (sum.touchdown_time_s > o.t_safe_s));
+        }
+    }
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -261,6 +315,7 @@ int main(void)
         cmocka_unit_test(test_time_stamp_faults_heal),
         cmocka_unit_test(test_safe_recovers_by_itself),
         cmocka_unit_test(test_tachometers_lost_under_a_disturbance),
+        cmocka_unit_test(test_failed_wheel_detected),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

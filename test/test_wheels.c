@@ -193,6 +193,61 @@ static void test_friction_observed(void **state)
     }
 }
 
+/*
+ * A dead wheel: its driver makes no torque, friction alone slows it. Under a steady 1e-3 N m
+ * body torque the observer's residual for it runs up to the fail threshold (0.01 N m) and the
+ * wheel is marked failed (within 60 s; measured below), its residual held at zero and no longer
+ * added; the healthy wheels beside it, with their unknown friction and one driver losing half
+ * its torque (a dead band), stay unmarked. A threshold of 0 detects nothing.
+ */
+static void fly_dead_wheel(double fail_Nm, int steps, adcs_wheels_t *w, int *t_failed)
+{
+    adcs_wheels_config_t c = adcs_wheels_config_default;
+    const double f_true[3] = {2e-4, -1e-4, 1e-4};
+    double speed[3] = {52.36, -52.36, 52.36};
+    const adcs_vec3_t zero = adcs_vec3(0.0, 0.0, 0.0);
+    adcs_wheels_cmd_t cmd;
+
+    c.fail_residual_Nm = fail_Nm;
+    assert_status(adcs_wheels_init(w, &c), ADCS_OK);
+    assert_status(adcs_wheels_observe(w, speed, zero, 0.1), ADCS_OK);
+    *t_failed = -1;
+    for (int k = 0; k < steps; k++) {
+        assert_status(adcs_wheels_allocate(w, adcs_vec3(1e-3, -1e-3, 1e-3), speed, 0.1, &cmd), ADCS_OK);
+        adcs_wheels_commanded(w, &cmd);
+        speed[0] += (-f_true[0] * 0.1) / c.inertia_kgm2;                               /* dead */
+        speed[1] += (((0.5 * cmd.torque_Nm[1]) - f_true[1]) * 0.1) / c.inertia_kgm2; /* half its torque */
+        speed[2] += ((cmd.torque_Nm[2] - f_true[2]) * 0.1) / c.inertia_kgm2;
+        assert_status(adcs_wheels_observe(w, speed, zero, 0.1), ADCS_OK);
+        if ((*t_failed < 0) && (w->failed != 0U)) {
+            *t_failed = k;
+        }
+    }
+}
+
+static void test_dead_wheel_detected(void **state)
+{
+    static adcs_wheels_t w;
+    int t_failed;
+    (void)state;
+    fly_dead_wheel(0.01, 1200, &w, &t_failed);
+    print_message("a dead wheel under a 1e-3 N m command: failed after %.1f s\n", 0.1 * (double)t_failed);
+    assert_true((t_failed > 0) && (t_failed < 600));
+    assert_int_equal(w.failed, 1U);
+    assert_close(w.friction_Nm[0], 0.0, 0.0);
+    assert_true(fabs(w.friction_Nm[1]) < 0.005); /* half of its command, about 1e-3 N m, plus its friction */
+    fly_dead_wheel(0.0, 1200, &w, &t_failed);
+    assert_int_equal(w.failed, 0U);
+    assert_int_equal(t_failed, -1);
+    {
+        adcs_wheels_config_t c = adcs_wheels_config_default;
+        c.fail_residual_Nm = -1e-3;
+        assert_status(adcs_wheels_init(&w, &c), ADCS_ERR_RANGE);
+        c.fail_residual_Nm = NAN;
+        assert_status(adcs_wheels_init(&w, &c), ADCS_ERR_NANINF);
+    }
+}
+
 static void test_wheels_statuses(void **state)
 {
     adcs_wheels_config_t c = adcs_wheels_config_default;
@@ -232,6 +287,7 @@ int main(void)
         cmocka_unit_test(test_four_wheels),
         cmocka_unit_test(test_friction_observed),
         cmocka_unit_test(test_friction_compensated),
+        cmocka_unit_test(test_dead_wheel_detected),
         cmocka_unit_test(test_wheels_statuses),
     };
 

@@ -29,9 +29,11 @@
  *     bias-corrected gyro;
  *  5. the mode: STANDBY (no torque), RATE_DAMP (null the rates), POINT (track
  *     the command through a rate-limited slew), SAFE (damping only, entered
- *     on persistently invalid sensors, a non-finite estimate or a wheel near
- *     its speed limit; the estimator is re-initialised on entry, the
- *     gyro-bias estimate beside the Euler-angle EKFs kept);
+ *     on persistently invalid sensors, a non-finite estimate, a wheel near
+ *     its speed limit, a failed wheel or a long tachometer outage; the
+ *     estimator is re-initialised on entry, the gyro-bias estimate beside the
+ *     Euler-angle EKFs kept; it ends by itself once no cause has held for
+ *     limits.safe_recover_s);
  *  6. PD control (CoM torque fed forward) and wheel allocation within limits.
  * The output torques are always finite and within the wheels' limits. The
  * same input sequence gives bit-identical outputs.
@@ -259,6 +261,7 @@ typedef struct {
 #define ADCS_HEALTH_SVD_DEGENERATE 0x40U /**< the last Wahba solution was refused by its gate */
 #define ADCS_HEALTH_TORQUE_LIMITED 0x80U /**< the wheel command was scaled down this step */
 #define ADCS_HEALTH_GYRO_CALIBRATED 0x100U /**< the turn-on gyro calibration has run (adcs_gyro_cal_config_t) */
+#define ADCS_HEALTH_WHEEL_FAILED 0x200U  /**< a wheel is failed (adcs_wheels_t.failed; latched, a SAFE cause) */
 
 /** Counters of rejected inputs. */
 typedef struct {

@@ -30,6 +30,14 @@
  * into r_i, each within +- max_torque. The motor command is then tau_i + f(w_i) + r_i,
  * while the observer is current (its last step learnt; without the tachometers or the
  * gyro the stale r_i is held back, and the command is tau_i + f(w_i)).
+ *
+ * A failed wheel (fail_residual_Nm > 0): a dead driver makes no torque, so its r_i is the
+ * command itself plus its friction, and the compensation adds r_i to the next command: r_i
+ * grows by about (tau_i + friction) every time constant, toward the torque limit. A wheel
+ * whose |r_i| reaches fail_residual_Nm is failed, latched until the next init: its bit is set
+ * in `failed`, its r_i is no longer learnt or added. A healthy wheel's r_i is its unknown
+ * friction (the simulated table's 2e-4 N m) or half a command inside a driver's dead band;
+ * the default, a fifth of the torque limit, is well above both.
  */
 #ifndef ADCS_WHEELS_H
 #define ADCS_WHEELS_H
@@ -58,10 +66,12 @@ typedef struct {
     double friction_coulomb_Nm;           /**< [N m] each wheel's calibrated Coulomb friction, >= 0 (0: none) */
     double friction_viscous_Nms_per_rad;  /**< [N m s/rad] each wheel's calibrated viscous friction, >= 0 */
     double friction_time_constant_s;      /**< [s] the online friction observer's low-pass, >= 0 (0: none) */
+    double fail_residual_Nm;              /**< [N m] an observed residual r_i this large marks wheel i failed,
+                                               >= 0 (0: no detection) */
 } adcs_wheels_config_t;
 
 /** Defaults: three wheels on the body axes, 7.5e-4 kg m^2, 0.05 N m, 9240 RPM, no calibrated friction,
- *  the online friction observer at 1 s. */
+ *  the online friction observer at 1 s, a wheel failed at a residual of 0.01 N m. */
 extern const adcs_wheels_config_t adcs_wheels_config_default;
 
 /** The wheel set: its configuration and allocation matrix; caller-owned. */
@@ -75,6 +85,7 @@ typedef struct {
     bool have_prev;                           /**< a previous sample and command are held */
     bool observed;                            /**< the last tachometer step updated friction_Nm: only then is
                                                    it added to the commands (a gap holds it back, stale) */
+    uint32_t failed;                          /**< bit i: wheel i failed (latched until init) */
     bool ready;                               /**< set by adcs_wheels_init() */
 } adcs_wheels_t;
 
