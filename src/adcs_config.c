@@ -56,6 +56,7 @@ void adcs_config_defaults(adcs_config_t *config)
         c.limits.stamp_resync_samples = 5U;
         c.limits.safe_recover_s = 10.0;
         c.limits.safe_after_no_tach_s = 600.0;
+        c.limits.masses_travel_mm = 1000.0;
         *config = c;
     }
 }
@@ -97,10 +98,11 @@ static adcs_status_t check_own(const adcs_config_t *c, adcs_config_field_t *bad)
     adcs_status_t st = ADCS_OK;
     adcs_vec3_t r;
     const adcs_limits_t *l = &c->limits;
-    const double lim[12] = {l->gyro_max_radps,     l->accel_max_mps2,      l->mag_max_nT,
+    const double lim[13] = {l->gyro_max_radps,     l->accel_max_mps2,      l->mag_max_nT,
                             l->sun_norm_tol,       l->max_time_jump_s,     l->safe_wheel_fraction,
                             l->max_slew_rate_radps, l->max_target_tilt_rad, l->max_sample_age_s,
-                            l->max_sample_lead_s,  l->safe_recover_s,      l->safe_after_no_tach_s};
+                            l->max_sample_lead_s,  l->safe_recover_s,      l->safe_after_no_tach_s,
+                            l->masses_travel_mm};
 
     if (adcs_frames_geodetic_to_ecef(c->site, &r) != ADCS_OK) {
         st = ADCS_ERR_RANGE;
@@ -120,7 +122,7 @@ static adcs_status_t check_own(const adcs_config_t *c, adcs_config_field_t *bad)
                !adcs_isfinite(c->sigma_grav_dir_rad)) {
         st = ADCS_ERR_RANGE;
         *bad = ADCS_CFG_SIGMA_DIRECTIONS;
-    } else if (!adcs_array_isfinite(lim, 12U) || !(l->gyro_max_radps > 0.0) || !(l->accel_max_mps2 > 0.0) ||
+    } else if (!adcs_array_isfinite(lim, 13U) || !(l->masses_travel_mm > 0.0) || !(l->masses_travel_mm <= 1000.0) || !(l->gyro_max_radps > 0.0) || !(l->accel_max_mps2 > 0.0) ||
                !(l->mag_max_nT > 0.0) || !(l->sun_norm_tol > 0.0) ||
                !(l->max_time_jump_s >= c->estimator_period_s) || !(l->safe_wheel_fraction > 0.0) ||
                !(l->safe_wheel_fraction <= 1.0) || !(l->max_slew_rate_radps > 0.0) ||

@@ -153,7 +153,6 @@ adcs_status_t adcs_wheels_allocate(const adcs_wheels_t *self, adcs_vec3_t torque
         out.torque_B_Nm = adcs_vec3(0.0, 0.0, 0.0);
         for (size_t i = 0U; i < c->n; i++) {
             const double f = calibrated_friction(c, speed_radps[i]) + (self->observed ? self->friction_Nm[i] : 0.0);
-            /* (a failed wheel's friction_Nm is held at zero) */
             out.torque_Nm[i] *= s;
             out.torque_B_Nm = adcs_vec3_sub(out.torque_B_Nm, adcs_vec3_scale(c->axis_B[i], out.torque_Nm[i]));
             /* the motor also overcomes the bearing's friction, within the torque limit */
@@ -196,8 +195,11 @@ adcs_status_t adcs_wheels_observe(adcs_wheels_t *self, const double *speed_radps
                 double w_mid = 0.5 * (speed_radps[i] + self->speed_prev_radps[i]);
                 double accel = ((speed_radps[i] - self->speed_prev_radps[i]) + adcs_vec3_dot(c->axis_B[i], dw)) / dt_s;
                 double r = (self->cmd_prev_Nm[i] - (c->inertia_kgm2 * accel)) - calibrated_friction(c, w_mid);
-                double next = self->friction_Nm[i] + (g * (r - self->friction_Nm[i]));
-                self->friction_Nm[i] = fmax(-c->max_torque_Nm, fmin(c->max_torque_Nm, next));
+                if (fabs(r) <= (2.0 * c->max_torque_Nm)) {
+                    /* (beyond it, more than any motor and friction could: a tachometer glitch, not learnt) */
+                    double next = self->friction_Nm[i] + (g * (r - self->friction_Nm[i]));
+                    self->friction_Nm[i] = fmax(-c->max_torque_Nm, fmin(c->max_torque_Nm, next));
+                }
                 if ((c->fail_residual_Nm > 0.0) && (fabs(self->friction_Nm[i]) >= c->fail_residual_Nm)) {
                     self->failed |= (uint32_t)1U << i; /* commanded torque that does not accelerate it */
                 }

@@ -353,6 +353,24 @@ static void test_command_gate(void **state)
     assert_int_equal(out.last_cmd_result, ADCS_CMD_ACCEPTED);
     assert_close(a.slew_rate_radps, 2.0 * DEG, 0.0);
     assert_int_equal(out.counters.accepted, 2U);
+    /* the masses' moves are bounded in total by their travel (1000 mm): 600 + 600 along y is refused
+     * and changes nothing, 600 - 900 is within it */
+    (void)memset(&c, 0, sizeof(c));
+    c.kind = ADCS_CMD_MASSES_MOVED;
+    c.masses_moved_mm = adcs_vec3(0.0, 600.0, 0.0);
+    out = loop_step(&w, &a, &c);
+    assert_int_equal(out.last_cmd_result, ADCS_CMD_ACCEPTED);
+    {
+        adcs_vec3_t com_before = a.com.r_cm_B_m;
+        out = loop_step(&w, &a, &c);
+        assert_int_equal(out.last_cmd_result, ADCS_CMD_REJ_MASSES_RANGE);
+        assert_close(a.masses_B_mm.v[1], 600.0, 0.0);
+        assert_close(a.com.r_cm_B_m.v[1], com_before.v[1], 1e-9); /* only the estimator's own step moved it */
+    }
+    c.masses_moved_mm = adcs_vec3(0.0, -900.0, 0.0);
+    out = loop_step(&w, &a, &c);
+    assert_int_equal(out.last_cmd_result, ADCS_CMD_ACCEPTED);
+    assert_close(a.masses_B_mm.v[1], -300.0, 0.0);
 }
 
 /* ---- modes ------------------------------------------------------------------------------ */

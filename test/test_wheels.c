@@ -174,6 +174,16 @@ static void test_friction_observed(void **state)
         assert_status(adcs_wheels_observe(&turning, sp, adcs_vec3(1e-3, 0.0, 0.0), 0.1), ADCS_OK);
         assert_close(turning.friction_Nm[0], w.friction_Nm[0], 1e-3 * fabs(f_true[0]));
     }
+    /* a tachometer glitch (the x wheel reads 800 rad/s slower after 0.1 s: 6 N m, more than any motor
+     * and friction) is not learnt */
+    {
+        adcs_wheels_t glitched = w;
+        double sp[3] = {speed[0] - 800.0, speed[1], speed[2]};
+        adcs_wheels_commanded(&glitched, &cmd);
+        assert_status(adcs_wheels_observe(&glitched, sp, zero, 0.1), ADCS_OK);
+        assert_close(glitched.friction_Nm[0], w.friction_Nm[0], 0.0);
+        assert_int_equal(glitched.failed, 0U);
+    }
     /* a gap: the estimate is kept but not added to the commands until a sample is observed again */
     adcs_wheels_commanded(&w, NULL);
     assert_false(w.observed);

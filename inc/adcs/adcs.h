@@ -117,7 +117,8 @@ typedef enum {
     ADCS_CMD_REJ_TILT = 6,        /**< the target tilts the table beyond max_target_tilt_rad */
     ADCS_CMD_REJ_SLEW_RANGE = 7,  /**< slew rate outside (0, max_slew_rate_radps] */
     ADCS_CMD_REJ_ESTIMATOR = 8,   /**< unknown estimator */
-    ADCS_CMD_REJ_MASSES_RANGE = 9 /**< a mass displacement beyond 1000 mm */
+    ADCS_CMD_REJ_MASSES_RANGE = 9 /**< a mass displacement beyond 1000 mm, or the masses' total beyond their
+                                       travel (limits.masses_travel_mm) */
 } adcs_cmd_result_t;
 
 /** Physical ranges of the sensors and limits of the executive. */
@@ -144,6 +145,8 @@ typedef struct {
                                       still sees them), > 0 */
     double safe_recover_s;      /**< [s] SAFE ends by itself, to RATE_DAMP, once no SAFE cause has held for
                                      this long (counted in safe_recoveries); 0: only by command, >= 0 */
+    double masses_travel_mm;    /**< [mm] the balance masses' travel: a MASSES_MOVED command that would take the
+                                     sum of the moves since init beyond +- this on an axis is rejected, in (0, 1000] */
 } adcs_limits_t;
 
 /** The turn-on gyro calibration: a MEMS gyro's bias at turn-on (the MPU-6050's datasheet allows +-20 deg/s)
@@ -329,6 +332,7 @@ typedef struct {
     uint32_t stamp_run[5];         /**< how many such stamps in a row */
     double safe_clear_s;           /**< [s] in SAFE: how long no SAFE cause has held */
     double no_tach_s;              /**< [s] since the last valid tachometer sample (wheel_radps carried forward) */
+    adcs_vec3_t masses_B_mm;       /**< [mm] the balance masses' accepted moves since init, summed per body axis */
     adcs_vec3_t gyro_cal_B_radps;  /**< [rad/s] the turn-on bias the calibration found, removed from every gyro
                                         sample (zero before it runs) */
     adcs_vec3_t cal_sum_B_radps;   /**< [rad/s] the calibration window's sum of gyro samples less the Earth's rate */

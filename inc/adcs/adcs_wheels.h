@@ -27,7 +27,8 @@
  *   f_i = tau_cmd,i - I_w ((w_i - w_i,prev) + a_i . (omega - omega_prev)) / dt,
  * less the calibrated f(w), is a sample of the residual friction (and of a motor
  * driver's lost torque, a dead band near zero speed), low-passed with that time constant
- * into r_i, each within +- max_torque. The motor command is then tau_i + f(w_i) + r_i,
+ * into r_i, each within +- max_torque (a sample implying more than twice max_torque is more than
+ * any motor and friction make: a tachometer glitch, not learnt). The motor command is then tau_i + f(w_i) + r_i,
  * while the observer is current (its last step learnt; without the tachometers or the
  * gyro the stale r_i is held back, and the command is tau_i + f(w_i)).
  *
