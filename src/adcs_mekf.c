@@ -209,10 +209,10 @@ adcs_status_t adcs_mekf_predict(adcs_mekf_t *self, adcs_vec3_t gyro_radps, doubl
         adcs_vec3_t w = adcs_vec3_sub(gyro_radps, self->bias_gyro_radps);
         adcs_quat_t q;
         adcs_mat3_t a_step = adcs_quat_to_dcm(adcs_quat_from_rotvec(adcs_vec3_scale(w, dt_s)));
-        double p_in[NX2];
         double p[NX2];
         st = adcs_quat_propagate(self->q_BN, w, dt_s, &q);
         if (st == ADCS_OK) {
+            double p_in[NX2];
             unpack(self->P_upper, p_in);
             phi_p_phi_t(p_in, a_step, dt_s, p);
             for (size_t i = 0U; i < 3U; i++) {

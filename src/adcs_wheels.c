@@ -167,6 +167,29 @@ adcs_status_t adcs_wheels_allocate(const adcs_wheels_t *self, adcs_vec3_t torque
     return st;
 }
 
+/**
+ * Wheel i's residual over one sample: the command less what accelerated it (accel [rad/s^2],
+ * inertial) less the calibrated friction at the mean speed w_mid, low-passed; the failure test.
+ */
+static void observe_one(adcs_wheels_t *self, size_t i, double w_mid, double accel, double dt_s)
+{
+    const adcs_wheels_config_t *c = &self->config;
+    const uint32_t bit = (uint32_t)1U << (uint32_t)i;
+    double r = (self->cmd_prev_Nm[i] - (c->inertia_kgm2 * accel)) - calibrated_friction(c, w_mid);
+
+    if (fabs(r) <= (2.0 * c->max_torque_Nm)) {
+        /* (beyond it, more than any motor and friction could: a tachometer glitch, not learnt) */
+        double next = self->friction_Nm[i] + ((dt_s / (c->friction_time_constant_s + dt_s)) * (r - self->friction_Nm[i]));
+        self->friction_Nm[i] = fmax(-c->max_torque_Nm, fmin(c->max_torque_Nm, next));
+    }
+    if ((c->fail_residual_Nm > 0.0) && (fabs(self->friction_Nm[i]) >= c->fail_residual_Nm)) {
+        self->failed |= bit; /* commanded torque that does not accelerate it */
+    }
+    if ((self->failed & bit) != 0U) {
+        self->friction_Nm[i] = 0.0;
+    }
+}
+
 adcs_status_t adcs_wheels_observe(adcs_wheels_t *self, const double *speed_radps, adcs_vec3_t omega_B_radps,
                                   double dt_s)
 {
@@ -189,23 +212,10 @@ adcs_status_t adcs_wheels_observe(adcs_wheels_t *self, const double *speed_radps
         const adcs_wheels_config_t *c = &self->config;
         self->observed = self->have_prev && (c->friction_time_constant_s > 0.0);
         if (self->observed) {
-            double g = dt_s / (c->friction_time_constant_s + dt_s);
             adcs_vec3_t dw = adcs_vec3_sub(omega_B_radps, self->omega_prev_B_radps);
             for (size_t i = 0U; i < c->n; i++) {
-                double w_mid = 0.5 * (speed_radps[i] + self->speed_prev_radps[i]);
                 double accel = ((speed_radps[i] - self->speed_prev_radps[i]) + adcs_vec3_dot(c->axis_B[i], dw)) / dt_s;
-                double r = (self->cmd_prev_Nm[i] - (c->inertia_kgm2 * accel)) - calibrated_friction(c, w_mid);
-                if (fabs(r) <= (2.0 * c->max_torque_Nm)) {
-                    /* (beyond it, more than any motor and friction could: a tachometer glitch, not learnt) */
-                    double next = self->friction_Nm[i] + (g * (r - self->friction_Nm[i]));
-                    self->friction_Nm[i] = fmax(-c->max_torque_Nm, fmin(c->max_torque_Nm, next));
-                }
-                if ((c->fail_residual_Nm > 0.0) && (fabs(self->friction_Nm[i]) >= c->fail_residual_Nm)) {
-                    self->failed |= (uint32_t)1U << i; /* commanded torque that does not accelerate it */
-                }
-                if ((self->failed & ((uint32_t)1U << i)) != 0U) {
-                    self->friction_Nm[i] = 0.0;
-                }
+                observe_one(self, i, 0.5 * (speed_radps[i] + self->speed_prev_radps[i]), accel, dt_s);
             }
         }
         for (size_t i = 0U; i < c->n; i++) {
