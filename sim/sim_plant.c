@@ -20,6 +20,8 @@ void sim_plant_params_default(sim_plant_params_t *p)
     p->gravity_torque = true;
     p->r_cm0_B_m = adcs_vec3(28e-6, 22e-6, 17e-6);
     p->tilt_limit_rad = 45.0 * ADCS_PI / 180.0;
+    p->masses_speed_mmps = 2.0;
+    p->masses_travel_mm = 1000.0;
     p->dt_s = 0.01;
     p->wheel.inertia_kgm2 = 7.5e-4;
     p->wheel.kt_NmpA = 30.0 / (ADCS_PI * 420.0); /* 1 / KV: 420 RPM/V, 22.74 mN m/A */
@@ -88,6 +90,29 @@ adcs_vec3_t sim_plant_r_cm_B_m(const sim_plant_t *s)
 void sim_plant_move_balance(sim_plant_t *s, adcs_vec3_t d_mm)
 {
     s->balance_B_m = adcs_vec3_add(s->balance_B_m, adcs_vec3_scale(d_mm, 1e-3));
+    s->balance_target_B_m = s->balance_B_m;
+}
+
+void sim_plant_drive_masses(sim_plant_t *s, adcs_vec3_t target_mm)
+{
+    double travel_m = 1e-3 * s->p.masses_travel_mm;
+    size_t i;
+
+    for (i = 0U; i < 3U; i++) {
+        s->balance_target_B_m.v[i] = fmax(-travel_m, fmin(travel_m, 1e-3 * target_mm.v[i]));
+    }
+}
+
+/** The motorised masses' motion over dt [s]: toward their target at their speed. */
+static void masses_step(sim_plant_t *s, double dt)
+{
+    double step_m = 1e-3 * s->p.masses_speed_mmps * dt;
+    size_t i;
+
+    for (i = 0U; i < 3U; i++) {
+        double d = s->balance_target_B_m.v[i] - s->balance_B_m.v[i];
+        s->balance_B_m.v[i] += fmax(-step_m, fmin(step_m, d));
+    }
 }
 
 static adcs_vec3_t h_wheels(const sim_plant_t *s, const double *W)
@@ -285,6 +310,7 @@ void sim_plant_advance(sim_plant_t *s, const double *cmd_Nm, double duration_s)
         n = 1L;
     }
     for (k = 0L; (k < n) && !s->touched_down; k++) {
+        masses_step(s, s->p.dt_s);
         rk4(s, cmd_Nm);
         if (adcs_quat_to_dcm(s->q_BN).m[2][2] <= cos_limit) { /* tilt >= the limit */
             s->touched_down = true;

@@ -79,6 +79,8 @@ typedef struct {
     double drag_Nms2;             /**< [N m s^2] aerodynamic drag of the table: N_drag = -c |w| w */
     double bearing_torque_Nm;     /**< [N m] the air bearing's residual torque about the local vertical (down, z_N) */
     double tilt_limit_rad;        /**< [rad] the bearing touches down at this tilt from vertical */
+    double masses_speed_mmps;     /**< [mm/s] the motorised fine masses' speed toward their target, > 0 */
+    double masses_travel_mm;      /**< [mm] their travel, +- this per axis from zero */
     double rest_s;                /**< [s] until this time the table rests on its supports: the body held still
                                        at its initial attitude (its torques go to the ground), the rotors free;
                                        then the air lifts it, at rest (0: floating from the start) */
@@ -99,6 +101,7 @@ typedef struct {
     double wheel_radps[SIM_WHEELS];  /**< [rad/s] rotor speeds relative to the body */
     double motor_Nm[SIM_WHEELS];     /**< [N m] the drivers' torque set points tau_m (before the back-EMF limit) */
     adcs_vec3_t balance_B_m;         /**< [m] balance-mass displacement d_balance */
+    adcs_vec3_t balance_target_B_m;  /**< [m] where the motorised masses are driven (sim_plant_drive_masses) */
     double t_s;                      /**< [s] time since the start */
     bool touched_down;               /**< the tilt limit was reached */
     bool wheel_failed[SIM_WHEELS];   /**< an injected driver failure: no motor torque */
@@ -130,8 +133,10 @@ void sim_plant_advance(sim_plant_t *s, const double *cmd_Nm, double duration_s);
 
 /** Current CoM offset r_cm [m], B. */
 adcs_vec3_t sim_plant_r_cm_B_m(const sim_plant_t *s);
-/** Move the fine balance masses by d_mm [mm] along the body axes. */
+/** Move the fine balance masses by d_mm [mm] along the body axes, at once (by hand). */
 void sim_plant_move_balance(sim_plant_t *s, adcs_vec3_t d_mm);
+/** Drive the motorised masses toward target_mm [mm] per body axis (within their travel), at their speed. */
+void sim_plant_drive_masses(sim_plant_t *s, adcs_vec3_t target_mm);
 /** The wheels' momentum in body components [N m s]. */
 adcs_vec3_t sim_plant_h_w_B_Nms(const sim_plant_t *s);
 /** The direction of gravity (local down) in body components, A_BN (0, 0, 1). */

@@ -20,7 +20,13 @@
 /* refused steps in a row after which the simulated OBC calls adcs_resync_time() */
 #define SIM_RESYNC_AFTER_REFUSED 10U
 
-static const char *const MODE_NAME[4] = {"standby", "rate_damp", "point", "safe"};
+static const char *const MODE_NAME[5] = {"standby", "rate_damp", "point", "safe", "balance"};
+
+/** A mode's name ("?" for none). */
+static const char *mode_name(int mode)
+{
+    return ((mode >= 0) && (mode < 5)) ? MODE_NAME[mode] : "?";
+}
 
 static const char CSV_HEADER[] =
     "time_s,roll_deg,pitch_deg,yaw_deg,roll_est_deg,pitch_est_deg,yaw_est_deg,roll_cmd_deg,pitch_cmd_deg,"
@@ -121,7 +127,7 @@ void sim_csv_row(FILE *f, const sim_truth_t *tr, const adcs_output_t *o)
     }
     p = put(p, att_err, 5, ',');
     p = put(p, point_err, 5, ',');
-    (void)strcpy(p, MODE_NAME[(int)o->mode & 3]);
+    (void)strcpy(p, mode_name((int)o->mode));
     p += strlen(p);
     *p++ = ',';
     p = put(p, tr->tilt_rad / DEG, 4, ',');
@@ -172,6 +178,8 @@ void sim_flight_config(const sim_scenario_t *sc, adcs_config_t *cfg)
     cfg->control_period_s = 1.0 / sc->control_rate_hz;
     cfg->com.mass_kg = sc->plant.mass_kg;
     cfg->com.balance_mass_kg = sc->plant.balance_mass_kg;
+    cfg->balance.masses_speed_mmps = sc->plant.masses_speed_mmps;
+    cfg->limits.masses_travel_mm = sc->plant.masses_travel_mm;
     /* the flight software removes the Earth's rate that the simulated gyro senses */
     cfg->earth_rate_radps = sc->sensors.earth_rate ? ADCS_EARTH_RATE_RADPS : 0.0;
 }
@@ -387,6 +395,9 @@ int sim_table_apply(sim_table_t *tab, adcs_status_t st, const adcs_output_t *out
     s->final_point_err_deg = point_err;
     s->final_att_err_est_deg = att_err;
     s->simulated_s = t;
+    if (out->masses_drive) {
+        sim_plant_drive_masses(plant, out->masses_target_B_mm); /* the HAL's motorised masses */
+    }
     if (tab->k < tab->steps) {
         long j;
         for (j = 0L; (j < tab->substeps) && !plant->touched_down; j++) {
@@ -521,8 +532,11 @@ static void mc_variant(const sim_scenario_t *sc, uint32_t r, sim_scenario_t *v)
         }
     }
     /* drawn after the variations above, so that their values do not depend on the new ones */
-    v->plant.r_cm0_B_m = adcs_vec3_add(sc->plant.r_cm0_B_m, sim_rng_vec3(&rng, sc->mc_com_offset_m));
-    if (sc->mc_com_offset_m > 0.0) {
+    for (i = 0U; i < 3U; i++) {
+        v->plant.r_cm0_B_m.v[i] =
+            sc->plant.r_cm0_B_m.v[i] + sim_rng_range(&rng, -sc->mc_com_offset_m.v[i], sc->mc_com_offset_m.v[i]);
+    }
+    if (adcs_vec3_norm(sc->mc_com_offset_m) > 0.0) {
         v->plant.gravity_torque = true;
     }
     for (i = 0U; i < 3U; i++) {
@@ -584,7 +598,8 @@ void sim_stats3(double *v, size_t n, double pct, double out[3])
 static bool mc_passed(const sim_scenario_t *sc, const sim_summary_t *one)
 {
     return (one->max_point_err_deg <= (sc->settle_tol_rad / DEG)) && (one->max_wheel_rpm < sc->mc_wheel_limit_rpm) &&
-           (one->touched_down == 0);
+           (one->touched_down == 0) &&
+           (!(sc->mc_max_com_residual_m > 0.0) || (one->com_residual_um <= (sc->mc_max_com_residual_m * 1e6)));
 }
 
 /** The Monte Carlo runs, on jobs processes (fork, one pipe each), into all[0..n). */
@@ -760,6 +775,10 @@ int sim_run(const sim_scenario_t *sc, const char *csv_dir, sim_summary_t *sum, c
             v[r] = all[r].max_wheel_rpm;
         }
         sim_stats3(v, n, 0.95, sum->mc_wheel_rpm);
+        for (r = 0U; r < n; r++) {
+            v[r] = all[r].com_residual_um;
+        }
+        sim_stats3(v, n, 0.95, sum->mc_com_residual_um);
         if (csv_dir != NULL) {
             char path[1024];
             (void)snprintf(path, sizeof(path), "%s/%s_runs.csv", csv_dir, sc->name);
@@ -769,12 +788,13 @@ int sim_run(const sim_scenario_t *sc, const char *csv_dir, sim_summary_t *sum, c
                 rc = -1;
             } else {
                 (void)fprintf(f, "run,seed,settle_time_s,max_point_err_deg,max_wheel_rpm,rms_att_err_est_deg,"
-                                 "nees_att_mean,touched_down,pass\n");
+                                 "nees_att_mean,touched_down,com_residual_um,pass\n");
                 for (r = 0U; r < n; r++) {
-                    (void)fprintf(f, "%u,%llu,%.2f,%.5f,%.1f,%.5f,%.3f,%d,%d\n", r,
+                    (void)fprintf(f, "%u,%llu,%.2f,%.5f,%.1f,%.5f,%.3f,%d,%.3f,%d\n", r,
                                   (unsigned long long)(sc->seed + (uint64_t)r), all[r].settle_time_s,
                                   all[r].max_point_err_deg, all[r].max_wheel_rpm, all[r].rms_att_err_est_deg,
-                                  all[r].nees_att_mean, all[r].touched_down, mc_passed(sc, &all[r]) ? 1 : 0);
+                                  all[r].nees_att_mean, all[r].touched_down, all[r].com_residual_um,
+                                  mc_passed(sc, &all[r]) ? 1 : 0);
                 }
                 if (fclose(f) != 0) {
                     rc = -1;
@@ -808,7 +828,7 @@ void sim_summary_print(FILE *f, const sim_scenario_t *sc, const sim_summary_t *s
     (void)fprintf(f, "com_est_um: %.3f %.3f %.3f\n", s->com_est_um[0], s->com_est_um[1], s->com_est_um[2]);
     (void)fprintf(f, "touched_down: %d\n", s->touched_down);
     (void)fprintf(f, "touchdown_time_s: %.2f\n", s->touchdown_time_s);
-    (void)fprintf(f, "final_mode: %s\n", MODE_NAME[s->final_mode & 3]);
+    (void)fprintf(f, "final_mode: %s\n", mode_name(s->final_mode));
     (void)fprintf(f, "safe_entries: %u\n", s->safe_entries);
     (void)fprintf(f, "refused_steps: %u\n", s->refused_steps);
     (void)fprintf(f, "nees_att_mean: %.3f\n", s->nees_att_mean);
@@ -823,6 +843,8 @@ void sim_summary_print(FILE *f, const sim_scenario_t *sc, const sim_summary_t *s
                       s->mc_point_deg[2]);
         (void)fprintf(f, "max_wheel_rpm_p50_p95_max: %.1f %.1f %.1f\n", s->mc_wheel_rpm[0], s->mc_wheel_rpm[1],
                       s->mc_wheel_rpm[2]);
+        (void)fprintf(f, "com_residual_um_p50_p95_max: %.3f %.3f %.3f\n", s->mc_com_residual_um[0],
+                      s->mc_com_residual_um[1], s->mc_com_residual_um[2]);
         for (k = 0U; (k < s->mc_failed) && (k < 8U); k++) {
             (void)fprintf(f, "failed_run_seed: %llu\n", (unsigned long long)s->mc_failed_seed[k]);
         }

@@ -45,10 +45,12 @@ typedef struct {
     long nees_att_count;         /**< the estimator instants in that mean (0: no figure) */
     unsigned mc_runs;            /**< Monte Carlo: runs */
     unsigned mc_pass;            /**< Monte Carlo: runs meeting the maneuver's figures (max_point_err_deg <=
-                                      settle_tol, every wheel below mc_wheel_limit_rpm, no touch-down) */
+                                      settle_tol, every wheel below mc_wheel_limit_rpm, no touch-down, and
+                                      com_residual_um within mc_max_com_residual_um when that is set) */
     double mc_settle_s[3];       /**< [s] Monte Carlo settle time: median, 95th percentile, max (-1: a run never settled) */
     double mc_point_deg[3];      /**< [deg] max_point_err_deg: median, 95th percentile, max */
     double mc_wheel_rpm[3];      /**< [RPM] max_wheel_rpm: median, 95th percentile, max */
+    double mc_com_residual_um[3]; /**< [um] com_residual_um at the end: median, 95th percentile, max */
     unsigned mc_failed;          /**< runs that failed */
     uint64_t mc_failed_seed[8];  /**< the seeds of the first of them (replay: --seed S --set monte_carlo_runs=1) */
 } sim_summary_t;

@@ -60,6 +60,16 @@ static const scn_key_t KEYS[] = {
      "the flight software's online wheel-friction observer's time constant [s] (0: none)"},
     {"slew_accel_degps2", K_DOUBLE, OFF(adcs.slew_accel_radps2), DEG, 0.0, 10.0,
      "the set point's acceleration limit, rate and acceleration fed forward [deg/s^2] (0: the paper's set point)"},
+    {"balance_tilt_deg", K_DOUBLE, OFF(adcs.balance.tilt_rad), DEG, 0.1, 40.0,
+     "the flight software's BALANCE: the roll of its two excitation attitudes [deg]"},
+    {"balance_hold_s", K_DOUBLE, OFF(adcs.balance.hold_s), 1.0, 0.1, 3600.0,
+     "the flight software's BALANCE: each attitude held this long [s]"},
+    {"balance_tol_um", K_DOUBLE, OFF(adcs.balance.tol_m), 1e-6, 1e-3, 1000.0,
+     "the flight software's BALANCE: balanced when each component of its CoM estimate is within this [um]"},
+    {"com_q_m2ps", K_DOUBLE, OFF(adcs.com.q_m2_per_s), 1.0, 0.0, 1e-6,
+     "the flight software's CoM estimator: the random walk of the offset it allows [m^2/s]"},
+    {"com_sigma_torque_Nm", K_DOUBLE, OFF(adcs.com.sigma_torque_Nm), 1.0, 1e-9, 1.0,
+     "the flight software's CoM estimator: the noise of its torque measurement [N m]"},
     {"gyro_cal_s", K_DOUBLE, OFF(adcs.gyro_cal.duration_s), 1.0, 0.0, 3600.0,
      "the flight software averages the gyro this long in STANDBY, the table at rest, for its turn-on bias [s] (0: none)"},
     {"com_feedforward", K_BOOL, OFF(adcs.com_feedforward), 1.0, 0.0, 0.0,
@@ -82,6 +92,10 @@ static const scn_key_t KEYS[] = {
     {"com_offset_um", K_VEC3, OFF(plant.r_cm0_B_m), 1e-6, -1e5, 1e5, "CoM offset from the rotation centre [um]"},
     {"disturbance_Nm", K_VEC3, OFF(plant.disturbance_B_Nm), 1.0, -1.0, 1.0, "constant disturbance torque [N m]"},
     {"tilt_limit_deg", K_DOUBLE, OFF(plant.tilt_limit_rad), DEG, 1.0, 180.0, "bearing touch-down tilt [deg]"},
+    {"masses_speed_mmps", K_DOUBLE, OFF(plant.masses_speed_mmps), 1.0, 1e-3, 1000.0,
+     "the motorised fine masses' speed [mm/s] (the flight software is told it)"},
+    {"masses_travel_mm", K_DOUBLE, OFF(plant.masses_travel_mm), 1.0, 1.0, 1000.0,
+     "the fine masses' travel, +- per axis [mm] (the flight software is told it)"},
     {"rest_s", K_DOUBLE, OFF(plant.rest_s), 1.0, 0.0, 86400.0,
      "the table rests on its supports, held still at its initial attitude, until this time, then floats [s] "
      "(the initial rate is then zero)"},
@@ -174,11 +188,13 @@ static const scn_key_t KEYS[] = {
     {"mc_mag_bias_nT", K_DOUBLE, OFF(mc_mag_bias_nT), 1.0, 0.0, 1e4, "MC: magnetometer bias within +- [nT]"},
     {"mc_inertia_pct", K_DOUBLE, OFF(mc_inertia_frac), 0.01, 0.0, 50.0,
      "MC: each element of the true J within +- this [%] of nominal (the flight J stays nominal)"},
+    {"mc_max_com_residual_um", K_DOUBLE, OFF(mc_max_com_residual_m), 1e-6, 0.0, 1e4,
+     "MC: a run passes only with the CoM residual at the end within this [um] (0: not checked)"},
     {"mc_wheel_limit_rpm", K_DOUBLE, OFF(mc_wheel_limit_rpm), 1.0, 1.0, 9240.0,
      "MC: a run passes only with every wheel below this [RPM]"},
     {"mc_jobs", K_U32, OFF(mc_jobs), 1.0, 1.0, 64.0, "MC: processes to run on (1: this one)"},
-    {"mc_com_offset_um", K_DOUBLE, OFF(mc_com_offset_m), 1e-6, 0.0, 1e4,
-     "MC: the true CoM residual, each axis within +- this of com_offset_um [um]"},
+    {"mc_com_offset_um", K_VEC3, OFF(mc_com_offset_m), 1e-6, 0.0, 1e4,
+     "MC: the true CoM offset within +- these of the nominal, per axis [um]"},
     {"mc_friction_pct", K_DOUBLE, OFF(mc_friction_frac), 0.01, 0.0, 100.0,
      "MC: each wheel's true friction within +- this [%] of nominal (the flight software is not told)"},
     {"mc_sensor_errors", K_BOOL, OFF(mc_sensor_errors), 1.0, 0.0, 0.0,
@@ -275,7 +291,8 @@ static int parse_word(const char *s, const char *const *words, size_t n, int *id
 }
 
 static const char *const EST_WORDS[3] = {"svd_ekf", "conv_ekf", "mekf"};
-static const char *const MODE_WORDS[3] = {"standby", "rate_damp", "point"};
+static const char *const MODE_WORDS[4] = {"standby", "rate_damp", "point", "balance"};
+static const adcs_mode_t MODE_OF_WORD[4] = {ADCS_MODE_STANDBY, ADCS_MODE_RATE_DAMP, ADCS_MODE_POINT, ADCS_MODE_BALANCE};
 
 static int parse_event(sim_scenario_t *sc, const char *v, char *err, size_t n)
 {
@@ -314,12 +331,12 @@ static int parse_event(sim_scenario_t *sc, const char *v, char *err, size_t n)
         e.kind = SIM_EV_TARGET;
         e.target_rad = (adcs_euler321_t){x[0] * DEG, x[1] * DEG, x[2] * DEG};
     } else if (strcmp(kind, "mode") == 0) {
-        if ((sscanf(rest, "%63s", arg) != 1) || (parse_word(arg, MODE_WORDS, 3U, &idx) != 0)) {
-            fail(err, n, "event", "mode needs standby, rate_damp or point");
+        if ((sscanf(rest, "%63s", arg) != 1) || (parse_word(arg, MODE_WORDS, 4U, &idx) != 0)) {
+            fail(err, n, "event", "mode needs standby, rate_damp, point or balance");
             return -1;
         }
         e.kind = SIM_EV_MODE;
-        e.mode = (adcs_mode_t)idx;
+        e.mode = MODE_OF_WORD[idx];
     } else if (strcmp(kind, "estimator") == 0) {
         if ((sscanf(rest, "%63s", arg) != 1) || (parse_word(arg, EST_WORDS, 3U, &idx) != 0)) {
             fail(err, n, "event", "estimator needs svd_ekf, conv_ekf or mekf");
@@ -660,7 +677,7 @@ void sim_scenario_help(FILE *f)
         (void)fprintf(f, "  %-24s %s\n", KEYS[i].key, KEYS[i].help);
     }
     (void)fprintf(f, "  %-24s %s\n", "event",
-                  "T_s KIND ARGS, in time order: target ROLL PITCH YAW [deg] | mode standby|rate_damp|point |\n"
+                  "T_s KIND ARGS, in time order: target ROLL PITCH YAW [deg] | mode standby|rate_damp|point|balance |\n"
                   "                           estimator svd_ekf|conv_ekf|mekf | slew_rate DEG_PER_S | balance (the\n"
                   "                           executive's recommendation) | masses DX DY DZ [mm]; balance and masses\n"
                   "                           move the simulated balance masses and tell the executive |\n"

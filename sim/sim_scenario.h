@@ -104,8 +104,9 @@ typedef struct {
     double mc_inertia_frac;         /**< the table's true J: each element scaled by 1 + u, u within +- this
                                          (the flight software keeps the nominal J) */
     double mc_wheel_limit_rpm;      /**< [RPM] a run passes only with every wheel below this */
+    double mc_max_com_residual_m;   /**< [m] and, when > 0, with the CoM residual at the end within this */
     uint32_t mc_jobs;               /**< processes for the Monte Carlo runs (1: in this process) */
-    double mc_com_offset_m;         /**< [m] the true CoM offset: each axis within +- this of the nominal */
+    adcs_vec3_t mc_com_offset_m;    /**< [m] the true CoM offset: each axis within +- this component of the nominal */
     double mc_friction_frac;        /**< each wheel's true friction within +- this fraction of nominal */
     bool mc_sensor_errors;          /**< draw each run's turn-on biases, scale and cross-axis errors from the
                                          presets' ranges */

@@ -8,6 +8,7 @@
  *  - adcs_gate.c     the command gate;
  *  - adcs_estimate.c the estimation step and the propagation between its steps;
  *  - adcs_guidance.c the slew's set point;
+ *  - adcs_balance.c  automatic balancing (mode BALANCE);
  *  - adcs_modes.c    SAFE entry and each mode's torque;
  *  - adcs_output.c   the output stage.
  * Input validation and the step's order are here.
@@ -281,6 +282,7 @@ static void step_body(adcs_t *s, const adcs_input_t *raw, double dt, adcs_output
     } else {
         adcs_estimate_propagate(s, in, valid, rate, dt);
     }
+    adcs_balance_step(s, dt);
     adcs_modes_check_safe(s, adcs_estimate_started(s), dt);
     if ((s->mode == ADCS_MODE_STANDBY) ||
         (adcs_wheels_allocate(&s->wheels, adcs_modes_torque(s, valid, dt), s->wheel_radps, dt, &cmd) != ADCS_OK)) {

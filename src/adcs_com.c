@@ -15,22 +15,23 @@ const adcs_com_config_t adcs_com_config_default = {
     1e-4,    /* sigma_r0_m */
     0.1,     /* balance_mass_kg */
     10.0,    /* max_dt_s */
+    0.2,     /* move_sigma_frac */
 };
 
 adcs_status_t adcs_com_init(adcs_com_t *self, const adcs_com_config_t *config)
 {
     const adcs_com_config_t *c = (config != NULL) ? config : &adcs_com_config_default;
-    const double v[7] = {c->mass_kg, c->g_mps2, c->sigma_torque_Nm, c->q_m2_per_s,
-                         c->sigma_r0_m, c->balance_mass_kg, c->max_dt_s};
+    const double v[8] = {c->mass_kg, c->g_mps2, c->sigma_torque_Nm, c->q_m2_per_s,
+                         c->sigma_r0_m, c->balance_mass_kg, c->max_dt_s, c->move_sigma_frac};
     adcs_status_t st = ADCS_OK;
 
     if (self == NULL) {
         st = ADCS_ERR_NULL;
-    } else if (!adcs_array_isfinite(v, 7U)) {
+    } else if (!adcs_array_isfinite(v, 8U)) {
         st = ADCS_ERR_NANINF;
     } else if (!(c->mass_kg > 0.0) || !(c->g_mps2 > 0.0) || !(c->sigma_torque_Nm > 0.0) ||
                !(c->q_m2_per_s >= 0.0) || !(c->sigma_r0_m > 0.0) || !(c->balance_mass_kg > 0.0) ||
-               !(c->max_dt_s > 0.0)) {
+               !(c->max_dt_s > 0.0) || !(c->move_sigma_frac >= 0.0)) {
         st = ADCS_ERR_RANGE;
     } else {
         (void)memset(self, 0, sizeof(*self));
@@ -168,8 +169,12 @@ adcs_status_t adcs_com_masses_moved(adcs_com_t *self, adcs_vec3_t d_mm)
     } else if ((fabs(d_mm.v[0]) > 1e3) || (fabs(d_mm.v[1]) > 1e3) || (fabs(d_mm.v[2]) > 1e3)) {
         st = ADCS_ERR_RANGE;
     } else {
-        self->r_cm_B_m = adcs_vec3_add(self->r_cm_B_m,
-                                       adcs_vec3_scale(d_mm, 1e-3 * self->config.balance_mass_kg / self->config.mass_kg));
+        adcs_vec3_t shift_m = adcs_vec3_scale(d_mm, 1e-3 * self->config.balance_mass_kg / self->config.mass_kg);
+        self->r_cm_B_m = adcs_vec3_add(self->r_cm_B_m, shift_m);
+        for (size_t i = 0U; i < 3U; i++) {
+            double s = self->config.move_sigma_frac * shift_m.v[i];
+            self->P_m2.m[i][i] += s * s;
+        }
     }
     return st;
 }

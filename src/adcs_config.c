@@ -32,6 +32,14 @@ void adcs_config_defaults(adcs_config_t *config)
         c.earth_rate_radps = ADCS_EARTH_RATE_RADPS;
         c.gyro_cal.duration_s = 10.0;
         c.gyro_cal.rest_tol_rad = 0.03;
+        c.balance.tilt_rad = 10.0 * DEG;
+        c.balance.hold_s = 15.0;
+        c.balance.tol_m = 0.3e-6;
+        c.balance.masses_speed_mmps = 2.0;
+        c.balance.settle_s = 2.0;
+        c.balance.max_torque_fraction = 0.8;
+        c.balance.max_error_rad = 5.0 * DEG;
+        c.balance.max_moves = 20U;
         c.dob = adcs_dob_config_default;
         c.wahba = adcs_wahba_config_default;
         c.biaskf = adcs_biaskf_config_default;
@@ -87,9 +95,20 @@ const char *adcs_config_field_name(adcs_config_field_t field)
     case ADCS_CFG_DOB: name = "dob"; break;
     case ADCS_CFG_EARTH_RATE: name = "earth_rate_radps"; break;
     case ADCS_CFG_GYRO_CAL: name = "gyro_cal"; break;
+    case ADCS_CFG_BALANCE: name = "balance"; break;
     default: name = "unknown"; break;
     }
     return name;
+}
+
+/** The balancing's tunables (NaN fails every comparison). */
+static bool balance_ok(const adcs_balance_config_t *b, const adcs_limits_t *l)
+{
+    return (b->tilt_rad > 0.0) && (b->tilt_rad <= l->max_target_tilt_rad) && (b->hold_s > 0.0) &&
+           (b->hold_s <= 3600.0) && (b->tol_m > 0.0) && (b->tol_m <= 1e-3) && (b->masses_speed_mmps > 0.0) &&
+           (b->masses_speed_mmps <= 1e3) && (b->settle_s >= 0.0) && (b->settle_s <= 3600.0) &&
+           (b->max_torque_fraction > 0.0) && (b->max_torque_fraction <= 1.0) && (b->max_error_rad > 0.0) && (b->max_error_rad <= ADCS_PI) &&
+           (b->max_moves >= 1U);
 }
 
 /** The executive's own fields. */
@@ -140,6 +159,9 @@ static adcs_status_t check_own(const adcs_config_t *c, adcs_config_field_t *bad)
                !(c->gyro_cal.rest_tol_rad > 0.0) || !(c->gyro_cal.rest_tol_rad <= ADCS_PI)) {
         st = ADCS_ERR_RANGE;
         *bad = ADCS_CFG_GYRO_CAL;
+    } else if (!balance_ok(&c->balance, l)) {
+        st = ADCS_ERR_RANGE;
+        *bad = ADCS_CFG_BALANCE;
     } else {
         /* valid */
     }

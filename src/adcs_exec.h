@@ -117,6 +117,22 @@ adcs_vec3_t adcs_estimate_gyro_bias(const adcs_t *s);
  */
 bool adcs_estimate_started(const adcs_t *s);
 
+/* ---- adcs_balance.c --------------------------------------------------------------- */
+
+/**
+ * @brief BALANCE entered: the first phase, level at the current yaw.
+ * @param[in,out] s executive state
+ */
+void adcs_balance_start(adcs_t *s);
+
+/**
+ * @brief BALANCE's step, before the mode's torque: the phase's hold, its decision, a move of
+ *        the masses (adcs_balance.c).
+ * @param[in,out] s  executive state
+ * @param[in]     dt [s] the step
+ */
+void adcs_balance_step(adcs_t *s, double dt);
+
 /* ---- adcs_guidance.c -------------------------------------------------------------- */
 
 /**

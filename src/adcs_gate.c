@@ -32,11 +32,16 @@ static adcs_cmd_result_t gate_mode(adcs_t *s, adcs_mode_t mode)
 {
     adcs_cmd_result_t r = ADCS_CMD_ACCEPTED;
 
-    if ((mode != ADCS_MODE_STANDBY) && (mode != ADCS_MODE_RATE_DAMP) && (mode != ADCS_MODE_POINT)) {
+    if ((mode != ADCS_MODE_STANDBY) && (mode != ADCS_MODE_RATE_DAMP) && (mode != ADCS_MODE_POINT) &&
+        (mode != ADCS_MODE_BALANCE)) {
         r = ADCS_CMD_REJ_MODE; /* SAFE is the executive's to enter */
     } else {
         if ((mode == ADCS_MODE_POINT) && (s->mode != ADCS_MODE_POINT)) {
             adcs_guidance_start(s);
+        }
+        s->bal_failed = false; /* the ground has seen it */
+        if (mode == ADCS_MODE_BALANCE) {
+            adcs_balance_start(s);
         }
         s->mode = mode;
     }

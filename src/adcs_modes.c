@@ -20,7 +20,7 @@ void adcs_modes_check_safe(adcs_t *s, bool estimator_started, double dt)
     }
     fault = (s->gyro_invalid_run >= l->safe_after_invalid_steps) || (s->no_tach_s >= l->safe_after_no_tach_s) ||
             (s->att_invalid_run >= l->safe_after_invalid_estimates) || (estimator_started && !s->estimate_ok) ||
-            wheel_high || (s->wheels.failed != 0U);
+            wheel_high || (s->wheels.failed != 0U) || s->bal_failed;
     if (fault && (s->mode != ADCS_MODE_SAFE)) {
         s->mode = ADCS_MODE_SAFE;
         s->counters.safe_entries++;
@@ -55,9 +55,9 @@ adcs_vec3_t adcs_modes_torque(adcs_t *s, const bool *valid, double dt)
     adcs_vec3_t t = adcs_vec3(0.0, 0.0, 0.0);
     adcs_vec3_t h_w = adcs_wheels_momentum(&s->wheels, s->wheel_radps);
     adcs_vec3_t zero = adcs_vec3(0.0, 0.0, 0.0);
-    bool pointing = (s->mode == ADCS_MODE_POINT) && s->estimate_ok;
-    bool damping = ((s->mode == ADCS_MODE_RATE_DAMP) || (s->mode == ADCS_MODE_SAFE) ||
-                    ((s->mode == ADCS_MODE_POINT) && !s->estimate_ok)) &&
+    bool point_mode = (s->mode == ADCS_MODE_POINT) || (s->mode == ADCS_MODE_BALANCE);
+    bool pointing = point_mode && s->estimate_ok;
+    bool damping = ((s->mode == ADCS_MODE_RATE_DAMP) || (s->mode == ADCS_MODE_SAFE) || (point_mode && !s->estimate_ok)) &&
                    valid[S_GYRO];
 
     if (pointing) {

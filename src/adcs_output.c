@@ -52,6 +52,9 @@ void adcs_output_fill(const adcs_t *s, const adcs_wheels_cmd_t *cmd, const bool 
     o.gyro_bias_B_radps = adcs_vec3_add(s->gyro_cal_B_radps, adcs_estimate_gyro_bias(s));
     o.com_B_m = s->com.r_cm_B_m;
     o.balance_mm = adcs_com_balance_mm(&s->com);
+    o.masses_target_B_mm = s->masses_B_mm;
+    o.masses_drive = s->bal_moves > 0U;
+    o.balance_moves = s->bal_moves;
     o.q_cmd_RN = s->q_cmd_RN;
     o.q_target_RN = s->q_target_RN;
     o.att_error = adcs_attitude_error(s->q_est_BN, s->q_cmd_RN);
@@ -63,7 +66,8 @@ void adcs_output_fill(const adcs_t *s, const adcs_wheels_cmd_t *cmd, const bool 
                (s->svd_degenerate ? ADCS_HEALTH_SVD_DEGENERATE : 0U) |
                (cmd->limited ? ADCS_HEALTH_TORQUE_LIMITED : 0U) |
                (s->gyro_calibrated ? ADCS_HEALTH_GYRO_CALIBRATED : 0U) |
-               ((s->wheels.failed != 0U) ? ADCS_HEALTH_WHEEL_FAILED : 0U);
+               ((s->wheels.failed != 0U) ? ADCS_HEALTH_WHEEL_FAILED : 0U) |
+               (s->bal_done ? ADCS_HEALTH_BALANCED : 0U) | (s->bal_failed ? ADCS_HEALTH_BALANCE_FAILED : 0U);
     o.counters = s->counters;
     o.last_cmd_id = s->last_cmd_id;
     o.last_cmd_result = s->last_cmd_result;

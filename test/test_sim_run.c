@@ -370,6 +370,70 @@ static void test_monte_carlo_turn_on_bias(void **state)
     }
 }
 
+/* When BALANCED or BALANCE_FAILED first shows, and SAFE. */
+typedef struct {
+    double t_balanced_s;
+    double t_failed_s;
+    double t_safe_s;
+} balance_obs_t;
+
+static int observe_balance(void *ctx, const sim_plant_t *plant, const adcs_t *a, const adcs_output_t *out)
+{
+    balance_obs_t *o = ctx;
+    (void)a;
+    if ((o->t_balanced_s < 0.0) && ((out->health & ADCS_HEALTH_BALANCED) != 0U)) {
+        o->t_balanced_s = plant->t_s;
+    }
+    if ((o->t_failed_s < 0.0) && ((out->health & ADCS_HEALTH_BALANCE_FAILED) != 0U)) {
+        o->t_failed_s = plant->t_s;
+    }
+    if ((o->t_safe_s < 0.0) && (out->mode == ADCS_MODE_SAFE)) {
+        o->t_safe_s = plant->t_s;
+    }
+    return 0;
+}
+
+/*
+ * Automatic balancing (auto_balance.scn): from (60, 60, 200) um on the realistic table the
+ * executive balances by itself to a true residual within 1 um, the table never touching down,
+ * and ends in POINT holding level with health BALANCED. From (250, 0, 0) um, whose gravity
+ * torque (0.055 N m) is beyond what the wheels hold, it says so (BALANCE_FAILED) and goes to
+ * SAFE before any touch-down (1,000 runs over offsets up to (60, 60, 200) um: doc/validation.md).
+ */
+static void test_automatic_balancing(void **state)
+{
+    char path[512];
+    char err[256];
+    sim_summary_t sum;
+    balance_obs_t o = {-1.0, -1.0, -1.0};
+    (void)state;
+    (void)snprintf(path, sizeof(path), "%s/auto_balance.scn", ADCS_SIM_SCENARIOS);
+    sim_scenario_default(&sc);
+    assert_int_equal(sim_scenario_load(&sc, path, err, sizeof(err)), 0);
+    assert_int_equal(sim_run_observed(&sc, NULL, &sum, observe_balance, &o, err, sizeof(err)), 0);
+    print_message("balancing from (60, 60, 200) um: residual %.3f um, balanced at %.0f s, wheels <= %.0f RPM, "
+                  "touched down %d\n",
+                  sum.com_residual_um, o.t_balanced_s, sum.max_wheel_rpm, sum.touched_down);
+    assert_true(sum.com_residual_um <= 1.0);
+    assert_int_equal(sum.touched_down, 0);
+    assert_int_equal(sum.safe_entries, 0U);
+    assert_int_equal(sum.final_mode, ADCS_MODE_POINT);
+    assert_true(o.t_balanced_s > 0.0);
+    assert_true(o.t_failed_s < 0.0);
+    /* too large for the wheels */
+    o = (balance_obs_t){-1.0, -1.0, -1.0};
+    sim_scenario_default(&sc);
+    assert_int_equal(sim_scenario_load(&sc, path, err, sizeof(err)), 0);
+    assert_int_equal(sim_scenario_set(&sc, "com_offset_um", "250 0 0", err, sizeof(err)), 0);
+    assert_int_equal(sim_run_observed(&sc, NULL, &sum, observe_balance, &o, err, sizeof(err)), 0);
+    print_message("balancing from (250, 0, 0) um: BALANCE_FAILED at %.1f s, SAFE at %.1f s, touched down %d at %.1f s\n",
+                  o.t_failed_s, o.t_safe_s, sum.touched_down, sum.touchdown_time_s);
+    assert_true(o.t_failed_s > 0.0);
+    assert_true((o.t_safe_s >= o.t_failed_s) && (o.t_safe_s < (o.t_failed_s + 0.2)));
+    assert_true(!sum.touched_down || (sum.touchdown_time_s > o.t_safe_s));
+    assert_true(o.t_balanced_s < 0.0);
+}
+
 /*
  * Started at night (23:00 UTC at the lab) with the paper's magnetometer bias (2000, 3000, 1000)
  * nT in the realistic setting: no Sun, so no calibration attitude; the bias KF learns from the
@@ -472,6 +536,7 @@ int main(void)
         cmocka_unit_test(test_monte_carlo),
         cmocka_unit_test(test_monte_carlo_realistic),
         cmocka_unit_test(test_monte_carlo_turn_on_bias),
+        cmocka_unit_test(test_automatic_balancing),
         cmocka_unit_test(test_night_with_the_papers_bias),
         cmocka_unit_test(test_deterministic_and_seeded),
         cmocka_unit_test(test_csv_log),

@@ -73,7 +73,9 @@ typedef enum {
     ADCS_MODE_STANDBY = 0,   /**< no torque: every motor command zero (no friction compensation either) */
     ADCS_MODE_RATE_DAMP = 1, /**< null the body rates */
     ADCS_MODE_POINT = 2,     /**< track the commanded attitude through a rate-limited slew */
-    ADCS_MODE_SAFE = 3       /**< damping only; entered by the executive on a fault */
+    ADCS_MODE_SAFE = 3,      /**< damping only; entered by the executive on a fault */
+    ADCS_MODE_BALANCE = 4    /**< automatic balancing with the motorised fine masses (adcs_balance_config_t),
+                                  then POINT holding level */
 } adcs_mode_t;
 
 /** Attitude estimators. */
@@ -162,6 +164,28 @@ typedef struct {
                               duration_s is not seen and stays in the bias, > 0 */
 } adcs_gyro_cal_config_t;
 
+/** Automatic balancing, mode BALANCE. The executive holds three attitudes in turn while the CoM
+ *  estimator learns (level at the current yaw, then rolled by +tilt_rad and by -tilt_rad: the
+ *  second hands back the momentum the first stored), moves the motorised fine masses against the
+ *  estimate (after the level hold the horizontal components, after the rolls all three) and
+ *  waits for them, until every component of the estimate is
+ *  within tol_m: health BALANCED, then POINT holding level. It fails, to SAFE with health
+ *  BALANCE_FAILED, when the estimated gravity torque exceeds what the wheels hold or the attitude
+ *  error passes max_error_rad (they do not hold it), a move would
+ *  pass the masses' travel (limits.masses_travel_mm), or after max_moves moves. */
+typedef struct {
+    double tilt_rad;            /**< [rad] the roll of the two excitation attitudes, in (0, max_target_tilt_rad] */
+    double hold_s;              /**< [s] each attitude held once the slew reaches it, > 0 */
+    double tol_m;               /**< [m] balanced when every component of the CoM estimate is within this, > 0 */
+    double masses_speed_mmps;   /**< [mm/s] the motorised masses' speed (the executive waits for a move), > 0 */
+    double settle_s;            /**< [s] and this long after it, >= 0 */
+    double max_torque_fraction; /**< the estimated horizontal offset's gravity torque beyond this fraction of
+                                     the wheels' torque limit: too large, in (0, 1] */
+    double max_error_rad;       /**< [rad] the attitude error from the set point beyond this: the wheels do not
+                                     hold the table, too large, > 0 */
+    uint32_t max_moves;         /**< at most this many moves, >= 1 */
+} adcs_balance_config_t;
+
 /** Every tunable; adcs_config_defaults() fills in the defaults. */
 typedef struct {
     adcs_geodetic_t site;           /**< the table's site: N is local NED there */
@@ -188,6 +212,7 @@ typedef struct {
                                          (N rotates with the Earth: the gyro senses omega_BN + A_BN omega_E_N,
                                          omega_E_N = rate (cos lat, 0, -sin lat)); 0: not removed, >= 0 */
     adcs_gyro_cal_config_t gyro_cal; /**< the turn-on gyro calibration at rest */
+    adcs_balance_config_t balance;  /**< automatic balancing (mode BALANCE) */
     adcs_wahba_config_t wahba;      /**< the SVD's gate */
     adcs_biaskf_config_t biaskf;    /**< magnetometer bias KF */
     adcs_ekf_svd_config_t ekf_svd;  /**< SVD-aided EKF */
@@ -229,7 +254,8 @@ typedef enum {
     ADCS_CFG_LIMITS,
     ADCS_CFG_DOB,
     ADCS_CFG_EARTH_RATE,
-    ADCS_CFG_GYRO_CAL
+    ADCS_CFG_GYRO_CAL,
+    ADCS_CFG_BALANCE
 } adcs_config_field_t;
 
 /** One step's sensor samples and command. Timestamps in UTC seconds since J2000. */
@@ -265,6 +291,9 @@ typedef struct {
 #define ADCS_HEALTH_TORQUE_LIMITED 0x80U /**< the wheel command was scaled down this step */
 #define ADCS_HEALTH_GYRO_CALIBRATED 0x100U /**< the turn-on gyro calibration has run (adcs_gyro_cal_config_t) */
 #define ADCS_HEALTH_WHEEL_FAILED 0x200U  /**< a wheel is failed (adcs_wheels_t.failed; latched, a SAFE cause) */
+#define ADCS_HEALTH_BALANCED 0x400U      /**< BALANCE ended balanced (until the next BALANCE) */
+#define ADCS_HEALTH_BALANCE_FAILED 0x800U /**< BALANCE failed: the offset too large, the masses' travel passed, or
+                                               too many moves (a SAFE cause until the next mode command) */
 
 /** Counters of rejected inputs. */
 typedef struct {
@@ -309,6 +338,11 @@ typedef struct {
     adcs_vec3_t com_B_m;                     /**< [m] CoM offset estimate */
     adcs_vec3_t com_sigma_m;                 /**< [m] its sigma */
     adcs_vec3_t balance_mm;                  /**< [mm] balancing correction per body axis */
+    adcs_vec3_t masses_target_B_mm;          /**< [mm] the fine masses' positions per body axis: the moves accepted
+                                                  or commanded since init (adcs_t.masses_B_mm) */
+    bool masses_drive;                       /**< the executive drives the masses: once BALANCE has moved them, the
+                                                  HAL moves them to masses_target_B_mm */
+    uint32_t balance_moves;                  /**< the mass moves BALANCE has commanded since init */
     adcs_quat_t q_cmd_RN;                    /**< the slew's current set point */
     adcs_quat_t q_target_RN;                 /**< the commanded target */
     adcs_att_error_t att_error;              /**< estimate against the set point */
@@ -333,6 +367,9 @@ typedef struct {
     double safe_clear_s;           /**< [s] in SAFE: how long no SAFE cause has held */
     double no_tach_s;              /**< [s] since the last valid tachometer sample (wheel_radps carried forward) */
     adcs_vec3_t masses_B_mm;       /**< [mm] the balance masses' accepted moves since init, summed per body axis */
+    double bal_timer_s;            /**< [s] BALANCE: time held in the phase (< 0: the masses still moving) */
+    uint32_t bal_phase;            /**< BALANCE's phase (adcs_balance.c) */
+    uint32_t bal_moves;            /**< the mass moves BALANCE has commanded since init */
     adcs_vec3_t gyro_cal_B_radps;  /**< [rad/s] the turn-on bias the calibration found, removed from every gyro
                                         sample (zero before it runs) */
     adcs_vec3_t cal_sum_B_radps;   /**< [rad/s] the calibration window's sum of gyro samples less the Earth's rate */
@@ -385,6 +422,8 @@ typedef struct {
     bool estimate_ok;              /**< an estimate exists and is finite */
     bool svd_degenerate;           /**< the last Wahba solution was refused */
     bool gyro_calibrated;          /**< the turn-on gyro calibration has run */
+    bool bal_done;                 /**< the last BALANCE ended balanced */
+    bool bal_failed;               /**< the last BALANCE failed (a SAFE cause until the next mode command) */
 } adcs_t;
 
 /**

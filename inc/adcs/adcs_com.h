@@ -39,9 +39,12 @@ typedef struct {
     double sigma_r0_m;        /**< [m] initial uncertainty of r_cm per axis, > 0 */
     double balance_mass_kg;   /**< [kg] one fine balance mass, > 0 */
     double max_dt_s;          /**< [s] longest interval between samples, > 0 */
+    double move_sigma_frac;   /**< a mass move's uncertainty as a fraction of the CoM shift it makes, per axis:
+                                   its square adds to the covariance, so that what was learnt before a move
+                                   gives way to what is learnt after it, >= 0 */
 } adcs_com_config_t;
 
-/** Defaults: 22.61 kg, 9.80665 m/s^2, 2e-3 N m, q = (1e-7 m)^2/s, 100 um, 0.1 kg, 10 s. */
+/** Defaults: 22.61 kg, 9.80665 m/s^2, 2e-3 N m, q = (1e-7 m)^2/s, 100 um, 0.1 kg, 10 s, a move known to 20 %. */
 extern const adcs_com_config_t adcs_com_config_default;
 
 /** Estimator state; caller-owned. */
@@ -116,8 +119,10 @@ adcs_vec3_t adcs_com_balance_mm(const adcs_com_t *self);
 
 /**
  * @brief The fine balance masses were moved by d_mm along the body axes: the
- *        centre of mass moved by (m_b / M) d, and the estimate moves with it
- *        (its covariance is unchanged, so nothing is learnt afresh).
+ *        centre of mass moved by (m_b / M) d, and the estimate moves with it; the
+ *        covariance grows by (move_sigma_frac (m_b / M) d_i)^2 on each axis (a
+ *        move is known only so well, and the estimate from before it, whose errors
+ *        are the larger the larger the offset was, gives way).
  * @param[in,out] self estimator; untouched on failure
  * @param[in]     d_mm how far each mass was moved [mm], |component| <= 1e3
  * @return ADCS_OK; ADCS_ERR_NULL; ADCS_ERR_NOT_INIT; ADCS_ERR_NANINF; ADCS_ERR_RANGE

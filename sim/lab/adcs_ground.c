@@ -26,7 +26,7 @@ static void usage(FILE *f)
                   "                   COMMAND [ARGS]\n"
                   "\n"
                   "Commands to the OBC node (signed with --key; the answer is its acknowledgement):\n"
-                  "  mode standby|rate_damp|point        switch mode (SAFE is the executive's own)\n"
+                  "  mode standby|rate_damp|point|balance switch mode (SAFE is the executive's own)\n"
                   "  target ROLL PITCH YAW               point at Euler 3-2-1 angles [deg]\n"
                   "  quat Q1 Q2 Q3 Q4                    point at q_RN, scalar last (unit within 1e-6)\n"
                   "  slew RATE                           slew rate limit [deg/s]\n"
@@ -87,8 +87,8 @@ typedef struct {
 
 static const char *mode_name(int m)
 {
-    static const char *const N[4] = {"standby", "rate_damp", "point", "safe"};
-    return ((m >= 0) && (m < 4)) ? N[m] : "?";
+    static const char *const N[5] = {"standby", "rate_damp", "point", "safe", "balance"};
+    return ((m >= 0) && (m < 5)) ? N[m] : "?";
 }
 
 static void on_telemetry(const lcm_recv_buf_t *rbuf, const char *channel, void *user)
@@ -122,7 +122,8 @@ static void on_telemetry(const lcm_recv_buf_t *rbuf, const char *channel, void *
 /* the command from the words after COMMAND; 0, or -1 (message printed) */
 static int build_command(int argc, char **argv, adcs_command_t *c)
 {
-    static const char *const MODES[3] = {"standby", "rate_damp", "point"};
+    static const char *const MODES[4] = {"standby", "rate_damp", "point", "balance"};
+    static const adcs_mode_t MODE_OF[4] = {ADCS_MODE_STANDBY, ADCS_MODE_RATE_DAMP, ADCS_MODE_POINT, ADCS_MODE_BALANCE};
     static const char *const EST[3] = {"svd", "conv", "mekf"};
     const char *w = argv[0];
     double x[4] = {0.0, 0.0, 0.0, 0.0};
@@ -136,16 +137,16 @@ static int build_command(int argc, char **argv, adcs_command_t *c)
             (void)fprintf(stderr, "adcs-ground: %s takes one word (--help)\n", w);
             return -1;
         }
-        for (i = 0; i < 3; i++) {
+        for (i = 0; i < (mode ? 4 : 3); i++) {
             if (strcmp(argv[1], mode ? MODES[i] : EST[i]) == 0) {
                 c->kind = mode ? ADCS_CMD_SET_MODE : ADCS_CMD_ESTIMATOR;
-                c->mode = (adcs_mode_t)i;
+                c->mode = MODE_OF[i];
                 c->estimator = (adcs_estimator_t)i;
             }
         }
         if (c->kind == ADCS_CMD_NONE) {
             (void)fprintf(stderr, "adcs-ground: %s %s: not one of %s\n", w, argv[1],
-                          mode ? "standby, rate_damp, point" : "svd, conv, mekf");
+                          mode ? "standby, rate_damp, point, balance" : "svd, conv, mekf");
             return -1;
         }
         return 0;

@@ -1,0 +1,156 @@
+/**
+ * @file adcs_balance.c
+ * @brief Automatic balancing, mode BALANCE (adcs_balance_config_t in adcs.h).
+ *
+ * The executive points the table through three attitudes, each held hold_s once the slew
+ * has reached it while the CoM estimator learns: level (the current yaw), then rolled by
+ * +tilt_rad, then by -tilt_rad. Level, gravity's torque m g (r_y, -r_x, 0) shows the
+ * horizontal offset; rolled by phi it is m g (r_y cos phi - r_z sin phi, -r_x cos phi,
+ * r_x sin phi), which shows the vertical one too, and the second roll hands back to the
+ * table the momentum the first stored in the wheels (an air-bearing table cannot dump it). After the level hold it moves the fine masses against the
+ * horizontal estimate if that is beyond tol_m; after the two rolls, against the whole
+ * estimate if any component is; else the table is balanced: health BALANCED, mode POINT
+ * holding level. A move sets the masses' targets (the output's masses_target_B_mm, which the
+ * masses then follow: masses_drive), shifts the CoM estimate by it, and waits for the
+ * masses at their speed (the CoM estimator skips meanwhile: the torque it would see is the
+ * masses' in motion); then the level hold again. It fails, to SAFE with health
+ * BALANCE_FAILED, when the estimated gravity torque at a decision exceeds max_torque_fraction
+ * of the wheels' limit (the wheels would not hold the table long), when a move would take a
+ * mass beyond its travel, or after max_moves moves.
+ */
+#include "adcs_exec.h"
+
+#include <math.h>
+
+/** The phases. */
+#define BAL_LEVEL 0U  /**< holding level */
+#define BAL_ROLL 1U   /**< holding the roll by +tilt */
+#define BAL_BACK 2U   /**< holding the roll by -tilt */
+#define BAL_MOVE 3U   /**< the masses moving */
+
+/** An attitude at the yaw of the current estimate, roll and pitch given [rad]. */
+static void aim(adcs_t *s, double roll_rad, double pitch_rad)
+{
+    adcs_euler321_t e = adcs_quat_to_euler321(s->q_est_BN);
+
+    e.roll_rad = roll_rad;
+    e.pitch_rad = pitch_rad;
+    adcs_guidance_retarget(s, adcs_euler321_to_quat(e));
+}
+
+void adcs_balance_start(adcs_t *s)
+{
+    s->bal_phase = BAL_LEVEL;
+    s->bal_timer_s = 0.0;
+    s->bal_done = false;
+    s->bal_failed = false;
+    aim(s, 0.0, 0.0);
+    adcs_guidance_start(s);
+}
+
+/** The end of balancing, failed: SAFE follows (adcs_modes_check_safe). */
+static void fail(adcs_t *s)
+{
+    s->bal_failed = true;
+}
+
+/** Move the masses against the estimate's components (the vertical one only when `all`). */
+static void move_masses(adcs_t *s, bool all)
+{
+    const adcs_balance_config_t *c = &s->config.balance;
+    adcs_vec3_t d = adcs_com_balance_mm(&s->com);
+    adcs_vec3_t total;
+    bool within = true;
+    double longest = 0.0;
+
+    if (!all) {
+        d.v[2] = 0.0;
+    }
+    total = adcs_vec3_add(s->masses_B_mm, d);
+    for (size_t i = 0U; i < 3U; i++) {
+        within = within && (fabs(total.v[i]) <= s->config.limits.masses_travel_mm);
+        longest = fmax(longest, fabs(d.v[i]));
+    }
+    if (!within || (s->bal_moves >= c->max_moves) || (adcs_com_masses_moved(&s->com, d) != ADCS_OK)) {
+        fail(s);
+    } else {
+        s->masses_B_mm = total;
+        s->bal_moves++;
+        s->bal_phase = BAL_MOVE;
+        s->bal_timer_s = -(longest / c->masses_speed_mmps) - c->settle_s; /* counts up to 0 */
+    }
+}
+
+/** Whether any component of the estimate (the vertical one only when `all`) is beyond the tolerance. */
+static bool off_balance(const adcs_t *s, bool all)
+{
+    const double tol = s->config.balance.tol_m;
+    const adcs_vec3_t r = s->com.r_cm_B_m;
+
+    return (fabs(r.v[0]) > tol) || (fabs(r.v[1]) > tol) || (all && (fabs(r.v[2]) > tol));
+}
+
+/** The estimated gravity torque at level, against what the wheels hold. */
+static bool too_large(const adcs_t *s)
+{
+    const adcs_vec3_t r = s->com.r_cm_B_m;
+    double m_g = s->config.com.mass_kg * s->config.com.g_mps2;
+    double torque_Nm = m_g * sqrt((r.v[0] * r.v[0]) + (r.v[1] * r.v[1]));
+
+    return torque_Nm > (s->config.balance.max_torque_fraction * s->wheels.config.max_torque_Nm);
+}
+
+/** A hold's end: the decision it leads to. */
+static void decide(adcs_t *s)
+{
+    const adcs_balance_config_t *c = &s->config.balance;
+
+    s->bal_timer_s = 0.0;
+    if (too_large(s)) {
+        fail(s);
+    } else if (s->bal_phase == BAL_LEVEL) {
+        if (off_balance(s, false)) {
+            move_masses(s, false);
+        } else {
+            s->bal_phase = BAL_ROLL;
+            aim(s, c->tilt_rad, 0.0);
+        }
+    } else if (s->bal_phase == BAL_ROLL) {
+        s->bal_phase = BAL_BACK;
+        aim(s, -c->tilt_rad, 0.0);
+    } else if (off_balance(s, true)) {
+        move_masses(s, true);
+    } else {
+        /* balanced: hold level */
+        s->bal_done = true;
+        s->mode = ADCS_MODE_POINT;
+        aim(s, 0.0, 0.0);
+    }
+}
+
+void adcs_balance_step(adcs_t *s, double dt)
+{
+    bool reached = (s->slew_w_radps == 0.0) && (adcs_quat_angle_between(s->q_cmd_RN, s->q_target_RN) == 0.0);
+
+    if ((s->mode == ADCS_MODE_BALANCE) && !s->bal_failed && s->estimate_ok) {
+        if (reached && (s->bal_phase != BAL_MOVE) &&
+            (adcs_quat_angle_between(s->q_est_BN, s->q_cmd_RN) > s->config.balance.max_error_rad)) {
+            fail(s); /* the wheels do not hold the table at the attitude */
+        } else if (s->bal_phase == BAL_MOVE) {
+            s->slew_accelerated = true; /* the CoM estimator skips the interval */
+            s->bal_timer_s += dt;
+            if (s->bal_timer_s >= 0.0) {
+                s->bal_phase = BAL_LEVEL;
+                s->bal_timer_s = 0.0;
+                aim(s, 0.0, 0.0);
+            }
+        } else if (reached) {
+            s->bal_timer_s += dt;
+            if (s->bal_timer_s >= s->config.balance.hold_s) {
+                decide(s);
+            }
+        } else {
+            /* slewing to the phase's attitude */
+        }
+    }
+}
