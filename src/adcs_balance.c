@@ -2,9 +2,9 @@
  * @file adcs_balance.c
  * @brief Automatic balancing, mode BALANCE (adcs_balance_config_t in adcs.h).
  *
- * The executive points the table through three attitudes, each held hold_s once the slew
- * has reached it while the CoM estimator learns: level (the current yaw), then rolled by
- * +tilt_rad, then by -tilt_rad. Level, gravity's torque m g (r_y, -r_x, 0) shows the
+ * The executive points the table through three attitudes, each held once the slew has reached
+ * it while the CoM estimator learns: level (the current yaw) for hold_s, then rolled by
+ * +tilt_rad and by -tilt_rad for roll_hold_s each. Level, gravity's torque m g (r_y, -r_x, 0) shows the
  * horizontal offset; rolled by phi it is m g (r_y cos phi - r_z sin phi, -r_x cos phi,
  * r_x sin phi), which shows the vertical one too, and the second roll hands back to the
  * table the momentum the first stored in the wheels (an air-bearing table cannot dump it). After the level hold it moves the fine masses against the
@@ -27,6 +27,7 @@
 #define BAL_ROLL 1U   /**< holding the roll by +tilt */
 #define BAL_BACK 2U   /**< holding the roll by -tilt */
 #define BAL_MOVE 3U   /**< the masses moving */
+#define BAL_START 4U  /**< entered: the first hold starts with an estimate */
 
 /** An attitude at the yaw of the current estimate, roll and pitch given [rad]. */
 static void aim(adcs_t *s, double roll_rad, double pitch_rad)
@@ -40,12 +41,10 @@ static void aim(adcs_t *s, double roll_rad, double pitch_rad)
 
 void adcs_balance_start(adcs_t *s)
 {
-    s->bal_phase = BAL_LEVEL;
+    s->bal_phase = BAL_START;
     s->bal_timer_s = 0.0;
     s->bal_done = false;
     s->bal_failed = false;
-    aim(s, 0.0, 0.0);
-    adcs_guidance_start(s);
 }
 
 /** The end of balancing, failed: SAFE follows (adcs_modes_check_safe). */
@@ -133,8 +132,15 @@ void adcs_balance_step(adcs_t *s, double dt)
     bool reached = (s->slew_w_radps == 0.0) && (adcs_quat_angle_between(s->q_cmd_RN, s->q_target_RN) == 0.0);
 
     if ((s->mode == ADCS_MODE_BALANCE) && !s->bal_failed && s->estimate_ok) {
-        if (reached && (s->bal_phase != BAL_MOVE) &&
-            (adcs_quat_angle_between(s->q_est_BN, s->q_cmd_RN) > s->config.balance.max_error_rad)) {
+        if (s->bal_phase == BAL_START) {
+            /* level at the estimate's yaw, at once: an unbalanced table cannot wait for a slew (the CoM
+             * estimator learns nothing while the set point accelerates) */
+            s->bal_phase = BAL_LEVEL;
+            aim(s, 0.0, 0.0);
+            s->q_cmd_RN = s->q_target_RN;
+            s->slew_w_radps = 0.0;
+        } else if (reached && (s->bal_phase != BAL_MOVE) &&
+                   (adcs_quat_angle_between(s->q_est_BN, s->q_cmd_RN) > s->config.balance.max_error_rad)) {
             fail(s); /* the wheels do not hold the table at the attitude */
         } else if (s->bal_phase == BAL_MOVE) {
             s->slew_accelerated = true; /* the CoM estimator skips the interval */
@@ -145,8 +151,9 @@ void adcs_balance_step(adcs_t *s, double dt)
                 aim(s, 0.0, 0.0);
             }
         } else if (reached) {
+            const adcs_balance_config_t *c = &s->config.balance;
             s->bal_timer_s += dt;
-            if (s->bal_timer_s >= s->config.balance.hold_s) {
+            if (s->bal_timer_s >= ((s->bal_phase == BAL_LEVEL) ? c->hold_s : c->roll_hold_s)) {
                 decide(s);
             }
         } else {

@@ -34,11 +34,12 @@ void adcs_config_defaults(adcs_config_t *config)
         c.gyro_cal.rest_tol_rad = 0.03;
         c.balance.tilt_rad = 10.0 * DEG;
         c.balance.hold_s = 15.0;
-        c.balance.tol_m = 0.3e-6;
+        c.balance.roll_hold_s = 30.0;
+        c.balance.tol_m = 0.2e-6;
         c.balance.masses_speed_mmps = 2.0;
         c.balance.settle_s = 2.0;
         c.balance.max_torque_fraction = 0.8;
-        c.balance.max_error_rad = 5.0 * DEG;
+        c.balance.max_error_rad = 20.0 * DEG;
         c.balance.max_moves = 20U;
         c.dob = adcs_dob_config_default;
         c.wahba = adcs_wahba_config_default;
@@ -105,7 +106,7 @@ const char *adcs_config_field_name(adcs_config_field_t field)
 static bool balance_ok(const adcs_balance_config_t *b, const adcs_limits_t *l)
 {
     return (b->tilt_rad > 0.0) && (b->tilt_rad <= l->max_target_tilt_rad) && (b->hold_s > 0.0) &&
-           (b->hold_s <= 3600.0) && (b->tol_m > 0.0) && (b->tol_m <= 1e-3) && (b->masses_speed_mmps > 0.0) &&
+           (b->hold_s <= 3600.0) && (b->roll_hold_s > 0.0) && (b->roll_hold_s <= 3600.0) && (b->tol_m > 0.0) && (b->tol_m <= 1e-3) && (b->masses_speed_mmps > 0.0) &&
            (b->masses_speed_mmps <= 1e3) && (b->settle_s >= 0.0) && (b->settle_s <= 3600.0) &&
            (b->max_torque_fraction > 0.0) && (b->max_torque_fraction <= 1.0) && (b->max_error_rad > 0.0) && (b->max_error_rad <= ADCS_PI) &&
            (b->max_moves >= 1U);

@@ -108,6 +108,9 @@ static adcs_output_t loop_step(world_t *w, adcs_t *adcs, const adcs_command_t *c
         in.command = *cmd;
     }
     assert_status(adcs_step(adcs, &in, &out), ADCS_OK);
+    if (out.masses_drive) {
+        sim_plant_drive_masses(&w->plant, out.masses_target_B_mm); /* the motorised masses */
+    }
     sim_plant_advance(&w->plant, out.wheel_torque_Nm, 0.1);
     w->t_s += 0.1;
     return out;
@@ -187,6 +190,32 @@ static void test_config_validation(void **state)
     c.slew_accel_radps2 = INFINITY;
     assert_status(adcs_init(&a, &c, &bad), ADCS_ERR_RANGE);
     assert_int_equal(bad, ADCS_CFG_SLEW_RATE);
+    adcs_config_defaults(&c);
+    c.gyro_cal.rest_tol_rad = 0.0;
+    assert_status(adcs_init(&a, &c, &bad), ADCS_ERR_RANGE);
+    assert_int_equal(bad, ADCS_CFG_GYRO_CAL);
+    assert_string_equal(adcs_config_field_name(bad), "gyro_cal");
+    c.gyro_cal.rest_tol_rad = 0.03;
+    c.gyro_cal.duration_s = NAN;
+    assert_status(adcs_init(&a, &c, &bad), ADCS_ERR_RANGE);
+    assert_int_equal(bad, ADCS_CFG_GYRO_CAL);
+    adcs_config_defaults(&c);
+    c.balance.tilt_rad = 50.0 * DEG; /* beyond max_target_tilt_rad */
+    assert_status(adcs_init(&a, &c, &bad), ADCS_ERR_RANGE);
+    assert_int_equal(bad, ADCS_CFG_BALANCE);
+    assert_string_equal(adcs_config_field_name(bad), "balance");
+    adcs_config_defaults(&c);
+    c.balance.max_moves = 0U;
+    assert_status(adcs_init(&a, &c, &bad), ADCS_ERR_RANGE);
+    assert_int_equal(bad, ADCS_CFG_BALANCE);
+    adcs_config_defaults(&c);
+    c.balance.masses_speed_mmps = NAN;
+    assert_status(adcs_init(&a, &c, &bad), ADCS_ERR_RANGE);
+    assert_int_equal(bad, ADCS_CFG_BALANCE);
+    adcs_config_defaults(&c);
+    c.limits.masses_travel_mm = 2000.0;
+    assert_status(adcs_init(&a, &c, &bad), ADCS_ERR_RANGE);
+    assert_int_equal(bad, ADCS_CFG_LIMITS);
     /* a failed init leaves the state it had */
     assert_memory_equal(&a, &before, sizeof(a));
     assert_status(adcs_init(NULL, NULL, &bad), ADCS_ERR_NULL);
@@ -768,6 +797,48 @@ static void test_gyro_turn_on_calibration(void **state)
 }
 
 /*
+ * BALANCE on this file's idealised world with a CoM offset of (20, -10, 30) um: the executive
+ * drives the masses (the output's targets are the sum of its moves, and the world's motorised
+ * masses follow them) until it reports BALANCED, within 900 s, the true residual within 1 um;
+ * then it holds level in POINT.
+ */
+static void test_balance_mode(void **state)
+{
+    static adcs_t a;
+    adcs_command_t c;
+    adcs_output_t out;
+    world_t w;
+    int k;
+    double residual_um;
+    (void)state;
+    world_init(&w, adcs_vec3(20e-6, -10e-6, 30e-6), 41U);
+    assert_status(adcs_init(&a, NULL, NULL), ADCS_OK);
+    (void)loop_step(&w, &a, NULL);
+    c = mode_cmd(ADCS_MODE_BALANCE, 1U);
+    out = loop_step(&w, &a, &c);
+    assert_int_equal(out.last_cmd_result, ADCS_CMD_ACCEPTED);
+    assert_int_equal(out.mode, ADCS_MODE_BALANCE);
+    for (k = 0; (k < 9000) && ((out.health & ADCS_HEALTH_BALANCED) == 0U); k++) {
+        out = loop_step(&w, &a, NULL);
+        assert_true(out.mode != ADCS_MODE_SAFE);
+    }
+    residual_um = adcs_vec3_norm(sim_plant_r_cm_B_m(&w.plant)) * 1e6;
+    print_message("BALANCE from (20, -10, 30) um: balanced after %.1f s, %u moves, residual %.3f um\n", 0.1 * k,
+                  out.balance_moves, residual_um);
+    assert_true((out.health & ADCS_HEALTH_BALANCED) != 0U);
+    assert_int_equal(out.mode, ADCS_MODE_POINT);
+    assert_true(out.masses_drive);
+    assert_true(out.balance_moves >= 2U);
+    assert_close(out.masses_target_B_mm.v[2], a.masses_B_mm.v[2], 0.0);
+    assert_true(residual_um <= 1.0);
+    for (k = 0; k < 300; k++) {
+        out = loop_step(&w, &a, NULL);
+    }
+    assert_true(adcs_quat_angle_between(w.plant.q_BN, out.q_target_RN) < 0.5 * DEG);
+    assert_true(acos(fmin(1.0, adcs_quat_to_dcm(out.q_target_RN).m[2][2])) < 1e-7); /* level (acos near 1: 1e-8 of rounding) */
+}
+
+/*
  * The bias is the gyro's: a new time base (adcs_resync_time) or a switch between the
  * Euler-angle EKFs re-initialises the attitude filters but keeps it; the MEKF, switched to
  * as the estimator, starts afresh.
@@ -1160,6 +1231,7 @@ int main(void)
         cmocka_unit_test(test_output_covariance_and_estimator_instants),
         cmocka_unit_test(test_gyro_bias_learnt_in_the_loop),
         cmocka_unit_test(test_gyro_turn_on_calibration),
+        cmocka_unit_test(test_balance_mode),
         cmocka_unit_test(test_gyro_bias_kept_across_resets),
         cmocka_unit_test(test_night_magnetometer_and_gravity),
         cmocka_unit_test(test_slew_profile),

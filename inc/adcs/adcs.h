@@ -175,7 +175,9 @@ typedef struct {
  *  pass the masses' travel (limits.masses_travel_mm), or after max_moves moves. */
 typedef struct {
     double tilt_rad;            /**< [rad] the roll of the two excitation attitudes, in (0, max_target_tilt_rad] */
-    double hold_s;              /**< [s] each attitude held once the slew reaches it, > 0 */
+    double hold_s;              /**< [s] the level attitude held once the slew reaches it, > 0 */
+    double roll_hold_s;         /**< [s] each rolled one held so (they see the vertical offset at sin(tilt) of
+                                     the level's sensitivity to the horizontal one), > 0 */
     double tol_m;               /**< [m] balanced when every component of the CoM estimate is within this, > 0 */
     double masses_speed_mmps;   /**< [mm/s] the motorised masses' speed (the executive waits for a move), > 0 */
     double settle_s;            /**< [s] and this long after it, >= 0 */
