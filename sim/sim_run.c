@@ -357,6 +357,10 @@ int sim_table_apply(sim_table_t *tab, adcs_status_t st, const adcs_output_t *out
             return -1;
         }
     }
+    if (out->masses_drive && !adcs_vec3_isfinite(out->masses_target_B_mm)) {
+        (void)snprintf(err, err_len, "a non-finite mass target at t = %.3f s: not applied", t);
+        return -1;
+    }
     tab->out = *out;
     att_err = adcs_quat_angle_between(plant->q_BN, out->q_BN) / DEG;
     point_err = adcs_quat_angle_between(plant->q_BN, out->q_target_RN) / DEG;

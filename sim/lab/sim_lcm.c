@@ -238,7 +238,7 @@ void sim_lcm_to_command(const adcs_ground_cmd_t *msg, adcs_command_t *cmd)
     /* an enumeration out of its range becomes one the gate names as unknown */
     cmd->kind = ((msg->kind >= 0) && (msg->kind <= 6)) ? (adcs_cmd_kind_t)msg->kind : (adcs_cmd_kind_t)99;
     cmd->id = (uint32_t)msg->id;
-    cmd->mode = ((msg->mode >= 0) && (msg->mode <= 3)) ? (adcs_mode_t)msg->mode : (adcs_mode_t)99;
+    cmd->mode = ((msg->mode >= 0) && (msg->mode <= (int8_t)ADCS_MODE_BALANCE)) ? (adcs_mode_t)msg->mode : (adcs_mode_t)99;
     cmd->q_target_RN = adcs_quat(msg->q_target_RN[0], msg->q_target_RN[1], msg->q_target_RN[2], msg->q_target_RN[3]);
     cmd->euler_target.roll_rad = msg->euler_target_rad[0];
     cmd->euler_target.pitch_rad = msg->euler_target_rad[1];

@@ -115,6 +115,10 @@ static void obc_step(sim_obc_node_t *n, adcs_input_t *in, int64_t seq)
     for (i = 0U; i < ADCS_WHEELS_MAX; i++) {
         act.wheel_torque_Nm[i] = n->obc.out.wheel_torque_Nm[i];
     }
+    for (i = 0U; i < 3U; i++) {
+        act.masses_target_mm[i] = n->obc.out.masses_target_B_mm.v[i];
+    }
+    act.masses_drive = n->obc.out.masses_drive ? 1 : 0;
     act.status = (int32_t)st;
     (void)adcs_actuator_cmd_t_publish(n->lcm, n->ch.actuators, &act);
     if (n->pending) {
@@ -470,6 +474,10 @@ int sim_table_node_run(lcm_t *lcm, const sim_scenario_t *sc, FILE *csv, const si
         for (i = 0U; i < ADCS_WHEELS_MAX; i++) {
             out.wheel_torque_Nm[i] = t->act.wheel_torque_Nm[i];
         }
+        for (i = 0U; i < 3U; i++) {
+            out.masses_target_B_mm.v[i] = t->act.masses_target_mm[i];
+        }
+        out.masses_drive = (t->act.masses_drive != 0);
         k++;
         if (sim_table_apply(&t->tab, st, &out, err, err_len) < 0) {
             rc = -1;

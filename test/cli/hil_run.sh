@@ -33,6 +33,16 @@ ok() { echo "pass  hil-run $1"; }
 bad() { echo "FAIL  hil-run $1: $2"; }
 
 # ---- lockstep: the distributed run is the in-process run
+# BALANCE over the link: the mode command, and the fine masses' targets in the actuator message
+# (the first move comes before 40 s), equal to the in-process run byte for byte
+"$bin/adcs-sim" --scenario sim/scenarios/auto_balance.scn --set duration_s=40 --out "$tmp/bsim" > /dev/null
+if timeout 120 sim/lab/hil-run --scenario sim/scenarios/auto_balance.scn --set duration_s=40 --out "$tmp/bhil" \
+    --lcm-url "$url" > "$tmp/bhil.out" 2> "$tmp/bhil.err" &&
+    cmp -s "$tmp/bsim/auto_balance.csv" "$tmp/bhil/auto_balance.csv" && grep -q '^commands_rejected: 0$' "$tmp/bhil.out"; then
+    ok lockstep-balance-identical
+else
+    bad lockstep-balance-identical "$(tail -2 "$tmp/bhil.err") $(cmp "$tmp/bsim/auto_balance.csv" "$tmp/bhil/auto_balance.csv" 2>&1)"
+fi
 "$bin/adcs-sim" --scenario sim/scenarios/maneuver.scn --out "$tmp/sim" > /dev/null
 if timeout 120 sim/lab/hil-run --scenario sim/scenarios/maneuver.scn --out "$tmp/hil" --lcm-url "$url" \
     --log "$tmp/run.lcmlog" > "$tmp/hil.out" 2> "$tmp/hil.err"; then
