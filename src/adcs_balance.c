@@ -89,14 +89,13 @@ static bool off_balance(const adcs_t *s, bool all)
     return (fabs(r.v[0]) > tol) || (fabs(r.v[1]) > tol) || (all && (fabs(r.v[2]) > tol));
 }
 
-/** The estimated gravity torque at level, against what the wheels hold. */
+/** The gravity torque at level of the estimate, each component weighted by how well it is known, against
+ *  what the wheels hold (the weighting keeps an early, noisy estimate from failing the balancing). */
 static bool too_large(const adcs_t *s)
 {
-    const adcs_vec3_t r = s->com.r_cm_B_m;
-    double m_g = s->config.com.mass_kg * s->config.com.g_mps2;
-    double torque_Nm = m_g * sqrt((r.v[0] * r.v[0]) + (r.v[1] * r.v[1]));
+    adcs_vec3_t t = adcs_com_torque_known(&s->com, adcs_vec3(0.0, 0.0, 1.0));
 
-    return torque_Nm > (s->config.balance.max_torque_fraction * s->wheels.config.max_torque_Nm);
+    return adcs_vec3_norm(t) > (s->config.balance.max_torque_fraction * s->wheels.config.max_torque_Nm);
 }
 
 /** A hold's end: the decision it leads to. */
@@ -105,9 +104,7 @@ static void decide(adcs_t *s)
     const adcs_balance_config_t *c = &s->config.balance;
 
     s->bal_timer_s = 0.0;
-    if (too_large(s)) {
-        fail(s);
-    } else if (s->bal_phase == BAL_LEVEL) {
+    if (s->bal_phase == BAL_LEVEL) {
         if (off_balance(s, false)) {
             move_masses(s, false);
         } else {
@@ -139,9 +136,10 @@ void adcs_balance_step(adcs_t *s, double dt)
             aim(s, 0.0, 0.0);
             s->q_cmd_RN = s->q_target_RN;
             s->slew_w_radps = 0.0;
-        } else if (reached && (s->bal_phase != BAL_MOVE) &&
-                   (adcs_quat_angle_between(s->q_est_BN, s->q_cmd_RN) > s->config.balance.max_error_rad)) {
-            fail(s); /* the wheels do not hold the table at the attitude */
+        } else if ((s->bal_phase != BAL_MOVE) &&
+                   (too_large(s) || (reached && (adcs_quat_angle_between(s->q_est_BN, s->q_cmd_RN) >
+                                                 s->config.balance.max_error_rad)))) {
+            fail(s); /* the wheels do not hold the table, or will not for long */
         } else if (s->bal_phase == BAL_MOVE) {
             s->slew_accelerated = true; /* the CoM estimator skips the interval */
             s->bal_timer_s += dt;

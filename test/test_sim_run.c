@@ -59,8 +59,10 @@ static void test_successive(void **state)
     sim_summary_t s;
     (void)state;
     run("successive", &s);
-    /* Figs. 7-8: every maneuver done, far from the wheels' 9240 RPM */
-    assert_true(s.max_wheel_rpm < 1000.0);
+    /* Figs. 7-8: every maneuver done, far from the wheels' 9240 RPM (the realistic table's unknown friction
+     * and CoM residual, held by the wheels over the 400 s, take them to about 1,080 RPM; the idealised
+     * world's 900) */
+    assert_true(s.max_wheel_rpm < 1500.0);
     assert_true(s.max_point_err_deg <= 0.5);
     assert_int_equal(s.safe_entries, 0U);
 }
@@ -304,24 +306,35 @@ static void load_realistic(const char *name, const char *estimator)
 }
 
 /*
- * The Monte Carlo's 20 seeds in the realistic setting (datasheet sensors, the Earth's rate,
- * wheel friction unknown to the flight software, a 1-um CoM residual with its torque, the
- * drag, the bearing's torque, the motors' field and dead band), with the SVD-aided EKF and
- * with the MEKF: every run passes, none touches down (1,000 runs: doc/validation.md).
+ * The Monte Carlo's 20 seeds (realistic as shipped: datasheet sensors, the Earth's rate, wheel
+ * friction unknown to the flight software, a 1-um CoM residual with its torque, the drag, the
+ * bearing's torque, the motors' field and dead band; test_monte_carlo runs the SVD-aided EKF) with
+ * the MEKF, and with the SVD-aided EKF in the paper's idealised world named explicitly: every run
+ * passes, none touches down (1,000 runs: doc/validation.md).
  */
-static void test_monte_carlo_realistic(void **state)
+static void test_monte_carlo_mekf_and_ideal(void **state)
 {
-    const char *est[2] = {"svd_ekf", "mekf"};
+    const char *what[2] = {"realistic, mekf", "ideal, svd_ekf"};
+    char path[512];
     char err[256];
     (void)state;
+    (void)snprintf(path, sizeof(path), "%s/monte_carlo.scn", ADCS_SIM_SCENARIOS);
     for (size_t e = 0U; e < 2U; e++) {
         sim_summary_t sum;
-        load_realistic("monte_carlo", est[e]);
+        sim_scenario_default(&sc);
+        assert_int_equal(sim_scenario_load(&sc, path, err, sizeof(err)), 0);
+        if (e == 0U) {
+            assert_int_equal(sim_scenario_set(&sc, "estimator", "mekf", err, sizeof(err)), 0);
+        } else {
+            assert_int_equal(sim_scenario_set(&sc, "setting", "ideal", err, sizeof(err)), 0);
+            assert_int_equal(sim_scenario_set(&sc, "gravity_torque", "off", err, sizeof(err)), 0);
+            assert_int_equal(sim_scenario_set(&sc, "wheel_coulomb_Nm", "0", err, sizeof(err)), 0);
+            assert_int_equal(sim_scenario_set(&sc, "wheel_viscous_Nmsprad", "0", err, sizeof(err)), 0);
+        }
         sc.mc_jobs = 2U;
         assert_int_equal(sim_run(&sc, NULL, &sum, err, sizeof(err)), 0);
-        print_message("realistic monte carlo, %s: %u of %u pass; pointing p50 %.3f p95 %.3f max %.3f deg; "
-                      "touch-downs %d\n",
-                      est[e], sum.mc_pass, sum.mc_runs, sum.mc_point_deg[0], sum.mc_point_deg[1], sum.mc_point_deg[2],
+        print_message("monte carlo, %s: %u of %u pass; pointing p50 %.3f p95 %.3f max %.3f deg; touch-downs %d\n",
+                      what[e], sum.mc_pass, sum.mc_runs, sum.mc_point_deg[0], sum.mc_point_deg[1], sum.mc_point_deg[2],
                       sum.touched_down);
         assert_int_equal(sum.mc_runs, 20U);
         assert_int_equal(sum.mc_pass, 20U);
@@ -534,7 +547,7 @@ int main(void)
         cmocka_unit_test(test_balance),
         cmocka_unit_test(test_masses_moved_by_hand),
         cmocka_unit_test(test_monte_carlo),
-        cmocka_unit_test(test_monte_carlo_realistic),
+        cmocka_unit_test(test_monte_carlo_mekf_and_ideal),
         cmocka_unit_test(test_monte_carlo_turn_on_bias),
         cmocka_unit_test(test_automatic_balancing),
         cmocka_unit_test(test_night_with_the_papers_bias),

@@ -131,7 +131,7 @@ static void test_bad_input_rejected_with_line_and_reason(void **state)
     expect_error("just some text\n", ":1:", "key = value");
     expect_error("event = 10 target 30 30 0\nevent = 5 mode point\n", ":2: event", "time order");
     expect_error("event = 1 target 30 100 0\n", ":1: event", "pitch");
-    expect_error("event = 1 mode safe\n", ":1: event", "standby, rate_damp or point");
+    expect_error("event = 1 mode safe\n", ":1: event", "standby, rate_damp, point or balance");
     expect_error("event = 1 dance\n", ":1: event", "unknown kind");
     expect_error("event = 1 masses 1 2 2000\n", ":1: event", "within +-1000");
     expect_error("event = 1 fault gyro_melts\n", ":1: event", "fault needs");
