@@ -84,9 +84,9 @@ static void move_masses(adcs_t *s, bool all)
 static bool off_balance(const adcs_t *s, bool all)
 {
     const double tol = s->config.balance.tol_m;
-    const adcs_vec3_t r = s->com.r_cm_B_m;
+    const adcs_vec3_t *r = &s->com.r_cm_B_m;
 
-    return (fabs(r.v[0]) > tol) || (fabs(r.v[1]) > tol) || (all && (fabs(r.v[2]) > tol));
+    return (fabs(r->v[0]) > tol) || (fabs(r->v[1]) > tol) || (all && (fabs(r->v[2]) > tol));
 }
 
 /** The gravity torque at level of the estimate, each component weighted by how well it is known, against
