@@ -8,7 +8,12 @@
  * horizontal offset; rolled by phi it is m g (r_y cos phi - r_z sin phi, -r_x cos phi,
  * r_x sin phi), which shows the vertical one too, and the second roll hands back to the
  * table the momentum the first stored in the wheels (an air-bearing table cannot dump it). After the level hold it moves the fine masses against the
- * horizontal estimate if that is beyond tol_m; after the two rolls, against the whole
+ * horizontal estimate if it is beyond tol_m, and against the vertical one too, as far as it is
+ * known (r_z r_z^2 / (r_z^2 + P_zz)), when that puts the CoM above the rotation centre by more
+ * than tol_m (the level hold sees the vertical offset only through the table's small motions,
+ * but a top-heavy table is an inverted pendulum whose motions show it soon, and rolling it
+ * would fill the wheels; a bottom-heavy table's is found by the rolls); after the two rolls,
+ * against the whole
  * estimate if any component is; else the table is balanced: health BALANCED, mode POINT
  * holding level. A move sets the masses' targets (the output's masses_target_B_mm, which the
  * masses then follow: masses_drive), shifts the CoM estimate by it, and waits for the
@@ -53,7 +58,19 @@ static void fail(adcs_t *s)
     s->bal_failed = true;
 }
 
-/** Move the masses against the estimate's components (the vertical one only when `all`). */
+/** The vertical component of the estimate weighted by how well it is known, r r^2 / (r^2 + P) [m]: what the
+ *  level hold, which sees it only through the table's small motions, has learnt of it. */
+static double known_vertical_m(const adcs_t *s)
+{
+    double r = s->com.r_cm_B_m.v[2];
+    double r2 = r * r;
+    double denom = r2 + s->com.P_m2.m[2][2];
+
+    return (denom > 0.0) ? ((r * r2) / denom) : 0.0;
+}
+
+/** Move the masses against the estimate (after the level hold, its vertical component only for a top-heavy
+ *  table, as far as it is known). */
 static void move_masses(adcs_t *s, bool all)
 {
     const adcs_balance_config_t *c = &s->config.balance;
@@ -63,7 +80,8 @@ static void move_masses(adcs_t *s, bool all)
     double longest = 0.0;
 
     if (!all) {
-        d.v[2] = 0.0;
+        double kz = known_vertical_m(s);
+        d.v[2] = (kz < -c->tol_m) ? (d.v[2] * (kz / s->com.r_cm_B_m.v[2])) : 0.0;
     }
     total = adcs_vec3_add(s->masses_B_mm, d);
     for (size_t i = 0U; i < 3U; i++) {
@@ -105,7 +123,7 @@ static void decide(adcs_t *s)
 
     s->bal_timer_s = 0.0;
     if (s->bal_phase == BAL_LEVEL) {
-        if (off_balance(s, false)) {
+        if (off_balance(s, false) || (known_vertical_m(s) < -c->tol_m)) {
             move_masses(s, false);
         } else {
             s->bal_phase = BAL_ROLL;

@@ -407,9 +407,9 @@ static int observe_balance(void *ctx, const sim_plant_t *plant, const adcs_t *a,
 }
 
 /*
- * Automatic balancing (auto_balance.scn): from (60, 60, 200) um on the realistic table the
- * executive balances by itself to a true residual within 1 um, the table never touching down,
- * and ends in POINT holding level with health BALANCED. From (250, 0, 0) um, whose gravity
+ * Automatic balancing (auto_balance.scn): from (60, 60, 200) um on the realistic table, and from
+ * the top-heavy (-60, 60, -200) um, the executive balances by itself to a true residual within
+ * 1 um, the table never touching down, and ends in POINT holding level with health BALANCED. From (250, 0, 0) um, whose gravity
  * torque (0.055 N m) is beyond what the wheels hold, it says so (BALANCE_FAILED) and goes to
  * SAFE before any touch-down (1,000 runs over offsets up to (60, 60, 200) um: doc/validation.md).
  */
@@ -433,6 +433,18 @@ static void test_automatic_balancing(void **state)
     assert_int_equal(sum.final_mode, ADCS_MODE_POINT);
     assert_true(o.t_balanced_s > 0.0);
     assert_true(o.t_failed_s < 0.0);
+    /* top-heavy: an inverted pendulum six times stiffer than the PD's K_p, its vertical offset moved
+     * from the level hold (rolling it first filled the wheels in 2 of 1,000 runs) */
+    o = (balance_obs_t){-1.0, -1.0, -1.0};
+    sim_scenario_default(&sc);
+    assert_int_equal(sim_scenario_load(&sc, path, err, sizeof(err)), 0);
+    assert_int_equal(sim_scenario_set(&sc, "com_offset_um", "-60 60 -200", err, sizeof(err)), 0);
+    assert_int_equal(sim_run_observed(&sc, NULL, &sum, observe_balance, &o, err, sizeof(err)), 0);
+    print_message("balancing from (-60, 60, -200) um: residual %.3f um, balanced at %.0f s, wheels <= %.0f RPM\n",
+                  sum.com_residual_um, o.t_balanced_s, sum.max_wheel_rpm);
+    assert_true(sum.com_residual_um <= 1.0);
+    assert_int_equal(sum.touched_down, 0);
+    assert_true(o.t_balanced_s > 0.0);
     /* too large for the wheels */
     o = (balance_obs_t){-1.0, -1.0, -1.0};
     sim_scenario_default(&sc);
