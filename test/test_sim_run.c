@@ -293,14 +293,21 @@ static void test_monte_carlo(void **state)
     assert_true(replay.max_point_err_deg > 0.1);
 }
 
-/** A shipped scenario into sc, in the realistic setting, with the given estimator. */
-static void load_realistic(const char *name, const char *estimator)
+/** A shipped scenario into sc, as it is. */
+static void load_shipped(const char *name)
 {
     char path[512];
     char err[256];
     (void)snprintf(path, sizeof(path), "%s/%s.scn", ADCS_SIM_SCENARIOS, name);
     sim_scenario_default(&sc);
     assert_int_equal(sim_scenario_load(&sc, path, err, sizeof(err)), 0);
+}
+
+/** A shipped scenario into sc, in the realistic setting, with the given estimator. */
+static void load_realistic(const char *name, const char *estimator)
+{
+    char err[256];
+    load_shipped(name);
     assert_int_equal(sim_scenario_set(&sc, "setting", "realistic", err, sizeof(err)), 0);
     assert_int_equal(sim_scenario_set(&sc, "estimator", estimator, err, sizeof(err)), 0);
 }
@@ -315,14 +322,11 @@ static void load_realistic(const char *name, const char *estimator)
 static void test_monte_carlo_mekf_and_ideal(void **state)
 {
     const char *what[2] = {"realistic, mekf", "ideal, svd_ekf"};
-    char path[512];
     char err[256];
     (void)state;
-    (void)snprintf(path, sizeof(path), "%s/monte_carlo.scn", ADCS_SIM_SCENARIOS);
     for (size_t e = 0U; e < 2U; e++) {
         sim_summary_t sum;
-        sim_scenario_default(&sc);
-        assert_int_equal(sim_scenario_load(&sc, path, err, sizeof(err)), 0);
+        load_shipped("monte_carlo");
         if (e == 0U) {
             assert_int_equal(sim_scenario_set(&sc, "estimator", "mekf", err, sizeof(err)), 0);
         } else {
@@ -352,14 +356,11 @@ static void test_monte_carlo_mekf_and_ideal(void **state)
 static void test_monte_carlo_turn_on_bias(void **state)
 {
     const char *est[2] = {"svd_ekf", "mekf"};
-    char path[512];
     char err[256];
     (void)state;
-    (void)snprintf(path, sizeof(path), "%s/turn_on.scn", ADCS_SIM_SCENARIOS);
     for (size_t e = 0U; e < 2U; e++) {
         sim_summary_t sum;
-        sim_scenario_default(&sc);
-        assert_int_equal(sim_scenario_load(&sc, path, err, sizeof(err)), 0);
+        load_shipped("turn_on");
         assert_int_equal(sim_scenario_set(&sc, "estimator", est[e], err, sizeof(err)), 0);
         sc.mc_jobs = 2U;
         assert_int_equal(sim_run(&sc, NULL, &sum, err, sizeof(err)), 0);
@@ -371,8 +372,7 @@ static void test_monte_carlo_turn_on_bias(void **state)
         assert_int_equal(sum.touched_down, 0);
     }
     /* the same without the calibration: the bias is beyond the tracker */
-    sim_scenario_default(&sc);
-    assert_int_equal(sim_scenario_load(&sc, path, err, sizeof(err)), 0);
+    load_shipped("turn_on");
     assert_int_equal(sim_scenario_set(&sc, "gyro_cal_s", "0", err, sizeof(err)), 0);
     sc.mc_runs = 4U;
     {
@@ -415,14 +415,11 @@ static int observe_balance(void *ctx, const sim_plant_t *plant, const adcs_t *a,
  */
 static void test_automatic_balancing(void **state)
 {
-    char path[512];
     char err[256];
     sim_summary_t sum;
     balance_obs_t o = {-1.0, -1.0, -1.0};
     (void)state;
-    (void)snprintf(path, sizeof(path), "%s/auto_balance.scn", ADCS_SIM_SCENARIOS);
-    sim_scenario_default(&sc);
-    assert_int_equal(sim_scenario_load(&sc, path, err, sizeof(err)), 0);
+    load_shipped("auto_balance");
     assert_int_equal(sim_run_observed(&sc, NULL, &sum, observe_balance, &o, err, sizeof(err)), 0);
     print_message("balancing from (60, 60, 200) um: residual %.3f um, balanced at %.0f s, wheels <= %.0f RPM, "
                   "touched down %d\n",
@@ -436,8 +433,7 @@ static void test_automatic_balancing(void **state)
     /* top-heavy: an inverted pendulum six times stiffer than the PD's K_p, its vertical offset moved
      * from the level hold (rolling it first filled the wheels in 2 of 1,000 runs) */
     o = (balance_obs_t){-1.0, -1.0, -1.0};
-    sim_scenario_default(&sc);
-    assert_int_equal(sim_scenario_load(&sc, path, err, sizeof(err)), 0);
+    load_shipped("auto_balance");
     assert_int_equal(sim_scenario_set(&sc, "com_offset_um", "-60 60 -200", err, sizeof(err)), 0);
     assert_int_equal(sim_run_observed(&sc, NULL, &sum, observe_balance, &o, err, sizeof(err)), 0);
     print_message("balancing from (-60, 60, -200) um: residual %.3f um, balanced at %.0f s, wheels <= %.0f RPM\n",
@@ -447,8 +443,7 @@ static void test_automatic_balancing(void **state)
     assert_true(o.t_balanced_s > 0.0);
     /* too large for the wheels */
     o = (balance_obs_t){-1.0, -1.0, -1.0};
-    sim_scenario_default(&sc);
-    assert_int_equal(sim_scenario_load(&sc, path, err, sizeof(err)), 0);
+    load_shipped("auto_balance");
     assert_int_equal(sim_scenario_set(&sc, "com_offset_um", "250 0 0", err, sizeof(err)), 0);
     assert_int_equal(sim_run_observed(&sc, NULL, &sum, observe_balance, &o, err, sizeof(err)), 0);
     print_message("balancing from (250, 0, 0) um: BALANCE_FAILED at %.1f s, SAFE at %.1f s, touched down %d at %.1f s\n",
