@@ -10,10 +10,10 @@
  * table the momentum the first stored in the wheels (an air-bearing table cannot dump it). After the level hold it moves the fine masses against the
  * horizontal estimate if it is beyond tol_m, and against the vertical one too, as far as it is
  * known (r_z r_z^2 / (r_z^2 + P_zz)), when that puts the CoM above the rotation centre by more
- * than tol_m (the level hold sees the vertical offset only through the table's small motions,
- * but a top-heavy table is an inverted pendulum whose motions show it soon, and rolling it
- * would fill the wheels; a bottom-heavy table's is found by the rolls); after the two rolls,
- * against the whole
+ * than the PD holds rolled, its smallest K_p over m g (the level hold sees the vertical offset
+ * only through the table's small motions, but such a table is an inverted pendulum whose
+ * motions show it soon, and rolling it would fill the wheels; a smaller vertical offset is found
+ * by the rolls); after the two rolls, against the whole
  * estimate if any component is; else the table is balanced: health BALANCED, mode POINT
  * holding level. A move sets the masses' targets (the output's masses_target_B_mm, which the
  * masses then follow: masses_drive), shifts the CoM estimate by it, and waits for the
@@ -69,8 +69,24 @@ static double known_vertical_m(const adcs_t *s)
     return (denom > 0.0) ? ((r * r2) / denom) : 0.0;
 }
 
-/** Move the masses against the estimate (after the level hold, its vertical component only for a top-heavy
- *  table, as far as it is known). */
+/** How far above the rotation centre the CoM may be for the PD to hold the table rolled: its smallest K_p over
+ *  m g [m] (beyond it the table is an inverted pendulum stiffer than the PD). */
+static double top_heavy_limit_m(const adcs_t *s)
+{
+    const adcs_vec3_t *kp = &s->config.pd.kp_Nm_per_rad;
+
+    return fmin(fmin(kp->v[0], kp->v[1]), kp->v[2]) / (s->config.com.mass_kg * s->config.com.g_mps2);
+}
+
+/** Whether the level hold moves the vertical offset too: the estimate, weighted by how well it is known,
+ *  puts the CoM above the centre by more than the PD holds rolled. */
+static bool too_top_heavy(const adcs_t *s)
+{
+    return known_vertical_m(s) < -top_heavy_limit_m(s);
+}
+
+/** Move the masses against the estimate (after the level hold, its vertical component only for a table too
+ *  top-heavy to roll, as far as it is known). */
 static void move_masses(adcs_t *s, bool all)
 {
     const adcs_balance_config_t *c = &s->config.balance;
@@ -80,8 +96,7 @@ static void move_masses(adcs_t *s, bool all)
     double longest = 0.0;
 
     if (!all) {
-        double kz = known_vertical_m(s);
-        d.v[2] = (kz < -c->tol_m) ? (d.v[2] * (kz / s->com.r_cm_B_m.v[2])) : 0.0;
+        d.v[2] = too_top_heavy(s) ? (d.v[2] * (known_vertical_m(s) / s->com.r_cm_B_m.v[2])) : 0.0;
     }
     total = adcs_vec3_add(s->masses_B_mm, d);
     for (size_t i = 0U; i < 3U; i++) {
@@ -123,7 +138,7 @@ static void decide(adcs_t *s)
 
     s->bal_timer_s = 0.0;
     if (s->bal_phase == BAL_LEVEL) {
-        if (off_balance(s, false) || (known_vertical_m(s) < -c->tol_m)) {
+        if (off_balance(s, false) || too_top_heavy(s)) {
             move_masses(s, false);
         } else {
             s->bal_phase = BAL_ROLL;
