@@ -93,17 +93,25 @@ static void test_paper_offset_estimated_while_tilting(void **state)
         adcs_vec3_t t_true = adcs_vec3_scale(adcs_vec3_cross(r_true, u), 22.61 * 9.80665);
         assert_vec3_close(t, t_true, 5e-4);
     }
-    /* the masses moved by the recommendation: the estimate follows to the rotation centre,
-     * the covariance stays; a move beyond 1 m or a NaN changes nothing */
+    /* the masses moved by the recommendation: the estimate follows to the rotation centre, the
+     * variance of each axis grows by (move_sigma_frac times its shift)^2 and nothing else changes in
+     * the covariance; a move beyond 1 m or a NaN changes nothing */
     {
         adcs_com_t before = com;
         adcs_vec3_t d = adcs_com_balance_mm(&com);
+        size_t j;
         assert_status(adcs_com_masses_moved(&com, adcs_vec3(NAN, 0.0, 0.0)), ADCS_ERR_NANINF);
         assert_status(adcs_com_masses_moved(&com, adcs_vec3(0.0, 0.0, 1001.0)), ADCS_ERR_RANGE);
         assert_memory_equal(&before, &com, sizeof(com));
         assert_status(adcs_com_masses_moved(&com, d), ADCS_OK);
         assert_vec3_close(com.r_cm_B_m, adcs_vec3(0.0, 0.0, 0.0), 1e-18);
-        assert_memory_equal(&before.P_m2, &com.P_m2, sizeof(com.P_m2));
+        for (i = 0U; i < 3U; i++) {
+            double grown = 0.2 * before.r_cm_B_m.v[i]; /* the default 20 % of the shift, -r */
+            for (j = 0U; j < 3U; j++) {
+                double expect = before.P_m2.m[i][j] + ((i == j) ? (grown * grown) : 0.0);
+                assert_close(com.P_m2.m[i][j], expect, 1e-12 * fabs(expect));
+            }
+        }
     }
 }
 
