@@ -16,9 +16,9 @@
  * by the rolls); after the two rolls, against the whole
  * estimate if any component is; else the table is balanced: health BALANCED, mode POINT
  * holding level. A move sets the masses' targets (the output's masses_target_B_mm, which the
- * masses then follow: masses_drive), shifts the CoM estimate by it, and waits for the
- * masses at their speed (the CoM estimator skips meanwhile: the torque it would see is the
- * masses' in motion); then the level hold again. It fails, to SAFE with health
+ * masses then follow: masses_drive), widens the CoM covariance by it, moves the CoM estimate
+ * with the masses as they go (modelled at their speed), and waits for them (the CoM estimator
+ * skips meanwhile: the torque it would see is the masses' in motion); then the level hold again. It fails, to SAFE with health
  * BALANCE_FAILED, when the estimated gravity torque at a decision exceeds max_torque_fraction
  * of the wheels' limit (the wheels would not hold the table long), when a move would take a
  * mass beyond its travel, or after max_moves moves.
@@ -103,7 +103,7 @@ static void move_masses(adcs_t *s, bool all)
         within = within && (fabs(total.v[i]) <= s->config.limits.masses_travel_mm);
         longest = fmax(longest, fabs(d.v[i]));
     }
-    if (!within || (s->bal_moves >= c->max_moves) || (adcs_com_masses_moved(&s->com, d) != ADCS_OK)) {
+    if (!within || (s->bal_moves >= c->max_moves) || (adcs_com_move_started(&s->com, d) != ADCS_OK)) {
         fail(s);
     } else {
         s->masses_B_mm = total;
@@ -157,10 +157,26 @@ static void decide(adcs_t *s)
     }
 }
 
+/** The motorised masses' modelled motion over dt [s], toward their targets at their speed; the CoM estimate
+ *  moves with them (so that what is fed forward is where they are, not where they go). */
+static void step_masses(adcs_t *s, double dt)
+{
+    const double most_mm = s->config.balance.masses_speed_mmps * dt;
+    adcs_vec3_t step = adcs_vec3(0.0, 0.0, 0.0);
+
+    for (size_t i = 0U; i < 3U; i++) {
+        step.v[i] = fmax(-most_mm, fmin(most_mm, s->masses_B_mm.v[i] - s->masses_at_B_mm.v[i]));
+    }
+    if ((adcs_vec3_norm(step) > 0.0) && (adcs_com_masses_stepped(&s->com, step) == ADCS_OK)) {
+        s->masses_at_B_mm = adcs_vec3_add(s->masses_at_B_mm, step);
+    }
+}
+
 void adcs_balance_step(adcs_t *s, double dt)
 {
     bool reached = (s->slew_w_radps == 0.0) && (adcs_quat_angle_between(s->q_cmd_RN, s->q_target_RN) == 0.0);
 
+    step_masses(s, dt);
     if ((s->mode == ADCS_MODE_BALANCE) && !s->bal_failed && s->estimate_ok) {
         if (s->bal_phase == BAL_START) {
             /* level at the estimate's yaw, at once: an unbalanced table cannot wait for a slew (the CoM

@@ -156,7 +156,8 @@ adcs_vec3_t adcs_com_balance_mm(const adcs_com_t *self)
     return d;
 }
 
-adcs_status_t adcs_com_masses_moved(adcs_com_t *self, adcs_vec3_t d_mm)
+/** Whether a move can be taken: the status of its checks. */
+static adcs_status_t check_move(const adcs_com_t *self, adcs_vec3_t d_mm)
 {
     adcs_status_t st = ADCS_OK;
 
@@ -169,12 +170,47 @@ adcs_status_t adcs_com_masses_moved(adcs_com_t *self, adcs_vec3_t d_mm)
     } else if ((fabs(d_mm.v[0]) > 1e3) || (fabs(d_mm.v[1]) > 1e3) || (fabs(d_mm.v[2]) > 1e3)) {
         st = ADCS_ERR_RANGE;
     } else {
-        adcs_vec3_t shift_m = adcs_vec3_scale(d_mm, 1e-3 * self->config.balance_mass_kg / self->config.mass_kg);
-        self->r_cm_B_m = adcs_vec3_add(self->r_cm_B_m, shift_m);
+        /* valid */
+    }
+    return st;
+}
+
+/** The CoM's shift [m] for a move of the masses by d_mm [mm]. */
+static adcs_vec3_t shift_of(const adcs_com_t *self, adcs_vec3_t d_mm)
+{
+    return adcs_vec3_scale(d_mm, 1e-3 * self->config.balance_mass_kg / self->config.mass_kg);
+}
+
+adcs_status_t adcs_com_move_started(adcs_com_t *self, adcs_vec3_t d_mm)
+{
+    adcs_status_t st = check_move(self, d_mm);
+
+    if (st == ADCS_OK) {
+        adcs_vec3_t shift_m = shift_of(self, d_mm);
         for (size_t i = 0U; i < 3U; i++) {
             double s = self->config.move_sigma_frac * shift_m.v[i];
             self->P_m2.m[i][i] += s * s;
         }
+    }
+    return st;
+}
+
+adcs_status_t adcs_com_masses_stepped(adcs_com_t *self, adcs_vec3_t step_mm)
+{
+    adcs_status_t st = check_move(self, step_mm);
+
+    if (st == ADCS_OK) {
+        self->r_cm_B_m = adcs_vec3_add(self->r_cm_B_m, shift_of(self, step_mm));
+    }
+    return st;
+}
+
+adcs_status_t adcs_com_masses_moved(adcs_com_t *self, adcs_vec3_t d_mm)
+{
+    adcs_status_t st = adcs_com_move_started(self, d_mm);
+
+    if (st == ADCS_OK) {
+        st = adcs_com_masses_stepped(self, d_mm);
     }
     return st;
 }

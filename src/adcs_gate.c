@@ -121,6 +121,7 @@ static adcs_cmd_result_t gate_masses(adcs_t *s, adcs_vec3_t d_mm)
         r = ADCS_CMD_REJ_MASSES_RANGE;
     } else {
         s->masses_B_mm = total;
+        s->masses_at_B_mm = adcs_vec3_add(s->masses_at_B_mm, d_mm); /* moved by hand, already */
     }
     return r;
 }

@@ -113,6 +113,25 @@ static void test_paper_offset_estimated_while_tilting(void **state)
             }
         }
     }
+    /* a motorised move: its start widens the covariance as above and leaves the estimate; its steps
+     * move the estimate and leave the covariance; the two together are the move by hand */
+    {
+        adcs_com_t by_hand = com;
+        adcs_com_t motor = com;
+        adcs_vec3_t d = adcs_vec3(3.0, -2.0, 1.0);
+        assert_status(adcs_com_masses_moved(&by_hand, d), ADCS_OK);
+        assert_status(adcs_com_move_started(&motor, d), ADCS_OK);
+        assert_memory_equal(&motor.r_cm_B_m, &com.r_cm_B_m, sizeof(com.r_cm_B_m));
+        assert_memory_equal(&motor.P_m2, &by_hand.P_m2, sizeof(com.P_m2));
+        assert_status(adcs_com_masses_stepped(&motor, adcs_vec3(1.0, -1.0, 0.5)), ADCS_OK);
+        assert_status(adcs_com_masses_stepped(&motor, adcs_vec3(2.0, -1.0, 0.5)), ADCS_OK);
+        assert_vec3_close(motor.r_cm_B_m, by_hand.r_cm_B_m, 1e-20);
+        assert_memory_equal(&motor.P_m2, &by_hand.P_m2, sizeof(com.P_m2));
+        assert_status(adcs_com_masses_stepped(&motor, adcs_vec3(NAN, 0.0, 0.0)), ADCS_ERR_NANINF);
+        assert_status(adcs_com_move_started(&motor, adcs_vec3(0.0, 1001.0, 0.0)), ADCS_ERR_RANGE);
+        assert_status(adcs_com_masses_stepped(NULL, d), ADCS_ERR_NULL);
+        assert_memory_equal(&motor.P_m2, &by_hand.P_m2, sizeof(com.P_m2));
+    }
 }
 
 /*

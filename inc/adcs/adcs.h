@@ -366,9 +366,13 @@ typedef struct {
     double stamp_cand_s[5];        /**< [s] the offset its out-of-window stamps show in a row */
     double stamp_last_s[5];        /**< [s] its last out-of-window stamp (a repeated stamp is not a new sample) */
     uint32_t stamp_run[5];         /**< how many such stamps in a row */
+    uint32_t cal_n;                /**< the turn-on calibration window's gyro samples (0: no window open) */
     double safe_clear_s;           /**< [s] in SAFE: how long no SAFE cause has held */
     double no_tach_s;              /**< [s] since the last valid tachometer sample (wheel_radps carried forward) */
-    adcs_vec3_t masses_B_mm;       /**< [mm] the balance masses' accepted moves since init, summed per body axis */
+    adcs_vec3_t masses_B_mm;       /**< [mm] the balance masses' accepted moves since init, summed per body axis:
+                                        where they are driven */
+    adcs_vec3_t masses_at_B_mm;    /**< [mm] where they are, as modelled: toward masses_B_mm at the balance
+                                        config's speed (a move by hand, at once); the CoM estimate moves with it */
     double bal_timer_s;            /**< [s] BALANCE: time held in the phase (< 0: the masses still moving) */
     uint32_t bal_phase;            /**< BALANCE's phase (adcs_balance.c) */
     uint32_t bal_moves;            /**< the mass moves BALANCE has commanded since init */
@@ -378,7 +382,6 @@ typedef struct {
     adcs_vec3_t cal_accel0_B_mps2; /**< [m/s^2] the accelerometer's sample at the window's start (the rest test) */
     adcs_vec3_t cal_mag0_B_nT;     /**< [nT] the magnetometer's sample there */
     double cal_window_s;           /**< [s] the window's length so far */
-    uint32_t cal_n;                /**< the gyro samples in it (0: no window open) */
     double slew_rate_radps;        /**< [rad/s] current slew rate limit */
     adcs_quat_t q_target_RN;       /**< commanded target */
     adcs_quat_t q_cmd_RN;          /**< slew set point */

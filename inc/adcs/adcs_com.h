@@ -129,6 +129,25 @@ adcs_vec3_t adcs_com_balance_mm(const adcs_com_t *self);
  */
 adcs_status_t adcs_com_masses_moved(adcs_com_t *self, adcs_vec3_t d_mm);
 
+/**
+ * @brief A motorised move of the masses by d_mm begins: the covariance grows as for
+ *        adcs_com_masses_moved(), the estimate does not move yet (adcs_com_masses_stepped()
+ *        moves it with the masses).
+ * @param[in,out] self estimator; untouched on failure
+ * @param[in]     d_mm the whole move [mm], |component| <= 1e3
+ * @return ADCS_OK; ADCS_ERR_NULL; ADCS_ERR_NOT_INIT; ADCS_ERR_NANINF; ADCS_ERR_RANGE
+ */
+adcs_status_t adcs_com_move_started(adcs_com_t *self, adcs_vec3_t d_mm);
+
+/**
+ * @brief The masses made one step of a motorised move: the estimate moves with them, by
+ *        (m_b / M) step, the covariance unchanged.
+ * @param[in,out] self    estimator; untouched on failure
+ * @param[in]     step_mm how far each mass moved [mm], |component| <= 1e3
+ * @return ADCS_OK; ADCS_ERR_NULL; ADCS_ERR_NOT_INIT; ADCS_ERR_NANINF; ADCS_ERR_RANGE
+ */
+adcs_status_t adcs_com_masses_stepped(adcs_com_t *self, adcs_vec3_t step_mm);
+
 #ifdef __cplusplus
 }
 #endif
