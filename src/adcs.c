@@ -191,13 +191,14 @@ static void apply_gyro_calibration(adcs_t *s)
  * rate is removed, an attitude estimate to remove it with) and sums the gyro less the Earth's
  * rate; after duration_s it closes on such a step: if the accelerometer's and the magnetometer's
  * samples lie within rest_tol_rad of the ones at its opening the table was at rest and the mean is
- * the turn-on bias, else a new window opens. Leaving STANDBY drops an open window.
+ * the turn-on bias, else a new window opens. Leaving STANDBY drops an open window. g is this
+ * step's gyro less the Earth's rate [rad/s] (gyro_less_earth_rate).
  */
-static void calibrate_gyro(adcs_t *s, const adcs_input_t *raw, const bool *valid, double dt)
+static void calibrate_gyro(adcs_t *s, const adcs_input_t *raw, adcs_vec3_t g, const bool *valid, double dt)
 {
     const adcs_gyro_cal_config_t *c = &s->config.gyro_cal;
-    bool all = valid[S_GYRO] && valid[S_ACCEL] && valid[S_MAG] && (s->estimate_ok || !(s->config.earth_rate_radps > 0.0));
-    adcs_vec3_t g = gyro_less_earth_rate(s, raw->gyro_B_radps);
+    bool all = valid[S_GYRO] && valid[S_ACCEL] && valid[S_MAG] &&
+               (s->estimate_ok || !(s->config.earth_rate_radps > 0.0));
 
     if (!(c->duration_s > 0.0) || s->gyro_calibrated || (s->mode != ADCS_MODE_STANDBY)) {
         s->cal_n = 0U;
@@ -250,13 +251,15 @@ static void step_body(adcs_t *s, const adcs_input_t *raw, double dt, adcs_output
     bool valid[N_SENSORS];
     adcs_wheels_cmd_t cmd;
     adcs_vec3_t rate;
+    adcs_vec3_t gyro;
     adcs_input_t corrected = *raw;
     const adcs_input_t *in = &corrected;
     bool estimated = !s->have_time || ((raw->t_s - s->t_last_est_s) >= (s->config.estimator_period_s - 1e-9));
 
     validate_inputs(s, raw, valid);
-    calibrate_gyro(s, raw, valid, dt);
-    corrected.gyro_B_radps = adcs_vec3_sub(gyro_less_earth_rate(s, raw->gyro_B_radps), s->gyro_cal_B_radps);
+    gyro = gyro_less_earth_rate(s, raw->gyro_B_radps);
+    calibrate_gyro(s, raw, gyro, valid, dt);
+    corrected.gyro_B_radps = adcs_vec3_sub(gyro, s->gyro_cal_B_radps);
     if (valid[S_WHEEL] && valid[S_GYRO]) {
         (void)adcs_wheels_observe(&s->wheels, s->wheel_radps, in->gyro_B_radps, dt);
     } else {

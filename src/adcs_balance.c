@@ -4,23 +4,31 @@
  *
  * The executive points the table through three attitudes, each held once the slew has reached
  * it while the CoM estimator learns: level (the current yaw) for hold_s, then rolled by
- * +tilt_rad and by -tilt_rad for roll_hold_s each. Level, gravity's torque m g (r_y, -r_x, 0) shows the
- * horizontal offset; rolled by phi it is m g (r_y cos phi - r_z sin phi, -r_x cos phi,
- * r_x sin phi), which shows the vertical one too, and the second roll hands back to the
- * table the momentum the first stored in the wheels (an air-bearing table cannot dump it). After the level hold it moves the fine masses against the
- * horizontal estimate if it is beyond tol_m, and against the vertical one too, as far as it is
- * known (r_z r_z^2 / (r_z^2 + P_zz)), when that puts the CoM above the rotation centre by more
- * than the PD holds rolled, its smallest K_p over m g (the level hold sees the vertical offset
- * only through the table's small motions, but such a table is an inverted pendulum whose
- * motions show it soon, and rolling it would fill the wheels; a smaller vertical offset is found
- * by the rolls); after the two rolls, against the whole
- * estimate if any component is; else the table is balanced: health BALANCED, mode POINT
- * holding level. A move sets the masses' targets (the output's masses_target_B_mm, which the
- * masses then follow: masses_drive), widens the CoM covariance by it, moves the CoM estimate
- * with the masses as they go (modelled at their speed), and waits for them (the CoM estimator
- * skips meanwhile: the torque it would see is the masses' in motion); then the level hold again. It fails, to SAFE with health
- * BALANCE_FAILED, when the estimated gravity torque at a decision exceeds max_torque_fraction
- * of the wheels' limit (the wheels would not hold the table long), when a move would take a
+ * +tilt_rad and by -tilt_rad for roll_hold_s each. Level, gravity's torque m g (r_y, -r_x, 0)
+ * shows the horizontal offset; rolled by phi it is m g (r_y cos phi - r_z sin phi,
+ * -r_x cos phi, r_x sin phi), which shows the vertical one too, and the second roll hands back
+ * to the table the momentum the first stored in the wheels (an air-bearing table cannot dump it).
+ *
+ * After the level hold the executive moves the fine masses against the horizontal estimate if
+ * it is beyond tol_m, and against the vertical one too, as far as it is known
+ * (adcs_com_offset_known), when that puts the CoM above the rotation centre by more than the PD
+ * holds rolled, its smallest K_p over m g (such a table is an inverted pendulum whose small
+ * motions show the offset at level, and rolling it would fill the wheels; a smaller vertical
+ * offset is found by the rolls). After the two rolls it moves them against the whole estimate
+ * if any component is beyond tol_m; else the table is balanced: health BALANCED, mode POINT
+ * holding level.
+ *
+ * A move sets the masses' targets (the output's masses_target_B_mm, which the masses follow:
+ * masses_drive) and widens the CoM covariance by it (adcs_com_move_started); the CoM estimate
+ * then moves with the masses as the executive models them, toward their targets at their
+ * speed (adcs_t.masses_at_B_mm, adcs_com_masses_stepped), and the executive waits for them
+ * (the CoM estimator skips meanwhile: the torque it would see is the masses' in motion); then
+ * the level hold again.
+ *
+ * It fails, to SAFE with health BALANCE_FAILED: when the gravity torque at level of the
+ * estimate as far as it is known exceeds max_torque_fraction of the wheels' limit (they would
+ * not hold the table long), when the attitude error from a reached set point passes
+ * max_error_rad (they do not hold it now; not while the masses move), when a move would take a
  * mass beyond its travel, or after max_moves moves.
  */
 #include "adcs_exec.h"
@@ -58,15 +66,11 @@ static void fail(adcs_t *s)
     s->bal_failed = true;
 }
 
-/** The vertical component of the estimate weighted by how well it is known, r r^2 / (r^2 + P) [m]: what the
- *  level hold, which sees it only through the table's small motions, has learnt of it. */
+/** The vertical component of the estimate as far as it is known [m]: what the level hold, which sees it
+ *  only through the table's small motions, has learnt of it. */
 static double known_vertical_m(const adcs_t *s)
 {
-    double r = s->com.r_cm_B_m.v[2];
-    double r2 = r * r;
-    double denom = r2 + s->com.P_m2.m[2][2];
-
-    return (denom > 0.0) ? ((r * r2) / denom) : 0.0;
+    return adcs_com_offset_known(&s->com).v[2];
 }
 
 /** How far above the rotation centre the CoM may be for the PD to hold the table rolled: its smallest K_p over
@@ -92,18 +96,18 @@ static void move_masses(adcs_t *s, bool all)
     const adcs_balance_config_t *c = &s->config.balance;
     adcs_vec3_t d = adcs_com_balance_mm(&s->com);
     adcs_vec3_t total;
-    bool within = true;
     double longest = 0.0;
 
     if (!all) {
+        /* (too_top_heavy: r_z is not zero) */
         d.v[2] = too_top_heavy(s) ? (d.v[2] * (known_vertical_m(s) / s->com.r_cm_B_m.v[2])) : 0.0;
     }
     total = adcs_vec3_add(s->masses_B_mm, d);
     for (size_t i = 0U; i < 3U; i++) {
-        within = within && (fabs(total.v[i]) <= s->config.limits.masses_travel_mm);
         longest = fmax(longest, fabs(d.v[i]));
     }
-    if (!within || (s->bal_moves >= c->max_moves) || (adcs_com_move_started(&s->com, d) != ADCS_OK)) {
+    if (!adcs_gate_masses_within_travel(s, total) || (s->bal_moves >= c->max_moves) ||
+        (adcs_com_move_started(&s->com, d) != ADCS_OK)) {
         fail(s);
     } else {
         s->masses_B_mm = total;
@@ -164,20 +168,22 @@ static void step_masses(adcs_t *s, double dt)
     const double most_mm = s->config.balance.masses_speed_mmps * dt;
     adcs_vec3_t step = adcs_vec3(0.0, 0.0, 0.0);
 
+    bool moving = false;
+
     for (size_t i = 0U; i < 3U; i++) {
         step.v[i] = fmax(-most_mm, fmin(most_mm, s->masses_B_mm.v[i] - s->masses_at_B_mm.v[i]));
+        moving = moving || (step.v[i] != 0.0);
     }
-    if ((adcs_vec3_norm(step) > 0.0) && (adcs_com_masses_stepped(&s->com, step) == ADCS_OK)) {
+    if (moving && (adcs_com_masses_stepped(&s->com, step) == ADCS_OK)) {
         s->masses_at_B_mm = adcs_vec3_add(s->masses_at_B_mm, step);
     }
 }
 
 void adcs_balance_step(adcs_t *s, double dt)
 {
-    bool reached = (s->slew_w_radps == 0.0) && (adcs_quat_angle_between(s->q_cmd_RN, s->q_target_RN) == 0.0);
-
     step_masses(s, dt);
     if ((s->mode == ADCS_MODE_BALANCE) && !s->bal_failed && s->estimate_ok) {
+        bool reached = (s->slew_w_radps == 0.0) && (adcs_quat_angle_between(s->q_cmd_RN, s->q_target_RN) == 0.0);
         if (s->bal_phase == BAL_START) {
             /* level at the estimate's yaw, at once: an unbalanced table cannot wait for a slew (the CoM
              * estimator learns nothing while the set point accelerates) */

@@ -130,18 +130,27 @@ adcs_vec3_t adcs_com_torque(const adcs_com_t *self, adcs_vec3_t u_down_B)
     return t;
 }
 
-adcs_vec3_t adcs_com_torque_known(const adcs_com_t *self, adcs_vec3_t u_down_B)
+adcs_vec3_t adcs_com_offset_known(const adcs_com_t *self)
 {
-    adcs_vec3_t t = adcs_vec3(0.0, 0.0, 0.0);
+    adcs_vec3_t r = adcs_vec3(0.0, 0.0, 0.0);
 
     if ((self != NULL) && self->ready) {
-        adcs_vec3_t r;
         for (size_t i = 0U; i < 3U; i++) {
             double e2 = self->r_cm_B_m.v[i] * self->r_cm_B_m.v[i];
             double d = e2 + self->P_m2.m[i][i];
             r.v[i] = (d > 0.0) ? (self->r_cm_B_m.v[i] * (e2 / d)) : 0.0;
         }
-        t = adcs_vec3_scale(adcs_vec3_cross(r, u_down_B), self->config.mass_kg * self->config.g_mps2);
+    }
+    return r;
+}
+
+adcs_vec3_t adcs_com_torque_known(const adcs_com_t *self, adcs_vec3_t u_down_B)
+{
+    adcs_vec3_t t = adcs_vec3(0.0, 0.0, 0.0);
+
+    if ((self != NULL) && self->ready) {
+        t = adcs_vec3_scale(adcs_vec3_cross(adcs_com_offset_known(self), u_down_B),
+                            self->config.mass_kg * self->config.g_mps2);
     }
     return t;
 }

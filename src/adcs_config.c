@@ -106,9 +106,10 @@ const char *adcs_config_field_name(adcs_config_field_t field)
 static bool balance_ok(const adcs_balance_config_t *b, const adcs_limits_t *l)
 {
     return (b->tilt_rad > 0.0) && (b->tilt_rad <= l->max_target_tilt_rad) && (b->hold_s > 0.0) &&
-           (b->hold_s <= 3600.0) && (b->roll_hold_s > 0.0) && (b->roll_hold_s <= 3600.0) && (b->tol_m > 0.0) && (b->tol_m <= 1e-3) && (b->masses_speed_mmps > 0.0) &&
-           (b->masses_speed_mmps <= 1e3) && (b->settle_s >= 0.0) && (b->settle_s <= 3600.0) &&
-           (b->max_torque_fraction > 0.0) && (b->max_torque_fraction <= 1.0) && (b->max_error_rad > 0.0) && (b->max_error_rad <= ADCS_PI) &&
+           (b->hold_s <= 3600.0) && (b->roll_hold_s > 0.0) && (b->roll_hold_s <= 3600.0) && (b->tol_m > 0.0) &&
+           (b->tol_m <= 1e-3) && (b->masses_speed_mmps > 0.0) && (b->masses_speed_mmps <= 1e3) &&
+           (b->settle_s >= 0.0) && (b->settle_s <= 3600.0) && (b->max_torque_fraction > 0.0) &&
+           (b->max_torque_fraction <= 1.0) && (b->max_error_rad > 0.0) && (b->max_error_rad <= ADCS_PI) &&
            (b->max_moves >= 1U);
 }
 
@@ -142,7 +143,8 @@ static adcs_status_t check_own(const adcs_config_t *c, adcs_config_field_t *bad)
                !adcs_isfinite(c->sigma_grav_dir_rad)) {
         st = ADCS_ERR_RANGE;
         *bad = ADCS_CFG_SIGMA_DIRECTIONS;
-    } else if (!adcs_array_isfinite(lim, 13U) || !(l->masses_travel_mm > 0.0) || !(l->masses_travel_mm <= 1000.0) || !(l->gyro_max_radps > 0.0) || !(l->accel_max_mps2 > 0.0) ||
+    } else if (!adcs_array_isfinite(lim, 13U) || !(l->masses_travel_mm > 0.0) || !(l->masses_travel_mm <= 1000.0) ||
+               !(l->gyro_max_radps > 0.0) || !(l->accel_max_mps2 > 0.0) ||
                !(l->mag_max_nT > 0.0) || !(l->sun_norm_tol > 0.0) ||
                !(l->max_time_jump_s >= c->estimator_period_s) || !(l->safe_wheel_fraction > 0.0) ||
                !(l->safe_wheel_fraction <= 1.0) || !(l->max_slew_rate_radps > 0.0) ||

@@ -47,6 +47,15 @@ adcs_status_t adcs_config_check(adcs_t *next, adcs_config_field_t *bad);
  */
 void adcs_gate_command(adcs_t *s, const adcs_command_t *c);
 
+/**
+ * @brief Whether the fine masses at total_mm [mm] per body axis lie within their travel
+ *        (limits.masses_travel_mm): the bound of a ground command's and of BALANCE's moves.
+ * @param[in] s        executive state
+ * @param[in] total_mm the positions the masses would have
+ * @return true within +- the travel on every axis (false for a NaN)
+ */
+bool adcs_gate_masses_within_travel(const adcs_t *s, adcs_vec3_t total_mm);
+
 /* ---- adcs_estimate.c -------------------------------------------------------------- */
 
 /**

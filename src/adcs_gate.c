@@ -105,19 +105,25 @@ static adcs_cmd_result_t gate_estimator(adcs_t *s, adcs_estimator_t e)
     return r;
 }
 
+bool adcs_gate_masses_within_travel(const adcs_t *s, adcs_vec3_t total_mm)
+{
+    bool within = true;
+
+    for (size_t i = 0U; i < 3U; i++) {
+        within = within && (fabs(total_mm.v[i]) <= s->config.limits.masses_travel_mm);
+    }
+    return within;
+}
+
 /** The masses moved: within 1000 mm per command and, summed with the moves before, within their travel. */
 static adcs_cmd_result_t gate_masses(adcs_t *s, adcs_vec3_t d_mm)
 {
     adcs_vec3_t total = adcs_vec3_add(s->masses_B_mm, d_mm);
     adcs_cmd_result_t r = ADCS_CMD_ACCEPTED;
-    bool within = true;
 
-    for (size_t i = 0U; i < 3U; i++) {
-        within = within && (fabs(total.v[i]) <= s->config.limits.masses_travel_mm);
-    }
     if (!adcs_vec3_isfinite(d_mm)) {
         r = ADCS_CMD_REJ_NANINF;
-    } else if (!within || (adcs_com_masses_moved(&s->com, d_mm) != ADCS_OK)) {
+    } else if (!adcs_gate_masses_within_travel(s, total) || (adcs_com_masses_moved(&s->com, d_mm) != ADCS_OK)) {
         r = ADCS_CMD_REJ_MASSES_RANGE;
     } else {
         s->masses_B_mm = total;

@@ -100,10 +100,18 @@ adcs_status_t adcs_com_update(adcs_com_t *self, adcs_vec3_t omega_BN_B, adcs_vec
 adcs_vec3_t adcs_com_torque(const adcs_com_t *self, adcs_vec3_t u_down_B);
 
 /**
- * @brief The gravity torque of the estimate weighted by how well it is known, to feed
- *        forward: each component r_i shrunk to r_i r_i^2 / (r_i^2 + P_ii). A component known
- *        to well within its sigma enters whole; one within its own sigma of zero hardly at all,
- *        so that a noisy estimate (31 um with a sigma of 74 um) does not push the table.
+ * @brief The estimate weighted by how well it is known: each component r_i shrunk to
+ *        r_i r_i^2 / (r_i^2 + P_ii). A component known to well within its sigma is kept whole;
+ *        one within its own sigma of zero hardly at all.
+ * @param[in] self estimator
+ * @return r' [m], body frame; zero before init
+ */
+adcs_vec3_t adcs_com_offset_known(const adcs_com_t *self);
+
+/**
+ * @brief The gravity torque of the estimate weighted by how well it is known
+ *        (adcs_com_offset_known), to feed forward, so that a noisy estimate (31 um with a sigma
+ *        of 74 um) does not push the table.
  * @param[in] self     estimator
  * @param[in] u_down_B gravity direction in body components (unit)
  * @return the torque m g r' x u_down_B [N m]; zero before init
