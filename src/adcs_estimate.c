@@ -162,6 +162,32 @@ static void mekf_predict(adcs_t *s, const bool *valid, double dt)
     }
 }
 
+/**
+ * The MEKF's magnetometer update. Without the Sun the bias KF's attitude-independent estimate is
+ * taken over first when it is the more certain: the MEKF's own, the heading and the bias learnt
+ * together from the magnetometer, can settle on a wrong pair of the two (doc/validation.md,
+ * night). After ADCS_MEKF_LOST_STEPS refused samples in a row the filter is lost: its attitude
+ * restarts from the Wahba solution. Returns whether there was a sample.
+ */
+static bool mekf_magnetometer(adcs_t *s, const adcs_input_t *in, const bool *valid, const adcs_wahba_result_t *svd,
+                              bool sun_usable)
+{
+    bool ok = false;
+
+    if (!sun_usable) {
+        (void)adcs_mekf_set_mag_bias(&s->mekf, s->biaskf.bias_B_nT, s->biaskf.P_nT2);
+    }
+    if (valid[S_MAG]) {
+        (void)adcs_mekf_update_mag(&s->mekf, in->mag_B_nT, s->mag_N_nT, &ok);
+        s->mag_refused_run = ok ? 0U : (uint8_t)((s->mag_refused_run < 255U) ? (s->mag_refused_run + 1U) : 255U);
+    }
+    if ((s->mag_refused_run >= ADCS_MEKF_LOST_STEPS) && (svd != NULL)) {
+        (void)adcs_mekf_restart_attitude(&s->mekf, svd->q_BN, svd->P_B_rad2);
+        s->mag_refused_run = 0U;
+    }
+    return valid[S_MAG];
+}
+
 /** The MEKF's step. */
 static bool run_mekf(adcs_t *s, const adcs_input_t *in, const bool *valid, const adcs_wahba_result_t *svd,
                      adcs_vec3_t sun_N, bool sun_usable, const adcs_vec3_t *up_B, double dt)
@@ -176,10 +202,7 @@ static bool run_mekf(adcs_t *s, const adcs_input_t *in, const bool *valid, const
         }
     } else {
         mekf_predict(s, valid, dt);
-        if (valid[S_MAG]) {
-            (void)adcs_mekf_update_mag(&s->mekf, in->mag_B_nT, s->mag_N_nT, &ok);
-            measured = true;
-        }
+        measured = mekf_magnetometer(s, in, valid, svd, sun_usable);
         if (sun_usable) {
             (void)adcs_mekf_update_sun(&s->mekf, in->sun_B, sun_N, &ok);
             measured = true;

@@ -164,6 +164,41 @@ static void phi_p_phi_t(const double *p_in, adcs_mat3_t a, double dt_s, double *
     }
 }
 
+adcs_status_t adcs_mekf_set_mag_bias(adcs_mekf_t *self, adcs_vec3_t bias_nT, adcs_mat3_t P_b_nT2)
+{
+    adcs_status_t st = ADCS_OK;
+
+    if (self == NULL) {
+        st = ADCS_ERR_NULL;
+    } else if (!self->ready || !self->started) {
+        st = ADCS_ERR_NOT_INIT;
+    } else if (!adcs_vec3_isfinite(bias_nT) || !adcs_mat3_isfinite(P_b_nT2)) {
+        st = ADCS_ERR_NANINF;
+    } else {
+        double l[9];
+        st = adcs_matn_cholesky(&P_b_nT2.m[0][0], 3U, l); /* SPD? */
+    }
+    if ((st == ADCS_OK) &&
+        (((P_b_nT2.m[0][0] + P_b_nT2.m[1][1]) + P_b_nT2.m[2][2]) <
+         ((self->P_upper[upper_index(6U, 6U)] + self->P_upper[upper_index(7U, 7U)]) +
+          self->P_upper[upper_index(8U, 8U)]))) {
+        self->bias_mag_nT = bias_nT;
+        for (size_t i = 0U; i < NX; i++) {
+            for (size_t k = 0U; k < 3U; k++) {
+                size_t j = 6U + k;
+                if (i < 6U) {
+                    self->P_upper[upper_index(i, j)] = 0.0; /* no correlation with the rest */
+                } else if (i <= j) {
+                    self->P_upper[upper_index(i, j)] = 0.5 * (P_b_nT2.m[i - 6U][k] + P_b_nT2.m[k][i - 6U]);
+                } else {
+                    /* the lower triangle is not stored */
+                }
+            }
+        }
+    }
+    return st;
+}
+
 adcs_status_t adcs_mekf_restart_attitude(adcs_mekf_t *self, adcs_quat_t q_BN, adcs_mat3_t P_B_rad2)
 {
     adcs_status_t st = ADCS_OK;

@@ -418,6 +418,47 @@ static void test_gravity_corrects_roll_and_pitch(void **state)
     }
 }
 
+/*
+ * An outside magnetometer-bias estimate is taken over only when it is the more certain; then the
+ * bias states are it, their covariance its own and their correlation with the rest zero.
+ */
+static void test_set_mag_bias_takes_the_more_certain(void **state)
+{
+    adcs_mekf_t f;
+    adcs_mekf_t before;
+    adcs_quat_t q = adcs_euler321_to_quat((adcs_euler321_t){0.2, -0.1, 1.0});
+    adcs_vec3_t b = adcs_vec3(1200.0, -800.0, 300.0);
+    adcs_mat3_t pb = {{{400.0, 50.0, 0.0}, {50.0, 900.0, -20.0}, {0.0, -20.0, 100.0}}};
+    bool ok = false;
+    (void)state;
+    assert_status(adcs_mekf_init(&f, NULL), ADCS_OK);
+    assert_status(adcs_mekf_set_mag_bias(&f, b, pb), ADCS_ERR_NOT_INIT); /* before the start */
+    assert_status(adcs_mekf_start(&f, q, adcs_mat3_scale(adcs_mat3_identity(), 1e-4)), ADCS_OK);
+    assert_status(adcs_mekf_predict(&f, adcs_vec3(0.0, 0.0, 0.0), 1.0), ADCS_OK);
+    assert_status(adcs_mekf_update_mag(&f, adcs_mat3_mul_vec(adcs_quat_to_dcm(q), mag_n()), mag_n(), &ok),
+                  ADCS_OK);
+    assert_true(ok && (fabs(cov(&f, 6U, 0U)) > 0.0)); /* correlated by the update */
+    before = f;
+    assert_status(adcs_mekf_set_mag_bias(NULL, b, pb), ADCS_ERR_NULL);
+    assert_status(adcs_mekf_set_mag_bias(&f, adcs_vec3(NAN, 0.0, 0.0), pb), ADCS_ERR_NANINF);
+    assert_status(adcs_mekf_set_mag_bias(&f, b, adcs_mat3_scale(pb, -1.0)), ADCS_ERR_SINGULAR);
+    assert_memory_equal(&f, &before, sizeof(f));
+    /* less certain than the filter's own (5000 nT a priori, less after one update): not taken */
+    assert_status(adcs_mekf_set_mag_bias(&f, b, adcs_mat3_scale(adcs_mat3_identity(), 1e8)), ADCS_OK);
+    assert_memory_equal(&f, &before, sizeof(f));
+    assert_status(adcs_mekf_set_mag_bias(&f, b, pb), ADCS_OK);
+    for (size_t i = 0U; i < 3U; i++) {
+        assert_close(f.bias_mag_nT.v[i], b.v[i], 0.0);
+        for (size_t j = 0U; j < 3U; j++) {
+            assert_close(cov(&f, 6U + i, 6U + j), pb.m[i][j], 0.0);
+            assert_close(cov(&f, i, 6U + j), 0.0, 0.0);      /* attitude */
+            assert_close(cov(&f, 3U + i, 6U + j), 0.0, 0.0); /* gyro bias */
+            assert_close(cov(&f, i, j), cov(&before, i, j), 0.0);
+        }
+    }
+    assert_true(adcs_quat_angle_between(f.q_BN, before.q_BN) == 0.0);
+}
+
 static void test_mekf_statuses(void **state)
 {
     adcs_mekf_t f;
@@ -461,6 +502,7 @@ int main(void)
         cmocka_unit_test(test_gravity_corrects_roll_and_pitch),
         cmocka_unit_test(test_attitude_measurement_learns_the_gyro_bias),
         cmocka_unit_test(test_attitude_measurement_gate_and_statuses),
+        cmocka_unit_test(test_set_mag_bias_takes_the_more_certain),
         cmocka_unit_test(test_mekf_statuses),
     };
 

@@ -484,6 +484,33 @@ static void test_night_with_the_papers_bias(void **state)
     }
 }
 
+/*
+ * The night Monte Carlo's runs in which the MEKF's heading ran away (seeds 94, 231 and 796 of
+ * 1,000: 4.8, 6.1 and 4.4 deg from 60 s before): its own magnetometer-bias states and the
+ * heading learnt together settled on a wrong pair while the bias KF's attitude-independent
+ * estimate was right; now it takes that estimate over while it is the more certain, and a
+ * filter whose every magnetometer sample is refused (seed 94) restarts its attitude.
+ */
+static void test_night_mekf_heading_holds(void **state)
+{
+    const char *seeds[3] = {"94", "231", "796"};
+    char err[256];
+    (void)state;
+    for (size_t k = 0U; k < 3U; k++) {
+        sim_summary_t sum;
+        load_realistic("monte_carlo", "mekf");
+        assert_int_equal(sim_scenario_set(&sc, "start_utc", "2024-06-20T23:00:00", err, sizeof(err)), 0);
+        assert_int_equal(sim_scenario_set(&sc, "seed", seeds[k], err, sizeof(err)), 0);
+        assert_int_equal(sim_scenario_set(&sc, "monte_carlo_runs", "1", err, sizeof(err)), 0);
+        assert_int_equal(sim_run(&sc, NULL, &sum, err, sizeof(err)), 0);
+        print_message("night Monte Carlo, seed %s, MEKF: pointing <= %.3f deg from 60 s, estimate RMS %.3f deg\n",
+                      seeds[k], sum.max_point_err_deg, sum.rms_att_err_est_deg);
+        assert_true(sum.max_point_err_deg <= 0.5);
+        assert_true(sum.rms_att_err_est_deg <= 0.5);
+        assert_int_equal(sum.touched_down, 0);
+    }
+}
+
 static void test_deterministic_and_seeded(void **state)
 {
     sim_summary_t a;
@@ -558,6 +585,7 @@ int main(void)
         cmocka_unit_test(test_monte_carlo_turn_on_bias),
         cmocka_unit_test(test_automatic_balancing),
         cmocka_unit_test(test_night_with_the_papers_bias),
+        cmocka_unit_test(test_night_mekf_heading_holds),
         cmocka_unit_test(test_deterministic_and_seeded),
         cmocka_unit_test(test_csv_log),
     };

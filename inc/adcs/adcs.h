@@ -356,6 +356,13 @@ typedef struct {
     adcs_cmd_result_t last_cmd_result;       /**< and what the gate made of it */
 } adcs_output_t;
 
+/**
+ * Consecutive estimator steps whose magnetometer sample the MEKF's gate refuses after which
+ * the filter is taken as lost and its attitude restarts from the Wahba solution (its biases
+ * kept): a heading off by more than the gate admits is otherwise never corrected.
+ */
+#define ADCS_MEKF_LOST_STEPS 5U
+
 /** The whole executive state; caller-owned, fixed size. */
 typedef struct {
     adcs_config_t config;          /**< as validated */
@@ -429,6 +436,8 @@ typedef struct {
     bool gyro_calibrated;          /**< the turn-on gyro calibration has run */
     bool bal_done;                 /**< the last BALANCE ended balanced */
     bool bal_failed;               /**< the last BALANCE failed (a SAFE cause until the next mode command) */
+    uint8_t mag_refused_run;       /**< consecutive estimator steps whose magnetometer sample the MEKF's gate
+                                        refused (saturating; ADCS_MEKF_LOST_STEPS of them restart its attitude) */
 } adcs_t;
 
 /**

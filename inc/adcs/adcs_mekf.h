@@ -105,6 +105,20 @@ adcs_status_t adcs_mekf_init(adcs_mekf_t *self, const adcs_mekf_config_t *config
 adcs_status_t adcs_mekf_start(adcs_mekf_t *self, adcs_quat_t q_BN, adcs_mat3_t P_B_rad2);
 
 /**
+ * @brief Take over an outside magnetometer-bias estimate (for example an attitude-independent
+ *        calibration's) when it is the more certain: the trace of its covariance below that of
+ *        the filter's own bias block. The bias states become it, their covariance P_b and their
+ *        correlation with the attitude and the gyro bias zero.
+ * @param[in,out] self    started filter; untouched on failure or when its own estimate is the
+ *                        more certain
+ * @param[in]     bias_nT the estimate [nT]
+ * @param[in]     P_b_nT2 its covariance [nT^2], SPD
+ * @return ADCS_OK (also when not taken); ADCS_ERR_NULL; ADCS_ERR_NOT_INIT (also before the
+ *         start); ADCS_ERR_NANINF; ADCS_ERR_SINGULAR for a P_b that is not SPD
+ */
+adcs_status_t adcs_mekf_set_mag_bias(adcs_mekf_t *self, adcs_vec3_t bias_nT, adcs_mat3_t P_b_nT2);
+
+/**
  * @brief Restart the attitude from a measurement, keeping the biases and their covariance
  *        (their correlation with the attitude is dropped): for when the attitude could not be
  *        propagated, as without the gyro, but the biases still hold.
