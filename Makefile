@@ -122,6 +122,10 @@ $(BUILD)/bin/example-replay-csv: $(BUILD)/obj/doc/examples/replay_csv.o $(BUILD)
 	@mkdir -p $(@D)
 	$(HOST_CC) $^ -lm -o $@
 
+# adcs-env reads its rows with the simulator's line reader (sim_read_line)
+$(BUILD)/bin/adcs-env: $(BUILD)/obj/tools/adcs_env.o $(SIM_SRC:%.c=$(BUILD)/obj/%.o) $(BUILD)/lib/libadcs.a
+	@mkdir -p $(@D)
+	$(HOST_CC) $^ -lm -o $@
 # the simulator: build/bin/adcs-sim
 $(BUILD)/bin/adcs-sim: $(BUILD)/obj/sim/adcs_sim.o $(SIM_SRC:%.c=$(BUILD)/obj/%.o) $(BUILD)/lib/libadcs.a
 	@mkdir -p $(@D)

@@ -77,6 +77,12 @@ int main(int argc, char **argv)
         (void)fprintf(stderr, "%s\n", err);
         return 2;
     }
+    if ((strlen(out_dir) + strlen(sc.name)) > (sizeof(path) - 16U)) {
+        /* the longest name written, DIR/NAME_runs.csv or DIR/NAME.summary, must fit whole */
+        (void)fprintf(stderr, "adcs-sim: --out: %s/%s... is longer than %u characters\n", out_dir, sc.name,
+                      (unsigned)(sizeof(path) - 16U));
+        return 2;
+    }
     if ((mkdir(out_dir, 0777) != 0) && (errno != EEXIST)) {
         (void)fprintf(stderr, "adcs-sim: cannot create %s: %s\n", out_dir, strerror(errno));
         return 1;
@@ -89,7 +95,7 @@ int main(int argc, char **argv)
     (void)snprintf(path, sizeof(path), "%s/%s.summary", out_dir, sc.name);
     f = fopen(path, "w");
     if (f == NULL) {
-        (void)fprintf(stderr, "adcs-sim: cannot write %s\n", path);
+        (void)fprintf(stderr, "adcs-sim: cannot write %s: %s\n", path, strerror(errno));
         return 1;
     }
     sim_summary_print(f, &sc, &sum);

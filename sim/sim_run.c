@@ -10,6 +10,7 @@
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
+#include <poll.h>
 #include <sys/types.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -481,16 +482,15 @@ static int run_one(const sim_scenario_t *sc, FILE *csv, sim_summary_t *s, sim_ob
 static FILE *open_csv(const char *dir, const char *name, int run, char *err, size_t err_len)
 {
     char path[1024];
-    FILE *f;
+    FILE *f = NULL;
+    int len = (run < 0) ? snprintf(path, sizeof(path), "%s/%s.csv", dir, name)
+                        : snprintf(path, sizeof(path), "%s/%s_%03d.csv", dir, name, run);
 
-    if (run < 0) {
-        (void)snprintf(path, sizeof(path), "%s/%s.csv", dir, name);
-    } else {
-        (void)snprintf(path, sizeof(path), "%s/%s_%03d.csv", dir, name, run);
-    }
-    f = fopen(path, "w");
-    if (f == NULL) {
-        (void)snprintf(err, err_len, "%s: cannot write", path);
+    if ((len < 0) || ((size_t)len >= sizeof(path))) {
+        (void)snprintf(err, err_len, "%s/%s...: path longer than %u characters", dir, name,
+                       (unsigned)(sizeof(path) - 1U)); /* a truncated name could be another file */
+    } else if ((f = fopen(path, "w")) == NULL) {
+        (void)snprintf(err, err_len, "%s: cannot write: %s", path, strerror(errno));
     } else {
         sim_csv_header(f);
     }
@@ -607,6 +607,71 @@ static bool mc_passed(const sim_scenario_t *sc, const sim_summary_t *one)
 }
 
 /** The Monte Carlo runs, on jobs processes (fork, one pipe each), into all[0..n). */
+/** One child's pipe as the parent reads it: the record being gathered. */
+typedef struct {
+    unsigned char rec[sizeof(uint32_t) + sizeof(sim_summary_t)]; /**< (run, summary) */
+    size_t have;                                                 /**< bytes of it so far */
+} mc_pipe_t;
+
+/**
+ * Read the children's (run, summary) records into all[] as they come, from whichever pipe has
+ * data (poll), until every pipe is closed: reading one pipe to its end before the next held every
+ * other child up once its pipe was full. Closes the fds; returns how many runs came back.
+ */
+static uint32_t mc_collect(int *fds, uint32_t jobs, sim_summary_t *all, uint32_t n)
+{
+    static mc_pipe_t in[64];
+    struct pollfd pf[64];
+    uint32_t open_n = jobs;
+    uint32_t got = 0U;
+
+    for (uint32_t j = 0U; j < jobs; j++) {
+        in[j].have = 0U;
+        pf[j].fd = fds[j];
+        pf[j].events = POLLIN;
+    }
+    while (open_n > 0U) {
+        if (poll(pf, (nfds_t)jobs, -1) < 0) {
+            if (errno == EINTR) {
+                continue;
+            }
+            break;
+        }
+        for (uint32_t j = 0U; j < jobs; j++) {
+            ssize_t k;
+            if ((pf[j].fd < 0) || ((pf[j].revents & (POLLIN | POLLHUP | POLLERR)) == 0)) {
+                continue;
+            }
+            k = read(pf[j].fd, &in[j].rec[in[j].have], sizeof(in[j].rec) - in[j].have);
+            if ((k < 0) && (errno == EINTR)) {
+                continue;
+            }
+            if (k <= 0) { /* the child is done (or its pipe broke): a partial record is lost */
+                (void)close(pf[j].fd);
+                pf[j].fd = -1;
+                open_n--;
+                continue;
+            }
+            in[j].have += (size_t)k;
+            if (in[j].have == sizeof(in[j].rec)) {
+                uint32_t rr;
+                (void)memcpy(&rr, in[j].rec, sizeof(rr));
+                if (rr < n) {
+                    (void)memcpy(&all[rr], &in[j].rec[sizeof(rr)], sizeof(sim_summary_t));
+                    got++;
+                }
+                in[j].have = 0U;
+            }
+        }
+    }
+    for (uint32_t j = 0U; j < jobs; j++) {
+        if (pf[j].fd >= 0) {
+            (void)close(pf[j].fd);
+        }
+    }
+    return got;
+}
+
 static int mc_run_all(const sim_scenario_t *sc, const char *csv_dir, sim_summary_t *all, char *err, size_t err_len)
 {
     uint32_t n = sc->mc_runs;
@@ -658,21 +723,9 @@ static int mc_run_all(const sim_scenario_t *sc, const char *csv_dir, sim_summary
         fds[j] = p[0];
     }
     {
-        uint32_t got = 0U;
+        uint32_t got = mc_collect(fds, jobs, all, n);
         for (j = 0U; j < jobs; j++) {
-            FILE *f = fdopen(fds[j], "r");
             int st = 0;
-            uint32_t rr;
-            sim_summary_t one;
-            while ((f != NULL) && (fread(&rr, sizeof(rr), 1U, f) == 1U) && (fread(&one, sizeof(one), 1U, f) == 1U)) {
-                if (rr < n) {
-                    all[rr] = one;
-                    got++;
-                }
-            }
-            if (f != NULL) {
-                (void)fclose(f);
-            }
             if ((waitpid(pids[j], &st, 0) < 0) || !WIFEXITED(st) || (WEXITSTATUS(st) != 0)) {
                 rc = -1;
             }
@@ -785,10 +838,11 @@ int sim_run(const sim_scenario_t *sc, const char *csv_dir, sim_summary_t *sum, c
         sim_stats3(v, n, 0.95, sum->mc_com_residual_um);
         if (csv_dir != NULL) {
             char path[1024];
-            (void)snprintf(path, sizeof(path), "%s/%s_runs.csv", csv_dir, sc->name);
-            f = fopen(path, "w");
+            int len = snprintf(path, sizeof(path), "%s/%s_runs.csv", csv_dir, sc->name);
+            f = ((len < 0) || ((size_t)len >= sizeof(path))) ? NULL : fopen(path, "w");
             if (f == NULL) {
-                (void)snprintf(err, err_len, "%s: cannot write", path);
+                (void)snprintf(err, err_len, "%s: cannot write: %s", path,
+                               ((len < 0) || ((size_t)len >= sizeof(path))) ? "path too long" : strerror(errno));
                 rc = -1;
             } else {
                 (void)fprintf(f, "run,seed,settle_time_s,max_point_err_deg,max_wheel_rpm,rms_att_err_est_deg,"

@@ -267,6 +267,16 @@ static int parse_doubles(const char *s, double *out, size_t n)
     char *end = NULL;
 
     for (i = 0U; i < n; i++) {
+        const char *c = s;
+        while (isspace((unsigned char)*c) != 0) {
+            c++;
+        }
+        /* decimal only: strtod would also take hex (0x10), inf and nan */
+        for (const char *d = c; (*d != '\0') && (isspace((unsigned char)*d) == 0); d++) {
+            if (strchr("0123456789+-.eE", *d) == NULL) {
+                return -1;
+            }
+        }
         errno = 0;
         out[i] = strtod(s, &end);
         if ((end == s) || (errno != 0) || !isfinite(out[i])) {
@@ -278,6 +288,15 @@ static int parse_doubles(const char *s, double *out, size_t n)
         s++;
     }
     return (*s == '\0') ? 0 : -1;
+}
+
+/** Nothing but blanks from s on. */
+static bool only_blanks(const char *s)
+{
+    while (isspace((unsigned char)*s) != 0) {
+        s++;
+    }
+    return *s == '\0';
 }
 
 static int parse_word(const char *s, const char *const *words, size_t n, int *idx)
@@ -333,15 +352,19 @@ static int parse_event(sim_scenario_t *sc, const char *v, char *err, size_t n)
         e.kind = SIM_EV_TARGET;
         e.target_rad = (adcs_euler321_t){x[0] * DEG, x[1] * DEG, x[2] * DEG};
     } else if (strcmp(kind, "mode") == 0) {
-        if ((sscanf(rest, "%63s", arg) != 1) || (parse_word(arg, MODE_WORDS, 4U, &idx) != 0)) {
-            fail(err, n, "event", "mode needs standby, rate_damp, point or balance");
+        int len = 0;
+        if ((sscanf(rest, "%63s%n", arg, &len) != 1) || (parse_word(arg, MODE_WORDS, 4U, &idx) != 0) ||
+            !only_blanks(rest + len)) {
+            fail(err, n, "event", "mode needs one of standby, rate_damp, point or balance");
             return -1;
         }
         e.kind = SIM_EV_MODE;
         e.mode = MODE_OF_WORD[idx];
     } else if (strcmp(kind, "estimator") == 0) {
-        if ((sscanf(rest, "%63s", arg) != 1) || (parse_word(arg, EST_WORDS, 3U, &idx) != 0)) {
-            fail(err, n, "event", "estimator needs svd_ekf, conv_ekf or mekf");
+        int len = 0;
+        if ((sscanf(rest, "%63s%n", arg, &len) != 1) || (parse_word(arg, EST_WORDS, 3U, &idx) != 0) ||
+            !only_blanks(rest + len)) {
+            fail(err, n, "event", "estimator needs one of svd_ekf, conv_ekf or mekf");
             return -1;
         }
         e.kind = SIM_EV_ESTIMATOR;
@@ -521,7 +544,7 @@ int sim_scenario_set(sim_scenario_t *sc, const char *key, const char *value, cha
         unsigned long long u;
         errno = 0;
         u = strtoull(value, &end, 10);
-        if ((end == value) || (*end != '\0') || (errno != 0) || (value[0] == '-') ||
+        if ((isdigit((unsigned char)value[0]) == 0) || (end == value) || (*end != '\0') || (errno != 0) ||
             ((k->kind == K_U32) && (((double)u > k->hi) || ((double)u < k->lo)))) {
             if (k->kind == K_U32) {
                 (void)snprintf(why, sizeof(why), "expected a whole number in [%g, %g]", k->lo, k->hi);
@@ -628,6 +651,35 @@ int sim_scenario_load(sim_scenario_t *sc, const char *path, char *err, size_t er
     return rc;
 }
 
+sim_line_t sim_read_line(FILE *f, char *buf, size_t n)
+{
+    size_t len = 0U;
+    int c;
+    sim_line_t rc = SIM_LINE_OK;
+
+    errno = 0;
+    c = getc(f);
+    if (c == EOF) {
+        rc = ferror(f) ? SIM_LINE_ERROR : SIM_LINE_END;
+    }
+    while ((c != EOF) && (c != '\n')) {
+        if (c == '\0') {
+            rc = SIM_LINE_NUL;
+        } else if (len < (n - 2U)) {
+            buf[len] = (char)c;
+            len++;
+        } else {
+            rc = (rc == SIM_LINE_OK) ? SIM_LINE_LONG : rc;
+        }
+        c = getc(f);
+    }
+    if ((c == EOF) && ferror(f)) {
+        rc = SIM_LINE_ERROR;
+    }
+    buf[len] = '\0';
+    return rc;
+}
+
 int sim_scenario_read(sim_scenario_t *sc, FILE *f, const char *path, char *err, size_t err_len)
 {
     char line[512];
@@ -635,14 +687,18 @@ int sim_scenario_read(sim_scenario_t *sc, FILE *f, const char *path, char *err, 
     int lineno = 0;
     int rc = 0;
 
-    while ((rc == 0) && (fgets(line, (int)sizeof(line), f) != NULL)) {
+    sim_line_t got;
+
+    while ((rc == 0) && ((got = sim_read_line(f, line, sizeof(line))) != SIM_LINE_END)) {
         char *hash = strchr(line, '#');
         char *eq;
         char *s;
         lineno++;
-        if (strchr(line, '\n') == NULL && !feof(f)) {
-            (void)snprintf(err, err_len, "%s:%d: line longer than %u characters", path, lineno,
-                           (unsigned)(sizeof(line) - 2U));
+        if (got != SIM_LINE_OK) {
+            (void)snprintf(err, err_len, "%s:%d: %s", path, lineno,
+                           (got == SIM_LINE_LONG) ? "line longer than 510 characters"
+                           : (got == SIM_LINE_NUL) ? "a NUL byte in the line"
+                                               : strerror(errno));
             rc = -1;
             break;
         }

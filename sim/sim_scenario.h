@@ -152,6 +152,24 @@ int sim_scenario_set(sim_scenario_t *sc, const char *key, const char *value, cha
  */
 int sim_scenario_load(sim_scenario_t *sc, const char *path, char *err, size_t err_len);
 
+/** What sim_read_line() found. */
+typedef enum {
+    SIM_LINE_OK,    /**< a line */
+    SIM_LINE_END,   /**< the end of the file, nothing read */
+    SIM_LINE_LONG,  /**< a line that did not fit (the rest of it read and dropped) */
+    SIM_LINE_NUL,   /**< a NUL byte in the line (which fgets() would have cut there silently) */
+    SIM_LINE_ERROR  /**< a read error (a directory, an I/O error): errno says which */
+} sim_line_t;
+
+/**
+ * @brief One line of a text file, its newline dropped.
+ * @param[in]  f   the file
+ * @param[out] buf the line, NUL-terminated (what fitted, whatever the outcome)
+ * @param[in]  n   buf's size, >= 2: lines of up to n - 2 characters fit
+ * @return the outcome
+ */
+sim_line_t sim_read_line(FILE *f, char *buf, size_t n);
+
 /**
  * @brief Read a scenario from an open stream over what sc holds (sim_scenario_load's core).
  * @param[in]  path the name used in messages

@@ -6,6 +6,8 @@
  */
 #include "adcs_exec.h"
 
+#include <math.h>
+
 #include <string.h>
 
 #define DEG (ADCS_PI / 180.0)
@@ -125,7 +127,8 @@ static adcs_status_t check_own(const adcs_config_t *c, adcs_config_field_t *bad)
                             l->max_sample_lead_s,  l->safe_recover_s,      l->safe_after_no_tach_s,
                             l->masses_travel_mm};
 
-    if (adcs_frames_geodetic_to_ecef(c->site, &r) != ADCS_OK) {
+    if ((adcs_frames_geodetic_to_ecef(c->site, &r) != ADCS_OK) || !(fabs(c->site.lon_rad) <= (2.0 * ADCS_PI)) ||
+        !(c->site.alt_m >= ADCS_SITE_ALT_MIN_M) || !(c->site.alt_m <= ADCS_SITE_ALT_MAX_M)) {
         st = ADCS_ERR_RANGE;
         *bad = ADCS_CFG_SITE;
     } else if (!(c->control_period_s > 0.0) || !adcs_isfinite(c->control_period_s)) {
@@ -224,6 +227,15 @@ static bool pd_ok(const adcs_pd_config_t *pd)
     return ok;
 }
 
+/** a = a^T within 1e-12 of its trace, element by element. */
+static bool symmetric(adcs_mat3_t a)
+{
+    double tol = 1e-12 * fabs((a.m[0][0] + a.m[1][1]) + a.m[2][2]);
+
+    return (fabs(a.m[0][1] - a.m[1][0]) <= tol) && (fabs(a.m[0][2] - a.m[2][0]) <= tol) &&
+           (fabs(a.m[1][2] - a.m[2][1]) <= tol);
+}
+
 /** Validate every module's configuration by initialising it into `next`. */
 static adcs_status_t init_modules(adcs_t *next, adcs_config_field_t *bad)
 {
@@ -234,6 +246,11 @@ static adcs_status_t init_modules(adcs_t *next, adcs_config_field_t *bad)
         (adcs_matn_cholesky(&next->config.J_B_kgm2.m[0][0], 3U, l) != ADCS_OK)) {
         st = ADCS_ERR_SINGULAR;
         *bad = ADCS_CFG_INERTIA;
+    } else if (!symmetric(next->config.J_B_kgm2)) {
+        st = ADCS_ERR_RANGE; /* the factorisation reads one triangle: the other would be ignored */
+        *bad = ADCS_CFG_INERTIA;
+    } else {
+        /* valid */
     }
     /* the one inertia into the estimators */
     next->config.ekf_svd.core.J_B_kgm2 = next->config.J_B_kgm2;

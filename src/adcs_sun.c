@@ -110,18 +110,21 @@ adcs_status_t adcs_sun_site(double jd_utc, adcs_geodetic_t site, adcs_sun_site_t
         /* topocentric: the site is 4e-5 AU from the centre (0.0024 deg of parallax) */
         adcs_vec3_t los_E = adcs_vec3_sub(adcs_vec3_scale(u_E, d_au * ADCS_AU_M), r_site_E);
         adcs_vec3_t u_NED;
-        double az;
-        /* |los| is about 1 AU: normalising cannot fail */
-        (void)adcs_vec3_normalise(adcs_mat3_mul_vec(adcs_frames_A_NED_E(site.lat_rad, site.lon_rad), los_E),
-                                  &u_NED);
-        az = atan2(u_NED.v[1], u_NED.v[0]);
-        if (az < 0.0) {
-            az += 2.0 * ADCS_PI;
+        /* |los| is about 1 AU for any site near the Earth; one at an absurd altitude (1e300 m) has
+         * no direction that can be formed (its norm overflows): refused, not a zero "unit" vector */
+        if (adcs_vec3_normalise(adcs_mat3_mul_vec(adcs_frames_A_NED_E(site.lat_rad, site.lon_rad), los_E),
+                                &u_NED) != ADCS_OK) {
+            st = ADCS_ERR_RANGE;
+        } else {
+            double az = atan2(u_NED.v[1], u_NED.v[0]);
+            if (az < 0.0) {
+                az += 2.0 * ADCS_PI;
+            }
+            sun->u_NED = u_NED;
+            sun->az_rad = az;
+            sun->el_rad = atan2(-u_NED.v[2], hypot(u_NED.v[0], u_NED.v[1]));
+            sun->below_horizon = sun->el_rad < 0.0;
         }
-        sun->u_NED = u_NED;
-        sun->az_rad = az;
-        sun->el_rad = atan2(-u_NED.v[2], hypot(u_NED.v[0], u_NED.v[1]));
-        sun->below_horizon = sun->el_rad < 0.0;
     }
     return st;
 }

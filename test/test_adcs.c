@@ -160,8 +160,29 @@ static void test_config_validation(void **state)
     assert_status(adcs_init(&a, &c, &bad), ADCS_ERR_RANGE);
     assert_int_equal(bad, ADCS_CFG_SITE);
     adcs_config_defaults(&c);
+    c.site.alt_m = 1e300; /* finite, but no lab's */
+    assert_status(adcs_init(&a, &c, &bad), ADCS_ERR_RANGE);
+    assert_int_equal(bad, ADCS_CFG_SITE);
+    adcs_config_defaults(&c);
+    c.site.alt_m = ADCS_SITE_ALT_MIN_M - 1.0;
+    assert_status(adcs_init(&a, &c, &bad), ADCS_ERR_RANGE);
+    adcs_config_defaults(&c);
+    c.site.lon_rad = 100.0;
+    assert_status(adcs_init(&a, &c, &bad), ADCS_ERR_RANGE);
+    assert_int_equal(bad, ADCS_CFG_SITE);
+    adcs_config_defaults(&c);
+    c.site.alt_m = ADCS_SITE_ALT_MAX_M;
+    c.site.lon_rad = -2.0 * ADCS_PI;
+    assert_status(adcs_init(&a, &c, &bad), ADCS_OK); /* the bounds themselves are accepted */
+    assert_status(adcs_init(&a, NULL, &bad), ADCS_OK);
+    before = a;
+    adcs_config_defaults(&c);
     c.J_B_kgm2.m[1][1] = -1.0;
     assert_status(adcs_init(&a, &c, &bad), ADCS_ERR_SINGULAR);
+    assert_int_equal(bad, ADCS_CFG_INERTIA);
+    adcs_config_defaults(&c);
+    c.J_B_kgm2.m[0][1] = 0.05; /* the upper triangle differs from the lower: one would be ignored */
+    assert_status(adcs_init(&a, &c, &bad), ADCS_ERR_RANGE);
     assert_int_equal(bad, ADCS_CFG_INERTIA);
     adcs_config_defaults(&c);
     c.wheels.n = 7U;

@@ -303,6 +303,29 @@ static void load_shipped(const char *name)
     assert_int_equal(sim_scenario_load(&sc, path, err, sizeof(err)), 0);
 }
 
+/*
+ * More runs than the children's pipes hold (each a 64-KiB pipe; a result is a run number and a
+ * summary): the parent reads the pipes as they fill (poll), so that no child waits for another's
+ * to be drained, and every result arrives whole and in its place: the same summary as one process.
+ */
+static void test_monte_carlo_pipes_read_as_they_come(void **state)
+{
+    char err[256];
+    static sim_summary_t one_job;
+    static sim_summary_t two_jobs;
+    (void)state;
+    load_shipped("monte_carlo");
+    assert_int_equal(sim_scenario_set(&sc, "duration_s", "0.5", err, sizeof(err)), 0);
+    sc.mc_runs = (uint32_t)((3U * 65536U) / sizeof(sim_summary_t)) + 1U;
+    sc.mc_jobs = 2U;
+    assert_int_equal(sim_run(&sc, NULL, &two_jobs, err, sizeof(err)), 0);
+    sc.mc_jobs = 1U;
+    assert_int_equal(sim_run(&sc, NULL, &one_job, err, sizeof(err)), 0);
+    print_message("%u Monte Carlo runs of %zu-byte results through two pipes\n", sc.mc_runs, sizeof(sim_summary_t));
+    assert_int_equal(one_job.mc_runs, sc.mc_runs);
+    assert_memory_equal(&one_job, &two_jobs, sizeof(one_job));
+}
+
 /** A shipped scenario into sc, in the realistic setting, with the given estimator. */
 static void load_realistic(const char *name, const char *estimator)
 {
@@ -581,6 +604,7 @@ int main(void)
         cmocka_unit_test(test_balance),
         cmocka_unit_test(test_masses_moved_by_hand),
         cmocka_unit_test(test_monte_carlo),
+        cmocka_unit_test(test_monte_carlo_pipes_read_as_they_come),
         cmocka_unit_test(test_monte_carlo_mekf_and_ideal),
         cmocka_unit_test(test_monte_carlo_turn_on_bias),
         cmocka_unit_test(test_automatic_balancing),

@@ -143,6 +143,51 @@ static void test_bad_input_rejected_with_line_and_reason(void **state)
     expect_error("mag_noise_nT = nan\n", ":1: mag_noise_nT", "expected a number");
 }
 
+/*
+ * What the parser cannot read exactly it refuses, with the line and the reason: words after a
+ * complete event, numbers strtod would take but a scenario does not mean (hex, infinity), a
+ * signed count (" -1" once wrapped to 2^64 - 1), a NUL byte (the rest of the line was dropped),
+ * a directory (it read as an empty file: the defaults ran and the program exited 0).
+ */
+static void test_parser_refuses_what_it_cannot_read(void **state)
+{
+    static sim_scenario_t sc;
+    static sim_scenario_t before;
+    static const char nul_line[] = "duration_s = 10\0 event = 1 mode point\n";
+    char err[256];
+    char path[64];
+    FILE *f;
+    (void)state;
+    expect_error("event = 1 mode point now\n", ":1: event", "mode needs one of");
+    expect_error("event = 1 estimator mekf svd_ekf\n", ":1: event", "estimator needs one of");
+    expect_error("event = 1 target 30 30 0 10\n", ":1: event", "target needs");
+    expect_error("duration_s = 0x10\n", ":1: duration_s", "expected a number");
+    expect_error("event = 1 target 0x1e 0 0\n", ":1: event", "target needs");
+    expect_error("mag_noise_nT = inf\n", ":1: mag_noise_nT", "expected a number");
+    expect_error("seed = +7\n", ":1: seed", "whole number");
+    sim_scenario_default(&sc);
+    before = sc;
+    assert_int_equal(sim_scenario_set(&sc, "seed", " -1", err, sizeof(err)), -1);
+    assert_non_null(strstr(err, "whole number"));
+    assert_memory_equal(&sc, &before, sizeof(sc));
+    /* a NUL byte */
+    (void)strcpy(path, "/tmp/adcs_scn_XXXXXX");
+    f = fdopen(mkstemp(path), "w");
+    assert_non_null(f);
+    assert_int_equal(fwrite(nul_line, 1U, sizeof(nul_line) - 1U, f), sizeof(nul_line) - 1U);
+    assert_int_equal(fclose(f), 0);
+    assert_int_equal(sim_scenario_load(&sc, path, err, sizeof(err)), -1);
+    (void)unlink(path);
+    assert_non_null(strstr(err, ":1: a NUL byte in the line"));
+    /* a directory */
+    assert_int_equal(sim_scenario_load(&sc, "/tmp", err, sizeof(err)), -1);
+    assert_non_null(strstr(err, "/tmp:1: Is a directory"));
+    /* what it did read still reads */
+    assert_int_equal(load_text("event = 1 mode point  \nseed = 42\nduration_s = 1.5e1\n", &sc, err, sizeof(err)), 0);
+    assert_int_equal(sc.seed, 42U);
+    assert_close(sc.duration_s, 15.0, 0.0);
+}
+
 static void test_missing_file(void **state)
 {
     static sim_scenario_t sc;
@@ -175,6 +220,7 @@ int main(void)
         cmocka_unit_test(test_shipped_scenarios_load),
         cmocka_unit_test(test_units_converted),
         cmocka_unit_test(test_bad_input_rejected_with_line_and_reason),
+        cmocka_unit_test(test_parser_refuses_what_it_cannot_read),
         cmocka_unit_test(test_missing_file),
         cmocka_unit_test(test_set_overrides_and_is_atomic),
     };

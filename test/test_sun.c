@@ -188,6 +188,9 @@ static void test_sun_errors(void **state)
     assert_status(adcs_sun_site(ADCS_JD_J2000, bad, &sun), ADCS_ERR_RANGE);
     assert_status(adcs_sun_site(1e9, lab_site(), &sun), ADCS_ERR_RANGE);
     assert_status(adcs_sun_site(ADCS_JD_J2000, lab_site(), NULL), ADCS_ERR_NULL);
+    bad = lab_site();
+    bad.alt_m = 1e300; /* finite, but no direction can be formed from there: not a zero "unit" vector */
+    assert_status(adcs_sun_site(ADCS_JD_J2000, bad, &sun), ADCS_ERR_RANGE);
     assert_close(sun.az_rad, 7.0, 0.0);
     assert_status(adcs_sun_in_shadow(adcs_vec3(1.0, 0.0, 0.0), adcs_vec3(0.0, 0.0, 0.0), &shadow),
                   ADCS_ERR_DEGENERATE);

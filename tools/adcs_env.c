@@ -14,6 +14,7 @@
 #include "adcs/adcs_igrf.h"
 #include "adcs/adcs_sun.h"
 #include "adcs/adcs_time.h"
+#include "sim_scenario.h"
 
 #define DEG (ADCS_PI / 180.0)
 #define LINE_CAP 1024
@@ -182,7 +183,7 @@ int main(int argc, char **argv)
         break;
     }
 
-    while (fgets(line, sizeof(line), stdin) != NULL) {
+    for (;;) {
         double f[MAX_FIELDS];
         const char *text[MAX_FIELDS];
         const char *outside;
@@ -191,22 +192,27 @@ int main(int argc, char **argv)
         int want = ((mode == MODE_IGRF) || (mode == MODE_IGRF_GEOCENTRIC)) ? 4 : 1;
         int n;
         adcs_status_t st = ADCS_OK;
+        sim_line_t got = sim_read_line(stdin, line, sizeof(line));
 
+        if (got == SIM_LINE_END) {
+            break;
+        }
         lineno++;
-        if ((strchr(line, '\n') == NULL) && !feof(stdin)) {
-            int ch;
-            (void)fprintf(stderr, "adcs-env: line %ld: longer than %d characters\n", lineno,
-                          LINE_CAP - 2);
+        if (got == SIM_LINE_ERROR) {
+            (void)fprintf(stderr, "adcs-env: reading the input: %s\n", strerror(errno));
             rejected = 1;
-            do {
-                ch = getchar();
-            } while ((ch != '\n') && (ch != EOF));
+            break;
+        }
+        if (got != SIM_LINE_OK) {
+            (void)fprintf(stderr, "adcs-env: line %ld: %s\n", lineno,
+                          (got == SIM_LINE_NUL) ? "a NUL byte in the line" : "longer than 1022 characters");
+            rejected = 1;
             continue;
         }
         while ((*p == ' ') || (*p == '\t') || (*p == '\r')) {
             p++;
         }
-        if ((*p == '\n') || (*p == '\0') || (*p == '#')) {
+        if ((*p == '\0') || (*p == '#')) {
             continue;
         }
         n = parse_fields(line, f, text, MAX_FIELDS, why, sizeof(why));

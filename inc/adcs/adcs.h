@@ -190,8 +190,10 @@ typedef struct {
 
 /** Every tunable; adcs_config_defaults() fills in the defaults. */
 typedef struct {
-    adcs_geodetic_t site;           /**< the table's site: N is local NED there */
-    adcs_mat3_t J_B_kgm2;           /**< [kg m^2] the one inertia (written into the estimators' configs) */
+    adcs_geodetic_t site;           /**< the table's site: N is local NED there; latitude within +-pi/2,
+                                         longitude within +-2 pi, altitude ADCS_SITE_ALT_MIN_M..MAX_M */
+    adcs_mat3_t J_B_kgm2;           /**< [kg m^2] the one inertia (written into the estimators' configs):
+                                         symmetric (within 1e-12 of its trace) and positive definite */
     double control_period_s;        /**< [s] the nominal step, for the first step and the wheel limits */
     double estimator_period_s;      /**< [s] the estimator's period (the paper: 1 s) */
     adcs_estimator_t estimator;     /**< the estimator at start */
@@ -355,6 +357,12 @@ typedef struct {
     uint32_t last_cmd_id;                    /**< id of the last command seen */
     adcs_cmd_result_t last_cmd_result;       /**< and what the gate made of it */
 } adcs_output_t;
+
+/** [m] The lowest site altitude adcs_init() accepts (below the Dead Sea's shore, -430 m). */
+#define ADCS_SITE_ALT_MIN_M (-1000.0)
+
+/** [m] The highest (a lab on a mountain; the IGRF model holds far beyond). */
+#define ADCS_SITE_ALT_MAX_M 10000.0
 
 /**
  * Consecutive estimator steps whose magnetometer sample the MEKF's gate refuses after which

@@ -62,8 +62,9 @@ adcs_status_t adcs_sun_ecef(double jd_utc, adcs_vec3_t *u_E);
  * @brief The Sun seen from a site: topocentric direction in NED, azimuth, elevation.
  * @param[in]  jd_utc Julian date [day]
  * @param[in]  site   WGS-84 geodetic position of the site
- * @param[out] sun    direction, azimuth, elevation and horizon flag
- * @return as adcs_sun_gcrs(), and the statuses of adcs_frames_geodetic_to_ecef()
+ * @param[out] sun    direction, azimuth, elevation and horizon flag; untouched on failure
+ * @return as adcs_sun_gcrs(), and the statuses of adcs_frames_geodetic_to_ecef(); ADCS_ERR_RANGE
+ *         for a site so far out (an altitude of 1e300 m) that the direction cannot be formed
  */
 adcs_status_t adcs_sun_site(double jd_utc, adcs_geodetic_t site, adcs_sun_site_t *sun);
 

@@ -77,5 +77,22 @@ if [ "$(head -n 1 "$tmp/site")" = "jd_utc,n,e,d,az_deg,el_deg" ] &&
 rc=$?
 if [ $rc -eq 2 ]; then ok sun-bad-site; else bad sun-bad-site "exit $rc"; fi
 
+# a NUL byte costs its own line only (the next rows keep their numbers); a directory as the input
+# is a read error, not an empty input
+printf '2451545.0\n2451546\0x\n2415020.0\n2451547.0\n' | "$bin" sun > "$tmp/out" 2> "$tmp/err"
+rc=$?
+if [ $rc -eq 1 ] && [ "$(wc -l < "$tmp/out")" -eq 3 ] && grep -q '^adcs-env: line 2: a NUL byte in the line' "$tmp/err" &&
+    grep -q '^adcs-env: line 3: Julian date' "$tmp/err"; then
+    ok nul-byte-in-a-row; else bad nul-byte-in-a-row "exit $rc: $(cat "$tmp/err")"; fi
+"$bin" sun < "$tmp" > /dev/null 2> "$tmp/err"
+rc=$?
+if [ $rc -eq 1 ] && grep -q 'reading the input: Is a directory' "$tmp/err"; then
+    ok directory-as-input; else bad directory-as-input "exit $rc: $(cat "$tmp/err")"; fi
+# a site so far out that no direction can be formed: refused, not a zero "unit" vector
+printf '2460482.0\n' | "$bin" sun --site 41,29,1e300 > "$tmp/out" 2> "$tmp/err"
+rc=$?
+if [ $rc -eq 1 ] && [ "$(wc -l < "$tmp/out")" -eq 1 ] && grep -q 'line 1: rejected by the model' "$tmp/err"; then
+    ok sun-site-out-of-reach; else bad sun-site-out-of-reach "exit $rc: $(cat "$tmp/out")"; fi
+
 echo "adcs-env: $passed passed, $failed failed"
 [ $failed -eq 0 ]

@@ -50,3 +50,16 @@ if [ $rc -eq 0 ] && [ "$(wc -l < "$tmp/o/short.csv")" -eq 32 ] && head -n 1 "$tm
 "$bin" --scenario sim/scenarios/maneuver.scn --out "$tmp/q" --duration 3 --seed 8 --set name=short > /dev/null 2>&1
 if cmp -s "$tmp/o/short.csv" "$tmp/p/short.csv" && ! cmp -s "$tmp/o/short.csv" "$tmp/q/short.csv"; then
     ok seeded; else bad seeded "logs do not follow the seed"; fi
+
+# a directory as the scenario is a read error (it read as an empty file: the defaults ran, exit 0)
+"$bin" --scenario "$tmp" --out "$tmp/d" > /dev/null 2> "$tmp/err"
+rc=$?
+if [ $rc -ne 0 ] && grep -q ':1: Is a directory' "$tmp/err" && [ ! -e "$tmp/d" ]; then
+    ok scenario-is-a-directory; else bad scenario-is-a-directory "exit $rc: $(cat "$tmp/err")"; fi
+
+# an --out path too long for the names written under it is refused whole, nothing written
+long="$tmp/$(printf 'a%.0s' $(seq 1 1000))"
+"$bin" --scenario sim/scenarios/maneuver.scn --out "$long" --duration 1 > /dev/null 2> "$tmp/err"
+rc=$?
+if [ $rc -eq 2 ] && grep -q -- '--out: .* is longer than 1008 characters' "$tmp/err" && [ ! -e "$long" ]; then
+    ok out-path-too-long; else bad out-path-too-long "exit $rc: $(head -c 200 "$tmp/err")"; fi
