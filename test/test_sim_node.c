@@ -431,6 +431,7 @@ static void test_bad_samples_and_random_bytes(void **state)
     drain(r.l);
     assert_int_equal(r.n.link.samples_late, 1);
     r.seq += 3;
+    r.t_s = r.n.last_in.t_s + (4.0 * 0.1); /* a true gap: its time spans the lost steps too */
     publish_sample(&r);
     drain(r.l);
     assert_int_equal(r.n.link.samples_lost, 3); /* 1, 2 and 3 never came */
@@ -478,6 +479,44 @@ static void test_free_running_watchdog_steps_without_a_sample(void **state)
     rig_down(&r);
 }
 
+/*
+ * One forged sample far ahead (seq INT64_MAX, or a gap whose time does not span it, or one the
+ * executive would refuse) is dropped as malformed: the node keeps stepping the true stream, and
+ * the free-running node's poll never hands LCM a negative timeout (it exited "LCM failed").
+ */
+static void test_forged_seq_far_ahead_does_not_stop_the_obc(void **state)
+{
+    static rig_t r;
+    adcs_sensor_sample_t s;
+    adcs_input_t in;
+    int32_t bad0;
+    uint64_t steps;
+    (void)state;
+
+    rig_up(&r, KEY, false);
+    (void)memset(&in, 0, sizeof(in));
+    bad0 = r.n.link.samples_malformed;
+    steps = r.n.steps;
+    in.t_s = r.t_s; /* now, but a seq that says 2^63 steps from now */
+    sim_lcm_from_input(&in, INT64_MAX, &s);
+    assert_int_equal(adcs_sensor_sample_t_publish(r.l, r.n.ch.sensors, &s), 0);
+    in.t_s = r.t_s + (1000.0 * 0.1); /* seq and time agree, but beyond max_time_jump_s */
+    sim_lcm_from_input(&in, r.seq + 1000, &s);
+    assert_int_equal(adcs_sensor_sample_t_publish(r.l, r.n.ch.sensors, &s), 0);
+    drain(r.l);
+    assert_int_equal(r.n.link.samples_malformed, bad0 + 2);
+    assert_int_equal(r.n.steps, steps);
+    assert_int_equal(r.n.last_seq, 0);
+    publish_sample(&r); /* the true stream goes on */
+    drain(r.l);
+    assert_int_equal(r.n.steps, steps + 1U);
+    assert_int_equal(r.n.last_seq, 1);
+    r.n.deadline_wall_s = 0.0; /* a deadline long past */
+    r.n.last_seq = INT64_MAX;  /* and no seq left to step the watchdog's stale sample on */
+    assert_int_equal(sim_obc_node_poll(&r.n, 50), 0);
+    rig_down(&r);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -488,6 +527,7 @@ int main(void)
         cmocka_unit_test(test_no_key_refuses_everything),
         cmocka_unit_test(test_bad_samples_and_random_bytes),
         cmocka_unit_test(test_free_running_watchdog_steps_without_a_sample),
+        cmocka_unit_test(test_forged_seq_far_ahead_does_not_stop_the_obc),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -50,7 +50,8 @@ typedef struct {
     int32_t cmd_replayed;      /**< refused: replayed or old seq */
     int32_t cmd_malformed;     /**< refused: could not be decoded */
     int32_t cmd_busy;          /**< refused: one already waiting */
-    int32_t samples_malformed; /**< sensor samples that could not be decoded */
+    int32_t samples_malformed; /**< sensor samples that could not be decoded, or ahead of the last by a gap
+                                    that their time does not span or the executive would not step across */
     int32_t samples_lost;      /**< sensor samples never received (gaps in seq) */
     int32_t samples_late;      /**< sensor samples older than the last step, dropped */
     int32_t steps_refused;     /**< steps adcs_step() refused */

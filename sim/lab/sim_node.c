@@ -144,10 +144,22 @@ static void on_sample(const lcm_recv_buf_t *rbuf, const char *channel, void *use
         sim_link_add(&n->link.samples_late, 1); /* its step was taken without it, or a duplicate */
         return;
     }
+    sim_lcm_to_input(&msg, &in);
+    if (n->started && ((msg.seq - n->last_seq) > 1)) {
+        /* a gap: its span in seq (control steps of dt_s) must agree with its span in time, and be
+         * one the executive would step across (max_time_jump_s); else a single sample of seq
+         * INT64_MAX (unauthenticated) made every later true sample "late" and the table flew
+         * uncontrolled. A step in time alone (seq + 1) is the executive's to judge. */
+        double span_s = (double)(msg.seq - n->last_seq) * n->dt_s;
+        if (!(fabs((in.t_s - n->last_in.t_s) - span_s) <= (0.5 * n->dt_s)) ||
+            !(span_s <= n->obc.adcs.config.limits.max_time_jump_s)) {
+            sim_link_add(&n->link.samples_malformed, 1);
+            return;
+        }
+    }
     if (n->started && ((msg.seq - n->last_seq) > 1)) { /* both >= 0: no overflow */
         sim_link_add(&n->link.samples_lost, msg.seq - n->last_seq - 1);
     }
-    sim_lcm_to_input(&msg, &in);
     obc_step(n, &in, msg.seq);
 }
 
@@ -227,7 +239,7 @@ int sim_obc_node_poll(sim_obc_node_t *n, int timeout_ms)
             return 0;
         }
         if (left_ms < (double)wait_ms) {
-            wait_ms = (int)ceil(left_ms);
+            wait_ms = (int)ceil(fmax(left_ms, 0.0)); /* never negative: lcm_handle_timeout() fails on it */
         }
     }
     if (!n->started) {
