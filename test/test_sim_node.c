@@ -517,6 +517,45 @@ static void test_forged_seq_far_ahead_does_not_stop_the_obc(void **state)
     rig_down(&r);
 }
 
+/*
+ * The table takes an actuator command only with finite values in range and a seq not far beyond
+ * its step: a NaN torque in one forged message was latched and corrupted the plant, and one of
+ * seq INT64_MAX held every later true command off.
+ */
+static void test_table_refuses_a_nan_or_far_ahead_actuator_command(void **state)
+{
+    adcs_actuator_cmd_t m;
+    adcs_actuator_cmd_t bad;
+    (void)state;
+    (void)memset(&m, 0, sizeof(m));
+    m.seq = 40;
+    m.t_s = 7.7e8;
+    m.wheel_torque_Nm[0] = 0.01;
+    m.masses_target_mm[2] = -3.0;
+    m.masses_drive = 1;
+    assert_true(sim_table_actuator_ok(&m, 40));
+    assert_true(sim_table_actuator_ok(&m, 40 - SIM_TABLE_SEQ_LEAD)); /* a free-running OBC a little ahead */
+    assert_false(sim_table_actuator_ok(&m, 40 - SIM_TABLE_SEQ_LEAD - 1));
+    bad = m;
+    bad.seq = INT64_MAX;
+    assert_false(sim_table_actuator_ok(&bad, 40));
+    bad = m;
+    bad.wheel_torque_Nm[2] = NAN;
+    assert_false(sim_table_actuator_ok(&bad, 40));
+    bad = m;
+    bad.masses_target_mm[0] = INFINITY;
+    assert_false(sim_table_actuator_ok(&bad, 40));
+    bad = m;
+    bad.masses_target_mm[1] = 1000.5;
+    assert_false(sim_table_actuator_ok(&bad, 40));
+    bad = m;
+    bad.masses_drive = 7;
+    assert_false(sim_table_actuator_ok(&bad, 40));
+    bad = m;
+    bad.t_s = NAN;
+    assert_false(sim_table_actuator_ok(&bad, 40));
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -528,6 +567,7 @@ int main(void)
         cmocka_unit_test(test_bad_samples_and_random_bytes),
         cmocka_unit_test(test_free_running_watchdog_steps_without_a_sample),
         cmocka_unit_test(test_forged_seq_far_ahead_does_not_stop_the_obc),
+        cmocka_unit_test(test_table_refuses_a_nan_or_far_ahead_actuator_command),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

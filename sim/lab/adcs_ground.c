@@ -41,7 +41,7 @@ static void usage(FILE *f)
                   "  --lcm-url URL   the LCM provider (default: $LCM_DEFAULT_URL, else LCM's default multicast)\n"
                   "  --prefix P      channel prefix (default ADCS)\n"
                   "  --key FILE      the pre-shared key (64 hex digits)\n"
-                  "  --timeout S     seconds to wait for the acknowledgement, or for telemetry (default 2)\n"
+                  "  --timeout S     seconds to wait for the acknowledgement, or for telemetry, 0..1e6 (default 2)\n"
                   "  --seq N         the command's sequence number (default: microseconds since 1970, so that\n"
                   "                  each command is newer than the last); the OBC refuses one not above its last\n"
                   "  --id N          the command's id, echoed in telemetry (default: seq's low 31 bits)\n"
@@ -223,7 +223,8 @@ int main(int argc, char **argv)
                 continue;
             }
             /* whole numbers but the timeout; --every at least 1; --id an int32 */
-            if ((sim_node_parse_number(num_s[k], &x) != 0) || !(x >= 0.0) || !(x <= 9e15) ||
+            /* --timeout to 1e6 s: its milliseconds must fit the int that LCM waits with */
+            if ((sim_node_parse_number(num_s[k], &x) != 0) || !(x >= 0.0) || !(x <= ((k == 0U) ? 1e6 : 9e15)) ||
                 ((k != 0U) && (x != floor(x))) || ((k == 3U) && (x < 1.0)) || ((k == 2U) && (x > 2147483647.0))) {
                 (void)fprintf(stderr, "adcs-ground: %s %s: out of range\n", names[k], num_s[k]);
                 return 2;

@@ -31,7 +31,7 @@ static void usage(FILE *f)
                   "  --lcm-url URL     the LCM provider (default: $LCM_DEFAULT_URL, else LCM's default multicast)\n"
                   "  --prefix P        channel prefix (default ADCS)\n"
                   "  --lockstep        step on every sample only (the table waits for each answer)\n"
-                  "  --speed N         free-running at N times real time (default 1): with no sample 1.5 control\n"
+                  "  --speed N         free-running at N times real time, 0.001..1e6 (default 1): with no sample 1.5 control\n"
                   "                    periods after the last, step without one (its sensors stale)\n"
                   "  --help            this text\n"
                   "\n"
@@ -68,8 +68,8 @@ int main(int argc, char **argv)
         return parsed;
     }
     if ((speed_s != NULL) &&
-        ((sim_node_parse_number(speed_s, &speed) != 0) || !(speed > 0.0) || !(speed <= 1e6))) {
-        (void)fprintf(stderr, "adcs-obc: --speed %s: a number in (0, 1e6]\n", speed_s);
+        ((sim_node_parse_number(speed_s, &speed) != 0) || !(speed >= 1e-3) || !(speed <= 1e6))) {
+        (void)fprintf(stderr, "adcs-obc: --speed %s: a number in [0.001, 1e6]\n", speed_s);
         return 2;
     }
     if (sim_scenario_args(&sc, argc, argv, opts, "adcs-obc", err, sizeof(err)) != 0) {

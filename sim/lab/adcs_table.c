@@ -37,8 +37,9 @@ static void usage(FILE *f)
                   "  --lcm-url URL     the LCM provider (default: $LCM_DEFAULT_URL, else LCM's default multicast)\n"
                   "  --prefix P        channel prefix (default ADCS)\n"
                   "  --lockstep        wait for the OBC's answer to every step: the run is adcs-sim's, bit for bit\n"
-                  "  --speed N         free-running at N times real time (default 1), holding the last command\n"
-                  "  --timeout S       lockstep: seconds to wait for the OBC at the start and each step (default 5)\n"
+                  "  --speed N         free-running at N times real time, 0.001..1e6 (default 1), holding the last command\n"
+                  "  --timeout S       lockstep: seconds to wait for the OBC at the start and each step, 0.001..1e6\n"
+                  "                    (default 5)\n"
                   "  --log FILE        record every message seen to FILE, an LCM log (lcm-logplayer reads it;\n"
                   "                    adcs-log2csv turns it into the CSV)\n"
                   "  --help            this text\n"
@@ -89,9 +90,11 @@ int main(int argc, char **argv)
     }
     for (i = 0; i < 2; i++) {
         const char *v = (i == 0) ? speed_s : timeout_s;
-        if ((v != NULL) && ((sim_node_parse_number(v, values[i]) != 0) || !(*values[i] > 0.0) ||
+        /* --speed from 1e-3 (its period and the waits it sets, in ms, must fit an int), --timeout from
+         * a millisecond */
+        if ((v != NULL) && ((sim_node_parse_number(v, values[i]) != 0) || !(*values[i] >= 1e-3) ||
                             !(*values[i] <= 1e6))) {
-            (void)fprintf(stderr, "adcs-table: %s %s: a number in (0, 1e6]\n", names[i], v);
+            (void)fprintf(stderr, "adcs-table: %s %s: a number in [0.001, 1e6]\n", names[i], v);
             return 2;
         }
     }

@@ -280,16 +280,36 @@ typedef struct {
     sim_node_stats_t *stats;
 } table_node_t;
 
+bool sim_table_actuator_ok(const adcs_actuator_cmd_t *m, int64_t want_seq)
+{
+    bool ok = (m->seq <= (want_seq + SIM_TABLE_SEQ_LEAD)) && ((m->masses_drive == 0) || (m->masses_drive == 1)) && isfinite(m->t_s);
+    size_t i;
+
+    for (i = 0U; i < ADCS_WHEELS_MAX; i++) {
+        ok = ok && isfinite(m->wheel_torque_Nm[i]);
+    }
+    for (i = 0U; i < 3U; i++) {
+        ok = ok && isfinite(m->masses_target_mm[i]) && (fabs(m->masses_target_mm[i]) <= 1000.0);
+    }
+    return ok;
+}
+
 static void on_actuators(const lcm_recv_buf_t *rbuf, const char *channel, void *user)
 {
     table_node_t *t = user;
     adcs_actuator_cmd_t m;
 
     (void)channel;
-    if ((adcs_actuator_cmd_t_decode(rbuf->data, 0, (int)rbuf->data_size, &m) >= 0) && (m.seq >= t->act.seq)) {
+    if (adcs_actuator_cmd_t_decode(rbuf->data, 0, (int)rbuf->data_size, &m) < 0) {
+        /* not one: another type on the channel */
+    } else if (!sim_table_actuator_ok(&m, t->want_seq)) {
+        t->stats->actuators_refused++;
+    } else if (m.seq >= t->act.seq) {
         t->act = m; /* the newest (free-running holds it) */
         t->got_act = t->got_act || (m.seq == t->want_seq);
         t->answered = t->got_act && t->got_tel;
+    } else {
+        /* older than the one held */
     }
 }
 
@@ -524,6 +544,7 @@ void sim_node_stats_print(FILE *f, const sim_node_stats_t *s, bool lockstep)
     } else {
         (void)fprintf(f, "actuators_missed: %u\n", s->actuators_missed);
     }
+    (void)fprintf(f, "actuators_refused: %u\n", s->actuators_refused);
     (void)fprintf(f, "commands_sent: %u\ncommands_acked: %u\ncommands_rejected: %u\n", s->cmds_sent, s->cmds_acked,
                   s->cmds_rejected);
 }

@@ -113,7 +113,23 @@ typedef struct {
     uint32_t cmds_acked;       /**< acknowledged */
     uint32_t cmds_rejected;    /**< acknowledged as rejected */
     uint32_t actuators_missed; /**< free-running: steps with no fresh actuator command */
+    uint32_t actuators_refused; /**< actuator commands refused (sim_table_actuator_ok) */
 } sim_node_stats_t;
+
+/** How many steps ahead of the table a free-running OBC's actuator command may be. */
+#define SIM_TABLE_SEQ_LEAD 10
+
+/**
+ * @brief Whether the table takes an actuator command while it waits for step want_seq: every value
+ *        finite (a NaN torque was latched and corrupted the plant), the masses' targets within
+ *        +-1000 mm, masses_drive 0 or 1, and a seq at most SIM_TABLE_SEQ_LEAD beyond want_seq (a
+ *        free-running OBC's watchdog may step ahead of the table; one forged far ahead would have
+ *        held every later true command off, as older).
+ * @param[in] m        the decoded message
+ * @param[in] want_seq the step the table is at
+ * @return true to take it
+ */
+bool sim_table_actuator_ok(const adcs_actuator_cmd_t *m, int64_t want_seq);
 
 /** The table node's options. */
 typedef struct {

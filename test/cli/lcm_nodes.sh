@@ -37,14 +37,16 @@ expect2() { # NAME PATTERN COMMAND...: exit 2 with PATTERN on stderr or stdout
 }
 expect2 table-no-scenario '--scenario FILE is required' "$bin/adcs-table"
 expect2 table-bad-option 'unknown option --frob' "$bin/adcs-table" --scenario sim/scenarios/maneuver.scn --frob 1
-expect2 table-bad-speed '--speed 0: a number in (0, 1e6]' "$bin/adcs-table" --scenario sim/scenarios/maneuver.scn --speed 0
+expect2 table-bad-speed '--speed 0: a number in \[0.001, 1e6\]' "$bin/adcs-table" --scenario sim/scenarios/maneuver.scn --speed 0
+expect2 table-speed-too-slow '--speed 1e-9: a number in \[0.001, 1e6\]' "$bin/adcs-table" --scenario sim/scenarios/maneuver.scn --speed 1e-9
 expect2 table-monte-carlo 'runs in adcs-sim only' "$bin/adcs-table" --scenario sim/scenarios/monte_carlo.scn
-expect2 obc-bad-speed 'a number in (0, 1e6]' "$bin/adcs-obc" --speed -1
+expect2 obc-bad-speed 'a number in \[0.001, 1e6\]' "$bin/adcs-obc" --speed -1
 expect2 obc-bad-set 'tilt_limit_deg' "$bin/adcs-obc" --set tilt_limit_deg=0
 expect2 ground-no-command 'a command is needed' "$bin/adcs-ground"
 expect2 ground-bad-mode 'not one of standby, rate_damp, point' "$bin/adcs-ground" --key /dev/null mode safe
 expect2 ground-bad-number "'x' is not a number" "$bin/adcs-ground" target 1 x 3
 expect2 ground-bad-seq '--seq -3: out of range' "$bin/adcs-ground" --seq -3 mode point
+expect2 ground-timeout-beyond-an-int '--timeout 3e6: out of range' "$bin/adcs-ground" --timeout 3e6 mode point
 expect2 hil-run-memq 'in-process only' sim/lab/hil-run --scenario sim/scenarios/maneuver.scn --out "$tmp/h" --lcm-url memq://
 
 # key files
