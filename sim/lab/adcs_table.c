@@ -98,6 +98,13 @@ int main(int argc, char **argv)
             return 2;
         }
     }
+    if ((log_path != NULL) && ((strpbrk(log_path, "?#") != NULL) || (strlen(log_path) > 1000U))) {
+        /* the path goes into an LCM URL, file://PATH?mode=w: a '?' would start its options
+         * (x?mode=a truncated the file x) */
+        (void)fprintf(stderr, "adcs-table: --log %s: a path without '?' or '#', of at most 1000 characters\n",
+                      log_path);
+        return 2;
+    }
     if (scenario == NULL) {
         (void)fprintf(stderr, "adcs-table: --scenario FILE is required (--help)\n");
         return 2;

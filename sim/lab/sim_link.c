@@ -11,6 +11,7 @@
 #include <sodium.h>
 #include <stdio.h>
 #include <string.h>
+#include <sys/stat.h>
 #include <unistd.h>
 
 /* the largest encoding of adcs_ground_cmd_t (fixed size: no strings, no variable arrays) */
@@ -37,14 +38,29 @@ int sim_link_key_load(const char *path, uint8_t key[SIM_LINK_KEY_BYTES], char *e
     uint8_t k[SIM_LINK_KEY_BYTES];
     size_t n;
     size_t i;
-    FILE *f = fopen(path, "r");
+    struct stat st;
+    ssize_t got;
+    /* not blocking: a FIFO given as the key would wait for a writer for ever */
+    int fd = open(path, O_RDONLY | O_NONBLOCK);
 
-    if (f == NULL) {
+    if (fd < 0) {
         (void)snprintf(err, err_len, "%s: %s", path, strerror(errno));
         return -1;
     }
-    n = fread(text, 1U, sizeof(text), f);
-    (void)fclose(f);
+    if ((fstat(fd, &st) != 0) || !S_ISREG(st.st_mode)) {
+        (void)close(fd);
+        (void)snprintf(err, err_len, "%s: not a regular file", path);
+        return -1;
+    }
+    if ((st.st_mode & (mode_t)(S_IRWXG | S_IRWXO)) != 0U) {
+        (void)close(fd);
+        (void)snprintf(err, err_len, "%s: the key is open to others (mode %03o): chmod 600 it", path,
+                       (unsigned)(st.st_mode & 0777U));
+        return -1;
+    }
+    got = read(fd, text, sizeof(text));
+    (void)close(fd);
+    n = (got > 0) ? (size_t)got : 0U;
     if ((n == (2U * SIM_LINK_KEY_BYTES) + 1U) && (text[n - 1U] == '\n')) {
         n--;
     }

@@ -43,6 +43,16 @@ if timeout 120 sim/lab/hil-run --scenario sim/scenarios/auto_balance.scn --set d
 else
     bad lockstep-balance-identical "$(tail -2 "$tmp/bhil.err") $(cmp "$tmp/bsim/auto_balance.csv" "$tmp/bhil/auto_balance.csv" 2>&1)"
 fi
+# an override whose value holds spaces reaches both nodes whole (it was split into words)
+"$bin/adcs-sim" --scenario sim/scenarios/maneuver.scn --set duration_s=20 --set "event=10 target 10 -5 20" \
+    --out "$tmp/ssim" > /dev/null
+if timeout 120 sim/lab/hil-run --scenario sim/scenarios/maneuver.scn --set duration_s=20 \
+    --set "event=10 target 10 -5 20" --out "$tmp/shil" --lcm-url "$url" > /dev/null 2> "$tmp/shil.err" &&
+    cmp -s "$tmp/ssim/maneuver.csv" "$tmp/shil/maneuver.csv"; then
+    ok set-value-with-spaces
+else
+    bad set-value-with-spaces "$(tail -2 "$tmp/shil.err")"
+fi
 "$bin/adcs-sim" --scenario sim/scenarios/maneuver.scn --out "$tmp/sim" > /dev/null
 if timeout 120 sim/lab/hil-run --scenario sim/scenarios/maneuver.scn --out "$tmp/hil" --lcm-url "$url" \
     --log "$tmp/run.lcmlog" > "$tmp/hil.out" 2> "$tmp/hil.err"; then

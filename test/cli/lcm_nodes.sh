@@ -39,6 +39,9 @@ expect2 table-no-scenario '--scenario FILE is required' "$bin/adcs-table"
 expect2 table-bad-option 'unknown option --frob' "$bin/adcs-table" --scenario sim/scenarios/maneuver.scn --frob 1
 expect2 table-bad-speed '--speed 0: a number in \[0.001, 1e6\]' "$bin/adcs-table" --scenario sim/scenarios/maneuver.scn --speed 0
 expect2 table-speed-too-slow '--speed 1e-9: a number in \[0.001, 1e6\]' "$bin/adcs-table" --scenario sim/scenarios/maneuver.scn --speed 1e-9
+printf 'keep\n' > "$tmp/x"
+expect2 table-log-url-options "--log $tmp/x?mode=a: a path without '?'" "$bin/adcs-table" --scenario sim/scenarios/maneuver.scn --log "$tmp/x?mode=a"
+if [ "$(cat "$tmp/x")" = keep ]; then ok table-log-file-kept; else bad table-log-file-kept "the file was truncated"; fi
 expect2 table-monte-carlo 'runs in adcs-sim only' "$bin/adcs-table" --scenario sim/scenarios/monte_carlo.scn
 expect2 obc-bad-speed 'a number in \[0.001, 1e6\]' "$bin/adcs-obc" --speed -1
 expect2 obc-bad-set 'tilt_limit_deg' "$bin/adcs-obc" --set tilt_limit_deg=0
@@ -56,9 +59,18 @@ cp "$tmp/k" "$tmp/k.before"
 expect2 keygen-no-overwrite 'File exists' "$bin/adcs-ground" keygen "$tmp/k"
 if cmp -s "$tmp/k" "$tmp/k.before"; then ok keygen-file-kept; else bad keygen-file-kept "the key changed"; fi
 printf '0123' > "$tmp/short"
+chmod 600 "$tmp/short"
 expect2 obc-short-key 'exactly 64 hexadecimal digits' "$bin/adcs-obc" --key "$tmp/short"
 printf '%064d\n' 0 | sed 's/0$/g/' > "$tmp/nothex"
+chmod 600 "$tmp/nothex"
 expect2 ground-nothex-key 'not a hexadecimal digit' "$bin/adcs-ground" --key "$tmp/nothex" mode point
+# a key open to others is refused (it was taken silently); a FIFO as the key is refused at once
+# (both nodes hung on it, waiting for a writer)
+cp "$tmp/k" "$tmp/k644"
+chmod 644 "$tmp/k644"
+expect2 key-open-to-others 'open to others (mode 644): chmod 600' "$bin/adcs-ground" --key "$tmp/k644" mode point
+mkfifo "$tmp/fifo"
+expect2 key-is-a-fifo 'not a regular file' timeout 10 "$bin/adcs-obc" --key "$tmp/fifo"
 expect2 table-missing-key 'No such file' "$bin/adcs-table" --scenario sim/scenarios/maneuver.scn --key "$tmp/none"
 
 "$bin/adcs-log2csv" "$tmp/none.lcmlog" > /dev/null 2> "$tmp/err"
