@@ -278,6 +278,8 @@ typedef struct {
     adcs_actuator_cmd_t act;
     adcs_telemetry_t tel;
     sim_node_stats_t *stats;
+    int64_t cmd_seq; /* the seq of the last command this run sent (from 1) */
+    int64_t ack_seq; /* the seq of the last of them acknowledged */
 } table_node_t;
 
 bool sim_table_actuator_ok(const adcs_actuator_cmd_t *m, int64_t want_seq)
@@ -335,7 +337,12 @@ static void on_ack(const lcm_recv_buf_t *rbuf, const char *channel, void *user)
     adcs_cmd_ack_t m;
 
     (void)channel;
-    if (sim_lcm_decode_ack(rbuf->data, (int)rbuf->data_size, &m) >= 0) {
+    if (sim_lcm_decode_ack(rbuf->data, (int)rbuf->data_size, &m) < 0) {
+        /* not one */
+    } else if ((m.seq <= t->ack_seq) || (m.seq > t->cmd_seq)) {
+        adcs_cmd_ack_t_decode_cleanup(&m); /* another sender's (the ground's), or one already counted */
+    } else {
+        t->ack_seq = m.seq;
         t->stats->cmds_acked++;
         if (!m.accepted) {
             t->stats->cmds_rejected++;
@@ -366,8 +373,7 @@ int sim_node_parse_number(const char *s, double *x)
 }
 
 /* publish step k: the scenario's command (signed), the truth, the sample */
-static int table_publish(table_node_t *t, const sim_table_node_opts_t *o, adcs_input_t *in, int64_t k,
-                         int64_t *cmd_seq)
+static int table_publish(table_node_t *t, const sim_table_node_opts_t *o, adcs_input_t *in, int64_t k)
 {
     adcs_sensor_sample_t s;
     adcs_table_truth_t tr;
@@ -375,7 +381,8 @@ static int table_publish(table_node_t *t, const sim_table_node_opts_t *o, adcs_i
 
     if (in->has_command) {
         adcs_ground_cmd_t c;
-        sim_lcm_from_command(&in->command, ++(*cmd_seq), &c);
+        t->cmd_seq++;
+        sim_lcm_from_command(&in->command, t->cmd_seq, &c);
         if ((sim_link_sign(&c, o->key) != 0) || (adcs_ground_cmd_t_publish(t->lcm, t->ch.command, &c) != 0)) {
             return -1;
         }
@@ -417,7 +424,6 @@ int sim_table_node_run(lcm_t *lcm, const sim_scenario_t *sc, FILE *csv, const si
     double period_wall;
     adcs_input_t in;
     int64_t k = 0;
-    int64_t cmd_seq = 0;
     int rc = 0;
     size_t i;
 
@@ -445,11 +451,16 @@ int sim_table_node_run(lcm_t *lcm, const sim_scenario_t *sc, FILE *csv, const si
         rc = -1;
     }
     if (rc == 0) {
+        /* the log records this run's channels, not every one on the bus (the prefix is letters,
+         * digits and '_' alone: sim_channels_init) */
+        char log_re[SIM_NODE_CH_LEN + 64U];
+        (void)snprintf(log_re, sizeof(log_re), "%s_(SENSORS|ACTUATORS|TELEMETRY|COMMAND|COMMAND_ACK|TRUTH)",
+                       o->prefix);
         rtt = calloc((size_t)t->tab.steps + 1U, sizeof(double));
         subs[0] = lcm_subscribe(lcm, t->ch.actuators, on_actuators, t);
         subs[1] = lcm_subscribe(lcm, t->ch.telemetry, on_telemetry, t);
         subs[2] = lcm_subscribe(lcm, t->ch.ack, on_ack, t);
-        subs[3] = (o->log != NULL) ? lcm_subscribe(lcm, ".*", on_any, t) : NULL;
+        subs[3] = (o->log != NULL) ? lcm_subscribe(lcm, log_re, on_any, t) : NULL;
         if ((rtt == NULL) || (subs[0] == NULL) || (subs[1] == NULL) || (subs[2] == NULL) ||
             ((o->log != NULL) && (subs[3] == NULL))) {
             (void)snprintf(err, err_len, "LCM: cannot subscribe");
@@ -474,7 +485,7 @@ int sim_table_node_run(lcm_t *lcm, const sim_scenario_t *sc, FILE *csv, const si
         t->got_tel = false;
         t->answered = false;
         t0 = sim_node_now_s();
-        if (table_publish(t, o, &in, k, &cmd_seq) != 0) {
+        if (table_publish(t, o, &in, k) != 0) {
             (void)snprintf(err, err_len, "LCM: publish failed at step %lld", (long long)k);
             rc = -1;
             break;

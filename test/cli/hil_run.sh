@@ -82,11 +82,12 @@ fi
 pids="$pids $!"
 obc=$!
 "$bin/adcs-table" --key "$tmp/key" --speed 20 --scenario sim/scenarios/maneuver.scn --set duration_s=60 \
-    --out "$tmp/free" > "$tmp/free.out" 2> "$tmp/free.err" &
+    --out "$tmp/free" --log "$tmp/free.lcmlog" > "$tmp/free.out" 2> "$tmp/free.err" &
 table=$!
 pids="$pids $table"
 sleep 0.5
 g() { timeout 10 "$bin/adcs-ground" "$@" > "$tmp/g.out" 2>&1; echo $?; }
+g --key "$tmp/key" --prefix FOREIGN --timeout 0.2 mode point > /dev/null # another run's channel on the bus
 
 rc=$(g --key "$tmp/key" mode rate_damp)
 if [ "$rc" -eq 0 ] && grep -q '^accepted: seq' "$tmp/g.out"; then ok ground-accepted; else bad ground-accepted "exit $rc: $(cat "$tmp/g.out")"; fi
@@ -121,6 +122,14 @@ if [ "$rc" -eq 1 ] && grep -q 'no key' "$tmp/g.out" && grep -q 'no key (--key): 
 if wait "$table"; then
     if grep -q '^actuators_missed: ' "$tmp/free.out" && [ "$(wc -l < "$tmp/free/maneuver.csv")" -eq 602 ]; then
         ok free-running-run; else bad free-running-run "$(tail -5 "$tmp/free.out")"; fi
+    # the ground's acknowledgements (three of them refusals) on the same channel are not the table's
+    sent=$(sed -n 's/^commands_sent: //p' "$tmp/free.out")
+    acked=$(sed -n 's/^commands_acked: //p' "$tmp/free.out")
+    if [ -n "$sent" ] && [ "$sent" -ge 1 ] && [ "$acked" = "$sent" ] && grep -q '^commands_rejected: 0$' "$tmp/free.out"; then
+        ok table-counts-its-own-acks; else bad table-counts-its-own-acks "$(grep '^commands' "$tmp/free.out")"; fi
+    # its log holds its own channels, not another run's
+    if grep -q -a 'ADCS_SENSORS' "$tmp/free.lcmlog" && ! grep -q -a 'FOREIGN_' "$tmp/free.lcmlog"; then
+        ok table-log-own-channels; else bad table-log-own-channels "FOREIGN_ in the log"; fi
 else
     bad free-running-run "the table failed: $(cat "$tmp/free.err")"
 fi
