@@ -240,6 +240,29 @@ static void on_sample(const lcm_recv_buf_t *rbuf, const char *channel, const adc
     rx->got++;
 }
 
+/* forged telemetry with every refusal counter at INT32_MAX: summed without signed overflow (UBSan
+ * runs this test in the sanitizer build) */
+static void test_refused_commands_sum_without_overflow(void **state)
+{
+    adcs_telemetry_t m;
+    (void)state;
+    (void)memset(&m, 0, sizeof(m));
+    m.link_cmd_no_key = INT32_MAX;
+    m.link_cmd_bad_tag = INT32_MAX;
+    m.link_cmd_replayed = INT32_MAX;
+    m.link_cmd_malformed = INT32_MAX;
+    m.link_cmd_busy = INT32_MAX;
+    m.counters[5] = INT32_MAX;
+    assert_true(sim_lcm_refused_commands(&m) == (6LL * (long long)INT32_MAX));
+    m.link_cmd_busy = 2;
+    m.counters[5] = 3;
+    m.link_cmd_no_key = 0;
+    m.link_cmd_bad_tag = 0;
+    m.link_cmd_replayed = 0;
+    m.link_cmd_malformed = 0;
+    assert_true(sim_lcm_refused_commands(&m) == 5LL);
+}
+
 static void test_memq_publish_subscribe(void **state)
 {
     lcm_t *lcm;
@@ -271,6 +294,7 @@ int main(void)
         cmocka_unit_test(test_other_types_round_trip_and_refuse_truncation),
         cmocka_unit_test(test_ack_guard_refuses_bad_string_lengths),
         cmocka_unit_test(test_random_bytes_never_fault),
+        cmocka_unit_test(test_refused_commands_sum_without_overflow),
         cmocka_unit_test(test_memq_publish_subscribe),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);

@@ -107,13 +107,12 @@ static void on_telemetry(const lcm_recv_buf_t *rbuf, const char *channel, void *
         (void)printf("%8s %9s %-9s %8s %8s %8s %9s %9s %9s %8s %6s %5s %5s %5s\n", "seq", "t_s", "mode", "roll",
                      "pitch", "yaw", "wx_dps", "wy_dps", "wz_dps", "sig_deg", "health", "cmdok", "rej", "lost");
     }
-    (void)printf("%8lld %9.2f %-9s %8.3f %8.3f %8.3f %9.4f %9.4f %9.4f %8.4f %6x %5d %5d %5d\n", (long long)m.seq,
+    (void)printf("%8lld %9.2f %-9s %8.3f %8.3f %8.3f %9.4f %9.4f %9.4f %8.4f %6x %5d %5lld %5d\n", (long long)m.seq,
                  fmod(m.t_s, 1e5), mode_name(m.mode), m.euler_rad[0] / DEG, m.euler_rad[1] / DEG,
                  m.euler_rad[2] / DEG, m.omega_B_radps[0] / DEG, m.omega_B_radps[1] / DEG, m.omega_B_radps[2] / DEG,
                  fmax(fmax(m.att_sigma_rad[0], m.att_sigma_rad[1]), m.att_sigma_rad[2]) / DEG, (unsigned)m.health,
                  (int)m.counters[6],
-                 (int)(m.link_cmd_no_key + m.link_cmd_bad_tag + m.link_cmd_replayed + m.link_cmd_malformed +
-                       m.link_cmd_busy + m.counters[5]),
+                 sim_lcm_refused_commands(&m),
                  (int)m.link_samples_lost);
     (void)fflush(stdout);
     w->printed++;

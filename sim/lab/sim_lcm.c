@@ -266,3 +266,9 @@ int sim_lcm_decode_ack(const void *buf, int len, adcs_cmd_ack_t *msg)
     }
     return adcs_cmd_ack_t_decode(buf, 0, len, msg);
 }
+
+long long sim_lcm_refused_commands(const adcs_telemetry_t *msg)
+{
+    return (long long)msg->link_cmd_no_key + (long long)msg->link_cmd_bad_tag + (long long)msg->link_cmd_replayed +
+           (long long)msg->link_cmd_malformed + (long long)msg->link_cmd_busy + (long long)msg->counters[5];
+}

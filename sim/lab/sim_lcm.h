@@ -46,6 +46,13 @@ void sim_lcm_telemetry(const adcs_output_t *out, const sim_link_counters_t *link
 /** Telemetry back as the output it was made from (every field telemetry carries; the rest zero). */
 void sim_lcm_to_output(const adcs_telemetry_t *msg, adcs_output_t *out);
 
+/**
+ * @brief The ground commands a telemetry message says were refused: the link's refusals (no key,
+ *        bad tag, replayed, malformed, busy) and the executive's rejected commands, summed in 64
+ *        bits (six int32 counters from the wire; forged, each may be INT32_MAX).
+ */
+long long sim_lcm_refused_commands(const adcs_telemetry_t *msg);
+
 /** The table's truth as a message. */
 void sim_lcm_from_truth(const sim_truth_t *truth, int64_t seq, adcs_table_truth_t *msg);
 
