@@ -300,6 +300,22 @@ static void test_gate_refusals(void **state)
     assert_true(r.h.last.accepted);
     assert_int_equal(r.h.last.seq, 200);
     assert_int_equal(r.n.obc.out.last_cmd_id, 40U);
+    /* the acknowledgement is signed with the link's key: it verifies with it, not with another, and
+     * one changed after signing (a refusal made "accepted") does not */
+    {
+        uint8_t wrong[SIM_LINK_KEY_BYTES];
+        adcs_cmd_ack_t forged = r.h.last;
+        (void)memcpy(wrong, KEY, sizeof(wrong));
+        wrong[0] ^= 1U;
+        assert_true(sim_link_ack_verifies(&r.h.last, KEY));
+        assert_false(sim_link_ack_verifies(&r.h.last, wrong));
+        forged.result = 3;
+        assert_false(sim_link_ack_verifies(&forged, KEY));
+        assert_int_equal(sim_link_sign_ack(&forged, KEY), 0);
+        assert_true(sim_link_ack_verifies(&forged, KEY));
+        (void)memset(forged.tag, 0, sizeof(forged.tag)); /* an OBC without a key sends it so */
+        assert_false(sim_link_ack_verifies(&forged, KEY));
+    }
     /* the same again (a replay), and an older one */
     n = encode(&m, buf);
     expect_link_refusal(&r, buf, n, SIM_LINK_REPLAYED, &r.n.link.cmd_replayed);
@@ -518,9 +534,9 @@ static void test_forged_seq_far_ahead_does_not_stop_the_obc(void **state)
 }
 
 /*
- * The table takes an actuator command only with finite values in range and a seq not far beyond
- * its step: a NaN torque in one forged message was latched and corrupted the plant, and one of
- * seq INT64_MAX held every later true command off.
+ * The table takes an actuator command's values only when finite and in range: a NaN torque in one
+ * forged message was latched and corrupted the plant. (Which one it holds, by seq or by arrival, is
+ * on_actuators': the free-running run of test/cli/hil_run.sh.)
  */
 static void test_table_refuses_a_nan_or_far_ahead_actuator_command(void **state)
 {
@@ -533,27 +549,22 @@ static void test_table_refuses_a_nan_or_far_ahead_actuator_command(void **state)
     m.wheel_torque_Nm[0] = 0.01;
     m.masses_target_mm[2] = -3.0;
     m.masses_drive = 1;
-    assert_true(sim_table_actuator_ok(&m, 40));
-    assert_true(sim_table_actuator_ok(&m, 40 - SIM_TABLE_SEQ_LEAD)); /* a free-running OBC a little ahead */
-    assert_false(sim_table_actuator_ok(&m, 40 - SIM_TABLE_SEQ_LEAD - 1));
-    bad = m;
-    bad.seq = INT64_MAX;
-    assert_false(sim_table_actuator_ok(&bad, 40));
+    assert_true(sim_table_actuator_ok(&m));
     bad = m;
     bad.wheel_torque_Nm[2] = NAN;
-    assert_false(sim_table_actuator_ok(&bad, 40));
+    assert_false(sim_table_actuator_ok(&bad));
     bad = m;
     bad.masses_target_mm[0] = INFINITY;
-    assert_false(sim_table_actuator_ok(&bad, 40));
+    assert_false(sim_table_actuator_ok(&bad));
     bad = m;
     bad.masses_target_mm[1] = 1000.5;
-    assert_false(sim_table_actuator_ok(&bad, 40));
+    assert_false(sim_table_actuator_ok(&bad));
     bad = m;
     bad.masses_drive = 7;
-    assert_false(sim_table_actuator_ok(&bad, 40));
+    assert_false(sim_table_actuator_ok(&bad));
     bad = m;
     bad.t_s = NAN;
-    assert_false(sim_table_actuator_ok(&bad, 40));
+    assert_false(sim_table_actuator_ok(&bad));
 }
 
 int main(void)

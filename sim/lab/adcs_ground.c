@@ -48,16 +48,21 @@ static void usage(FILE *f)
                   "  --every K       watch: print every K-th message (default 1)\n"
                   "  --help          this text\n"
                   "\n"
+                  "Only an acknowledgement signed with the key is believed (one that does not verify is shown\n"
+                  "as a hint: an OBC with another key or none, or a forgery).\n"
                   "Exit status: 0 accepted (watch: COUNT lines seen; keygen: written); 1 rejected (the reason\n"
-                  "is printed); 2 bad command line or key file; 3 no acknowledgement or telemetry in time, or\n"
-                  "LCM failed.\n");
+                  "is printed); 2 bad command line or key file; 3 no acknowledgement that verifies, or no\n"
+                  "telemetry, in time, or LCM failed.\n");
 }
 
 typedef struct {
     int64_t seq;
+    const uint8_t *key; /**< the link's: only an acknowledgement it verifies is taken */
     bool got;
+    bool unverified;    /**< one of this seq came that does not verify (its text in hint) */
     adcs_cmd_ack_t ack;
     char text[160];
+    char hint[160];
 } ack_wait_t;
 
 static void on_ack(const lcm_recv_buf_t *rbuf, const char *channel, void *user)
@@ -69,11 +74,16 @@ static void on_ack(const lcm_recv_buf_t *rbuf, const char *channel, void *user)
     if (sim_lcm_decode_ack(rbuf->data, (int)rbuf->data_size, &m) < 0) {
         return;
     }
-    if (m.seq == w->seq) {
+    if ((m.seq == w->seq) && sim_link_ack_verifies(&m, w->key)) {
         w->got = true;
         w->ack = m;
         (void)snprintf(w->text, sizeof(w->text), "%s", m.text);
         w->ack.text = w->text;
+    } else if (m.seq == w->seq) {
+        w->unverified = true; /* a forgery, another key's OBC, or one without a key: not trusted */
+        (void)snprintf(w->hint, sizeof(w->hint), "%s: %s", m.accepted ? "accepted" : "rejected", m.text);
+    } else {
+        /* another command's */
     }
     adcs_cmd_ack_t_decode_cleanup(&m);
 }
@@ -319,6 +329,7 @@ int main(int argc, char **argv)
         (void)clock_gettime(CLOCK_REALTIME, &ts);
         (void)memset(&w, 0, sizeof(w));
         w.seq = (seq_d >= 0.0) ? (int64_t)seq_d : (((int64_t)ts.tv_sec * 1000000) + (ts.tv_nsec / 1000));
+        w.key = key;
         c.id = (id_d >= 0.0) ? (uint32_t)id_d : (uint32_t)(w.seq & 0x7FFFFFFF);
         sim_lcm_from_command(&c, w.seq, &msg);
         if (sim_link_sign(&msg, key) != 0) {
@@ -339,7 +350,12 @@ int main(int argc, char **argv)
             }
         }
         lcm_destroy(lcm);
-        if (!w.got) {
+        if (!w.got && w.unverified) {
+            (void)fprintf(stderr,
+                          "adcs-ground: no acknowledgement of seq %lld within %.1f s, none that verifies with this key: "
+                          "one came that does not (it says \"%s\"): an OBC with another key or none, or a forgery\n",
+                          (long long)w.seq, timeout_s, w.hint);
+        } else if (!w.got) {
             (void)fprintf(stderr,
                           "adcs-ground: no acknowledgement of seq %lld within %.1f s (is adcs-obc running, and the "
                           "table sending samples?)\n",

@@ -241,3 +241,40 @@ const char *sim_link_reason(int result)
     }
     return s;
 }
+
+/* the acknowledgement's encoding with the tag all zero, into buf (SIM_LINK_ACK_MAX); its length or -1 */
+#define SIM_LINK_ACK_MAX 256
+static int untagged_ack(const adcs_cmd_ack_t *msg, uint8_t *buf)
+{
+    adcs_cmd_ack_t m = *msg;
+    int len;
+
+    (void)memset(m.tag, 0, sizeof(m.tag));
+    len = (m.text == NULL) ? -1 : adcs_cmd_ack_t_encoded_size(&m);
+    if ((len <= 0) || (len > SIM_LINK_ACK_MAX)) {
+        return -1;
+    }
+    return adcs_cmd_ack_t_encode(buf, 0, len, &m);
+}
+
+int sim_link_sign_ack(adcs_cmd_ack_t *msg, const uint8_t key[SIM_LINK_KEY_BYTES])
+{
+    uint8_t buf[SIM_LINK_ACK_MAX];
+    uint8_t tag[crypto_auth_BYTES];
+    int len = untagged_ack(msg, buf);
+
+    if (len < 0) {
+        return -1;
+    }
+    (void)crypto_auth(tag, buf, (unsigned long long)len, key);
+    (void)memcpy(msg->tag, tag, sizeof(msg->tag));
+    return 0;
+}
+
+bool sim_link_ack_verifies(const adcs_cmd_ack_t *msg, const uint8_t key[SIM_LINK_KEY_BYTES])
+{
+    uint8_t buf[SIM_LINK_ACK_MAX];
+    int len = untagged_ack(msg, buf);
+
+    return (len >= 0) && (crypto_auth_verify(msg->tag, buf, (unsigned long long)len, key) == 0);
+}

@@ -20,6 +20,7 @@
 #include <stddef.h>
 #include <stdint.h>
 
+#include "adcs_cmd_ack_t.h"
 #include "adcs_ground_cmd_t.h"
 
 #define SIM_LINK_KEY_BYTES 32U /**< crypto_auth_KEYBYTES */
@@ -70,6 +71,16 @@ int sim_link_key_generate(const char *path, char *err, size_t err_len);
 
 /** Set the tag of msg under key. @return 0, or -1 (the message does not encode) */
 int sim_link_sign(adcs_ground_cmd_t *msg, const uint8_t key[SIM_LINK_KEY_BYTES]);
+
+/**
+ * @brief Sign an acknowledgement: its tag over every other field (crypto_auth), so that the ground
+ *        and the table take only the OBC's own (a forged "accepted" was reported as accepted).
+ * @return 0, or -1 for one too long to encode (its text beyond 200 characters)
+ */
+int sim_link_sign_ack(adcs_cmd_ack_t *msg, const uint8_t key[SIM_LINK_KEY_BYTES]);
+
+/** @return whether an acknowledgement's tag verifies with key */
+bool sim_link_ack_verifies(const adcs_cmd_ack_t *msg, const uint8_t key[SIM_LINK_KEY_BYTES]);
 
 /** A gate with the key, or without one (key NULL: every command refused). */
 void sim_link_init(sim_link_t *gate, const uint8_t *key);

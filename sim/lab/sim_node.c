@@ -79,6 +79,10 @@ static void obc_ack(sim_obc_node_t *n, int64_t seq, int32_t id, int result)
     a.accepted = (result == 0) ? 1 : 0;
     a.result = (int8_t)result;
     a.text = text;
+    (void)memset(a.tag, 0, sizeof(a.tag)); /* an OBC without a key cannot sign */
+    if (n->gate.have_key) {
+        (void)sim_link_sign_ack(&a, n->gate.key);
+    }
     (void)adcs_cmd_ack_t_publish(n->lcm, n->ch.ack, &a);
 }
 
@@ -278,13 +282,15 @@ typedef struct {
     adcs_actuator_cmd_t act;
     adcs_telemetry_t tel;
     sim_node_stats_t *stats;
+    const uint8_t *key; /* the link's key (NULL: the run sends no command) */
+    bool lockstep;      /* the run is in lockstep */
     int64_t cmd_seq; /* the seq of the last command this run sent (from 1) */
     int64_t ack_seq; /* the seq of the last of them acknowledged */
 } table_node_t;
 
-bool sim_table_actuator_ok(const adcs_actuator_cmd_t *m, int64_t want_seq)
+bool sim_table_actuator_ok(const adcs_actuator_cmd_t *m)
 {
-    bool ok = (m->seq <= (want_seq + SIM_TABLE_SEQ_LEAD)) && ((m->masses_drive == 0) || (m->masses_drive == 1)) && isfinite(m->t_s);
+    bool ok = ((m->masses_drive == 0) || (m->masses_drive == 1)) && isfinite(m->t_s);
     size_t i;
 
     for (i = 0U; i < ADCS_WHEELS_MAX; i++) {
@@ -304,14 +310,17 @@ static void on_actuators(const lcm_recv_buf_t *rbuf, const char *channel, void *
     (void)channel;
     if (adcs_actuator_cmd_t_decode(rbuf->data, 0, (int)rbuf->data_size, &m) < 0) {
         /* not one: another type on the channel */
-    } else if (!sim_table_actuator_ok(&m, t->want_seq)) {
+    } else if (!sim_table_actuator_ok(&m)) {
         t->stats->actuators_refused++;
-    } else if (m.seq >= t->act.seq) {
-        t->act = m; /* the newest (free-running holds it) */
-        t->got_act = t->got_act || (m.seq == t->want_seq);
+    } else if (!t->lockstep || (m.seq == t->want_seq)) {
+        /* lockstep: the answer to this step only; free-running: the last to arrive, whatever its
+         * seq (the OBC's watchdog steps may run its seq ahead of the table's; holding the highest
+         * seq let one forged message of seq INT64_MAX hold every later true command off) */
+        t->act = m;
+        t->got_act = t->got_act || (m.seq == t->want_seq) || !t->lockstep;
         t->answered = t->got_act && t->got_tel;
     } else {
-        /* older than the one held */
+        /* another step's */
     }
 }
 
@@ -339,8 +348,9 @@ static void on_ack(const lcm_recv_buf_t *rbuf, const char *channel, void *user)
     (void)channel;
     if (sim_lcm_decode_ack(rbuf->data, (int)rbuf->data_size, &m) < 0) {
         /* not one */
-    } else if ((m.seq <= t->ack_seq) || (m.seq > t->cmd_seq)) {
-        adcs_cmd_ack_t_decode_cleanup(&m); /* another sender's (the ground's), or one already counted */
+    } else if ((m.seq <= t->ack_seq) || (m.seq > t->cmd_seq) || (t->key == NULL) ||
+               !sim_link_ack_verifies(&m, t->key)) {
+        adcs_cmd_ack_t_decode_cleanup(&m); /* another sender's (the ground's), counted already, or not the OBC's */
     } else {
         t->ack_seq = m.seq;
         t->stats->cmds_acked++;
@@ -437,6 +447,8 @@ int sim_table_node_run(lcm_t *lcm, const sim_scenario_t *sc, FILE *csv, const si
     t->act.seq = -1;
     t->tel.seq = -2;
     t->stats = stats;
+    t->key = o->key;
+    t->lockstep = o->lockstep;
     if (sim_channels_init(&t->ch, o->prefix) != 0) {
         (void)snprintf(err, err_len, "bad channel prefix '%s' (letters, digits, _; at most 40)", o->prefix);
         rc = -1;

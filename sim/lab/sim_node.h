@@ -116,20 +116,15 @@ typedef struct {
     uint32_t actuators_refused; /**< actuator commands refused (sim_table_actuator_ok) */
 } sim_node_stats_t;
 
-/** How many steps ahead of the table a free-running OBC's actuator command may be. */
-#define SIM_TABLE_SEQ_LEAD 10
-
 /**
- * @brief Whether the table takes an actuator command while it waits for step want_seq: every value
- *        finite (a NaN torque was latched and corrupted the plant), the masses' targets within
- *        +-1000 mm, masses_drive 0 or 1, and a seq at most SIM_TABLE_SEQ_LEAD beyond want_seq (a
- *        free-running OBC's watchdog may step ahead of the table; one forged far ahead would have
- *        held every later true command off, as older).
- * @param[in] m        the decoded message
- * @param[in] want_seq the step the table is at
+ * @brief Whether the table takes an actuator command's values: every one finite (a NaN torque was
+ *        latched and corrupted the plant), the masses' targets within +-1000 mm, masses_drive 0 or
+ *        1. Which one it holds: in lockstep the answer to its step only, free-running the last to
+ *        arrive (not the highest seq: one forged of seq INT64_MAX held every later one off).
+ * @param[in] m the decoded message
  * @return true to take it
  */
-bool sim_table_actuator_ok(const adcs_actuator_cmd_t *m, int64_t want_seq);
+bool sim_table_actuator_ok(const adcs_actuator_cmd_t *m);
 
 /** The table node's options. */
 typedef struct {

@@ -91,14 +91,18 @@ g --key "$tmp/key" --prefix FOREIGN --timeout 0.2 mode point > /dev/null # anoth
 
 rc=$(g --key "$tmp/key" mode rate_damp)
 if [ "$rc" -eq 0 ] && grep -q '^accepted: seq' "$tmp/g.out"; then ok ground-accepted; else bad ground-accepted "exit $rc: $(cat "$tmp/g.out")"; fi
-rc=$(g --key "$tmp/other" mode point)
-if [ "$rc" -eq 1 ] && grep -q 'rejected: .*authentication tag does not verify' "$tmp/g.out"; then ok ground-wrong-key; else bad ground-wrong-key "exit $rc: $(cat "$tmp/g.out")"; fi
 rc=$(g --key "$tmp/key" --seq 5 mode point)
 if [ "$rc" -eq 1 ] && grep -q 'replayed or old sequence number' "$tmp/g.out"; then ok ground-replayed; else bad ground-replayed "exit $rc: $(cat "$tmp/g.out")"; fi
 rc=$(g --key "$tmp/key" target 0 120 0)
 if [ "$rc" -eq 1 ] && grep -q 'Euler angles out of range' "$tmp/g.out"; then ok ground-out-of-range; else bad ground-out-of-range "exit $rc: $(cat "$tmp/g.out")"; fi
 rc=$(g --key "$tmp/key" mode point)
 if [ "$rc" -eq 0 ]; then ok ground-accepted-again; else bad ground-accepted-again "exit $rc: $(cat "$tmp/g.out")"; fi
+# another key: the OBC's refusal is signed with its own key, which the ground cannot verify: not
+# trusted, reported as such (a forged "accepted" was reported as accepted). After the table is
+# back in POINT: the wait lasts the whole timeout, and a table left in RATE_DAMP at 30 deg touches down.
+rc=$(g --key "$tmp/other" --timeout 0.5 mode point)
+if [ "$rc" -eq 3 ] && grep -q 'none that verifies with this key.*it says "rejected: the authentication tag does not verify"' "$tmp/g.out"; then
+    ok ground-wrong-key; else bad ground-wrong-key "exit $rc: $(cat "$tmp/g.out")"; fi
 rc=$(g watch 5)
 rows=$(grep -c '^ *[0-9]' "$tmp/g.out")
 if [ "$rc" -eq 0 ] && [ "$rows" -eq 5 ] && grep -q 'mode' "$tmp/g.out" && grep -q ' point ' "$tmp/g.out"; then
@@ -115,13 +119,13 @@ pids="$pids $!"
     --out "$tmp/nk" > /dev/null 2>&1 &
 pids="$pids $!"
 sleep 0.5
-rc=$(g --key "$tmp/key" --prefix NOKEY mode point)
-if [ "$rc" -eq 1 ] && grep -q 'no key' "$tmp/g.out" && grep -q 'no key (--key): every ground command will be refused' "$tmp/nokey.err"; then
+rc=$(g --key "$tmp/key" --prefix NOKEY --timeout 0.5 mode point)
+if [ "$rc" -eq 3 ] && grep -q 'it says "rejected: the OBC has no key' "$tmp/g.out" && grep -q 'no key (--key): every ground command will be refused' "$tmp/nokey.err"; then
     ok obc-without-key; else bad obc-without-key "exit $rc: $(cat "$tmp/g.out")"; fi
 
 if wait "$table"; then
     if grep -q '^actuators_missed: ' "$tmp/free.out" && [ "$(wc -l < "$tmp/free/maneuver.csv")" -eq 602 ]; then
-        ok free-running-run; else bad free-running-run "$(tail -5 "$tmp/free.out")"; fi
+        ok free-running-run; else bad free-running-run "$(tail -5 "$tmp/free.out") rows $(wc -l < "$tmp/free/maneuver.csv")"; fi
     # the ground's acknowledgements (three of them refusals) on the same channel are not the table's
     sent=$(sed -n 's/^commands_sent: //p' "$tmp/free.out")
     acked=$(sed -n 's/^commands_acked: //p' "$tmp/free.out")
