@@ -251,17 +251,20 @@ void sim_lcm_to_command(const adcs_ground_cmd_t *msg, adcs_command_t *cmd)
 
 int sim_lcm_decode_ack(const void *buf, int len, adcs_cmd_ack_t *msg)
 {
-    /* the layout before the string: hash (8), seq (8), id (4), accepted (1), result (1) */
+    /* the layout before the string: hash (8), seq (8), id (4), accepted (1), result (1); after it
+     * the tag (32): the whole message must be there, or the decoder would fail after it had
+     * allocated the string, and leak it */
     const int str_at = 8 + 8 + 4 + 1 + 1;
+    const int tag_len = (int)sizeof(msg->tag);
     const uint8_t *b = buf;
     int32_t slen;
 
-    if ((buf == NULL) || (len < (str_at + 4))) {
+    if ((buf == NULL) || (msg == NULL) || (len < (str_at + 4 + tag_len))) {
         return -1;
     }
     slen = (int32_t)(((uint32_t)b[str_at] << 24) | ((uint32_t)b[str_at + 1] << 16) | ((uint32_t)b[str_at + 2] << 8) |
                      (uint32_t)b[str_at + 3]);
-    if ((slen < 1) || (slen > (len - (str_at + 4))) || (b[str_at + 4 + slen - 1] != 0U)) {
+    if ((slen < 1) || (slen > (len - (str_at + 4 + tag_len))) || (b[str_at + 4 + slen - 1] != 0U)) {
         return -1;
     }
     return adcs_cmd_ack_t_decode(buf, 0, len, msg);
