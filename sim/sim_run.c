@@ -620,7 +620,7 @@ typedef struct {
  */
 static uint32_t mc_collect(int *fds, uint32_t jobs, sim_summary_t *all, uint32_t n)
 {
-    static mc_pipe_t in[64];
+    mc_pipe_t in[64]; /* 35 KiB: a host program's stack */
     struct pollfd pf[64];
     uint32_t open_n = jobs;
     uint32_t got = 0U;

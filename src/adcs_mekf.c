@@ -183,16 +183,11 @@ adcs_status_t adcs_mekf_set_mag_bias(adcs_mekf_t *self, adcs_vec3_t bias_nT, adc
          ((self->P_upper[upper_index(6U, 6U)] + self->P_upper[upper_index(7U, 7U)]) +
           self->P_upper[upper_index(8U, 8U)]))) {
         self->bias_mag_nT = bias_nT;
-        for (size_t i = 0U; i < NX; i++) {
-            for (size_t k = 0U; k < 3U; k++) {
-                size_t j = 6U + k;
-                if (i < 6U) {
-                    self->P_upper[upper_index(i, j)] = 0.0; /* no correlation with the rest */
-                } else if (i <= j) {
-                    self->P_upper[upper_index(i, j)] = 0.5 * (P_b_nT2.m[i - 6U][k] + P_b_nT2.m[k][i - 6U]);
-                } else {
-                    /* the lower triangle is not stored */
-                }
+        for (size_t j = 6U; j < NX; j++) { /* the bias columns of the stored upper triangle */
+            for (size_t i = 0U; i <= j; i++) {
+                self->P_upper[upper_index(i, j)] =
+                    (i < 6U) ? 0.0 /* no correlation with the rest */
+                             : (0.5 * (P_b_nT2.m[i - 6U][j - 6U] + P_b_nT2.m[j - 6U][i - 6U]));
             }
         }
     }

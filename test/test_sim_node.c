@@ -538,7 +538,7 @@ static void test_forged_seq_far_ahead_does_not_stop_the_obc(void **state)
  * forged message was latched and corrupted the plant. (Which one it holds, by seq or by arrival, is
  * on_actuators': the free-running run of test/cli/hil_run.sh.)
  */
-static void test_table_refuses_a_nan_or_far_ahead_actuator_command(void **state)
+static void test_table_refuses_a_nan_or_out_of_range_actuator_command(void **state)
 {
     adcs_actuator_cmd_t m;
     adcs_actuator_cmd_t bad;
@@ -578,7 +578,7 @@ int main(void)
         cmocka_unit_test(test_bad_samples_and_random_bytes),
         cmocka_unit_test(test_free_running_watchdog_steps_without_a_sample),
         cmocka_unit_test(test_forged_seq_far_ahead_does_not_stop_the_obc),
-        cmocka_unit_test(test_table_refuses_a_nan_or_far_ahead_actuator_command),
+        cmocka_unit_test(test_table_refuses_a_nan_or_out_of_range_actuator_command),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -14,7 +14,8 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
-/* the largest encoding of adcs_ground_cmd_t (fixed size: no strings, no variable arrays) */
+/* the largest encoding of a tagged message: adcs_ground_cmd_t (fixed size), adcs_cmd_ack_t with a
+ * text of up to 197 characters (59 bytes besides it) */
 #define SIM_LINK_MSG_MAX 256
 
 static int hex_digit(int c)
@@ -131,18 +132,25 @@ static int untagged_encoding(const adcs_ground_cmd_t *msg, uint8_t *buf)
     return adcs_ground_cmd_t_encode(buf, 0, len, &m);
 }
 
-int sim_link_sign(adcs_ground_cmd_t *msg, const uint8_t key[SIM_LINK_KEY_BYTES])
+/* the tag of an untagged encoding of len bytes (-1: none) into tag_out[32]; 0, or -1 */
+static int tag_into(uint8_t *tag_out, const uint8_t *buf, int len, const uint8_t key[SIM_LINK_KEY_BYTES])
 {
-    uint8_t buf[SIM_LINK_MSG_MAX];
     uint8_t tag[crypto_auth_BYTES];
-    int len = untagged_encoding(msg, buf);
 
     if (len < 0) {
         return -1;
     }
     (void)crypto_auth(tag, buf, (unsigned long long)len, key);
-    (void)memcpy(msg->tag, tag, sizeof(msg->tag));
+    (void)memcpy(tag_out, tag, sizeof(tag));
     return 0;
+}
+
+int sim_link_sign(adcs_ground_cmd_t *msg, const uint8_t key[SIM_LINK_KEY_BYTES])
+{
+    uint8_t buf[SIM_LINK_MSG_MAX];
+    int len = untagged_encoding(msg, buf);
+
+    return tag_into(msg->tag, buf, len, key);
 }
 
 void sim_link_init(sim_link_t *gate, const uint8_t *key)
@@ -242,8 +250,7 @@ const char *sim_link_reason(int result)
     return s;
 }
 
-/* the acknowledgement's encoding with the tag all zero, into buf (SIM_LINK_ACK_MAX); its length or -1 */
-#define SIM_LINK_ACK_MAX 256
+/* the acknowledgement's encoding with the tag all zero, into buf (SIM_LINK_MSG_MAX); its length or -1 */
 static int untagged_ack(const adcs_cmd_ack_t *msg, uint8_t *buf)
 {
     adcs_cmd_ack_t m = *msg;
@@ -251,7 +258,7 @@ static int untagged_ack(const adcs_cmd_ack_t *msg, uint8_t *buf)
 
     (void)memset(m.tag, 0, sizeof(m.tag));
     len = (m.text == NULL) ? -1 : adcs_cmd_ack_t_encoded_size(&m);
-    if ((len <= 0) || (len > SIM_LINK_ACK_MAX)) {
+    if ((len <= 0) || (len > SIM_LINK_MSG_MAX)) {
         return -1;
     }
     return adcs_cmd_ack_t_encode(buf, 0, len, &m);
@@ -259,21 +266,15 @@ static int untagged_ack(const adcs_cmd_ack_t *msg, uint8_t *buf)
 
 int sim_link_sign_ack(adcs_cmd_ack_t *msg, const uint8_t key[SIM_LINK_KEY_BYTES])
 {
-    uint8_t buf[SIM_LINK_ACK_MAX];
-    uint8_t tag[crypto_auth_BYTES];
+    uint8_t buf[SIM_LINK_MSG_MAX];
     int len = untagged_ack(msg, buf);
 
-    if (len < 0) {
-        return -1;
-    }
-    (void)crypto_auth(tag, buf, (unsigned long long)len, key);
-    (void)memcpy(msg->tag, tag, sizeof(msg->tag));
-    return 0;
+    return tag_into(msg->tag, buf, len, key);
 }
 
 bool sim_link_ack_verifies(const adcs_cmd_ack_t *msg, const uint8_t key[SIM_LINK_KEY_BYTES])
 {
-    uint8_t buf[SIM_LINK_ACK_MAX];
+    uint8_t buf[SIM_LINK_MSG_MAX];
     int len = untagged_ack(msg, buf);
 
     return (len >= 0) && (crypto_auth_verify(msg->tag, buf, (unsigned long long)len, key) == 0);

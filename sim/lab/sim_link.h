@@ -75,7 +75,7 @@ int sim_link_sign(adcs_ground_cmd_t *msg, const uint8_t key[SIM_LINK_KEY_BYTES])
 /**
  * @brief Sign an acknowledgement: its tag over every other field (crypto_auth), so that the ground
  *        and the table take only the OBC's own (a forged "accepted" was reported as accepted).
- * @return 0, or -1 for one too long to encode (its text beyond 200 characters)
+ * @return 0, or -1 for one too long to encode (its text beyond 197 characters)
  */
 int sim_link_sign_ack(adcs_cmd_ack_t *msg, const uint8_t key[SIM_LINK_KEY_BYTES]);
 

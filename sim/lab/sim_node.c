@@ -160,9 +160,7 @@ static void on_sample(const lcm_recv_buf_t *rbuf, const char *channel, void *use
             sim_link_add(&n->link.samples_malformed, 1);
             return;
         }
-    }
-    if (n->started && ((msg.seq - n->last_seq) > 1)) { /* both >= 0: no overflow */
-        sim_link_add(&n->link.samples_lost, msg.seq - n->last_seq - 1);
+        sim_link_add(&n->link.samples_lost, msg.seq - n->last_seq - 1); /* both >= 0: no overflow */
     }
     obc_step(n, &in, msg.seq);
 }
@@ -317,7 +315,7 @@ static void on_actuators(const lcm_recv_buf_t *rbuf, const char *channel, void *
          * seq (the OBC's watchdog steps may run its seq ahead of the table's; holding the highest
          * seq let one forged message of seq INT64_MAX hold every later true command off) */
         t->act = m;
-        t->got_act = t->got_act || (m.seq == t->want_seq) || !t->lockstep;
+        t->got_act = true;
         t->answered = t->got_act && t->got_tel;
     } else {
         /* another step's */
