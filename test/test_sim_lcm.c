@@ -247,7 +247,7 @@ static void test_refused_commands_sum_without_overflow(void **state)
     adcs_telemetry_t m;
     (void)state;
     (void)memset(&m, 0, sizeof(m));
-    m.link_cmd_no_key = INT32_MAX;
+    m.link_cmd_session = INT32_MAX;
     m.link_cmd_bad_tag = INT32_MAX;
     m.link_cmd_replayed = INT32_MAX;
     m.link_cmd_malformed = INT32_MAX;
@@ -256,7 +256,7 @@ static void test_refused_commands_sum_without_overflow(void **state)
     assert_true(sim_lcm_refused_commands(&m) == (6LL * (long long)INT32_MAX));
     m.link_cmd_busy = 2;
     m.counters[5] = 3;
-    m.link_cmd_no_key = 0;
+    m.link_cmd_session = 0;
     m.link_cmd_bad_tag = 0;
     m.link_cmd_replayed = 0;
     m.link_cmd_malformed = 0;

@@ -3,7 +3,9 @@
  * @brief adcs-ground: the ground station's command line. Sends one
  *        authenticated command to the OBC node and reports its acknowledgement
  *        (by exit status and message), watches telemetry as a live view, or
- *        writes a new key file.
+ *        writes a new key file. It takes only telemetry and acknowledgements that
+ *        verify with the lab's key, and binds its command to the table run that
+ *        telemetry names (sim_link.h).
  */
 #define _POSIX_C_SOURCE 200809L
 
@@ -25,7 +27,8 @@ static void usage(FILE *f)
                   "usage: adcs-ground [--lcm-url URL] [--prefix P] [--key FILE] [--timeout S] [--seq N] [--id N]\n"
                   "                   COMMAND [ARGS]\n"
                   "\n"
-                  "Commands to the OBC node (signed with --key; the answer is its acknowledgement):\n"
+                  "Commands to the OBC node (signed with --key, for the table run its telemetry names, with a seq\n"
+                  "above the last it passed; the answer is its acknowledgement):\n"
                   "  mode standby|rate_damp|point|balance switch mode (SAFE is the executive's own)\n"
                   "  target ROLL PITCH YAW               point at Euler 3-2-1 angles [deg]\n"
                   "  quat Q1 Q2 Q3 Q4                    point at q_RN, scalar last (unit within 1e-6)\n"
@@ -40,23 +43,26 @@ static void usage(FILE *f)
                   "\n"
                   "  --lcm-url URL   the LCM provider (default: $LCM_DEFAULT_URL, else LCM's default multicast)\n"
                   "  --prefix P      channel prefix (default ADCS)\n"
-                  "  --key FILE      the pre-shared key (64 hex digits)\n"
-                  "  --timeout S     seconds to wait for the acknowledgement, or for telemetry, 0..1e6 (default 2)\n"
-                  "  --seq N         the command's sequence number (default: microseconds since 1970, so that\n"
-                  "                  each command is newer than the last); the OBC refuses one not above its last\n"
+                  "  --key FILE      the lab's key (64 hex digits, mode 0600): needed by every command but keygen\n"
+                  "  --timeout S     seconds to wait for telemetry, and then for the acknowledgement, 0..1e6\n"
+                  "                  (default 2)\n"
+                  "  --seq N         the command's sequence number, 1..9e15 (default: microseconds since 1970, or\n"
+                  "                  one above the last the OBC passed in this run if that is greater); the OBC\n"
+                  "                  refuses one not above its last\n"
                   "  --id N          the command's id, echoed in telemetry (default: seq's low 31 bits)\n"
                   "  --every K       watch: print every K-th message (default 1)\n"
                   "  --help          this text\n"
                   "\n"
-                  "Only an acknowledgement signed with the key is believed (one that does not verify is shown\n"
-                  "as a hint: an OBC with another key or none, or a forgery).\n"
+                  "Only telemetry and acknowledgements signed with the key are believed (one that does not\n"
+                  "verify is counted, or shown as a hint: an OBC with another key, or a forgery).\n"
                   "Exit status: 0 accepted (watch: COUNT lines seen; keygen: written); 1 rejected (the reason\n"
-                  "is printed); 2 bad command line or key file; 3 no acknowledgement that verifies, or no\n"
-                  "telemetry, in time, or LCM failed.\n");
+                  "is printed); 2 bad command line or key file; 3 no telemetry or acknowledgement that\n"
+                  "verifies in time, the OBC idle (no table run to command), or LCM failed.\n");
 }
 
 typedef struct {
     int64_t seq;
+    int64_t session;    /**< the command's table run */
     const uint8_t *key; /**< the link's: only an acknowledgement it verifies is taken */
     bool got;
     bool unverified;    /**< one of this seq came that does not verify (its text in hint) */
@@ -74,7 +80,7 @@ static void on_ack(const lcm_recv_buf_t *rbuf, const char *channel, void *user)
     if (sim_lcm_decode_ack(rbuf->data, (int)rbuf->data_size, &m) < 0) {
         return;
     }
-    if ((m.seq == w->seq) && sim_link_ack_verifies(&m, w->key)) {
+    if ((m.seq == w->seq) && (m.session == w->session) && sim_link_ack_verifies(&m, w->key)) {
         w->got = true;
         w->ack = m;
         (void)snprintf(w->text, sizeof(w->text), "%s", m.text);
@@ -89,10 +95,15 @@ static void on_ack(const lcm_recv_buf_t *rbuf, const char *channel, void *user)
 }
 
 typedef struct {
+    const uint8_t *key; /**< only telemetry it verifies is taken */
     long count;
     long every;
     long seen;
     long printed;
+    long unverified;    /**< telemetry messages that do not verify (refused) */
+    bool got;           /**< a telemetry message that verifies has come (seq -1 included) */
+    int64_t session;    /**< its table run (0: the OBC idles) */
+    int64_t last_seq;   /**< the last command seq the OBC passed in that run */
 } watch_t;
 
 static const char *mode_name(int m)
@@ -107,8 +118,16 @@ static void on_telemetry(const lcm_recv_buf_t *rbuf, const char *channel, void *
     adcs_telemetry_t m;
 
     (void)channel;
-    if ((adcs_telemetry_t_decode(rbuf->data, 0, (int)rbuf->data_size, &m) < 0) || (m.seq < 0)) {
+    if ((adcs_telemetry_t_decode(rbuf->data, 0, (int)rbuf->data_size, &m) != (int)rbuf->data_size) ||
+        !sim_link_opens(rbuf->data, rbuf->data_size, w->key)) {
+        w->unverified++;
         return;
+    }
+    w->got = true;
+    w->session = m.table_session;
+    w->last_seq = m.cmd_last_seq;
+    if ((m.seq < 0) || (w->every == 0)) {
+        return; /* an announcement (not stepping), or a command's wait for the session */
     }
     if ((w->seen++ % w->every) != 0) {
         return;
@@ -193,6 +212,22 @@ static int build_command(int argc, char **argv, adcs_command_t *c)
     return 0;
 }
 
+/* the key from path (NULL: none given); 0, or -1 (the reason printed) */
+static int load_key(const char *path, uint8_t key[SIM_LINK_KEY_BYTES])
+{
+    char err[640];
+
+    if (path == NULL) {
+        (void)fprintf(stderr, "adcs-ground: --key FILE is needed: commands are signed, telemetry verified\n");
+        return -1;
+    }
+    if (sim_link_key_load(path, key, err, sizeof(err)) != 0) {
+        (void)fprintf(stderr, "adcs-ground: %s\n", err);
+        return -1;
+    }
+    return 0;
+}
+
 int main(int argc, char **argv)
 {
     uint8_t key[SIM_LINK_KEY_BYTES];
@@ -231,10 +266,11 @@ int main(int argc, char **argv)
             if (num_s[k] == NULL) {
                 continue;
             }
-            /* whole numbers but the timeout; --every at least 1; --id an int32 */
+            /* whole numbers but the timeout; --seq and --every at least 1; --id an int32 */
             /* --timeout to 1e6 s: its milliseconds must fit the int that LCM waits with */
             if ((sim_node_parse_number(num_s[k], &x) != 0) || !(x >= 0.0) || !(x <= ((k == 0U) ? 1e6 : 9e15)) ||
-                ((k != 0U) && (x != floor(x))) || ((k == 3U) && (x < 1.0)) || ((k == 2U) && (x > 2147483647.0))) {
+                ((k != 0U) && (x != floor(x))) || (((k == 1U) || (k == 3U)) && (x < 1.0)) ||
+                ((k == 2U) && (x > 2147483647.0))) {
                 (void)fprintf(stderr, "adcs-ground: %s %s: out of range\n", names[k], num_s[k]);
                 return 2;
             }
@@ -262,12 +298,13 @@ int main(int argc, char **argv)
         return 2;
     }
     if (strcmp(argv[i], "watch") == 0) {
-        watch_t w = {0, (long)every, 0, 0};
+        watch_t w;
         double end;
         if ((argc - i) > 2) {
             (void)fprintf(stderr, "adcs-ground: watch [COUNT]\n");
             return 2;
         }
+        (void)memset(&w, 0, sizeof(w));
         if ((argc - i) == 2) {
             double n = 0.0;
             if ((sim_node_parse_number(argv[i + 1], &n) != 0) || !(n >= 1.0) || (n != floor(n)) || (n > 1e9)) {
@@ -276,6 +313,11 @@ int main(int argc, char **argv)
             }
             w.count = (long)n;
         }
+        if (load_key(key_path, key) != 0) {
+            return 2;
+        }
+        w.key = key;
+        w.every = (long)every;
         lcm = lcm_create(url);
         if ((lcm == NULL) || (lcm_subscribe(lcm, ch.telemetry, on_telemetry, &w) == NULL)) {
             (void)fprintf(stderr, "adcs-ground: LCM: cannot open %s\n", (url != NULL) ? url : "the default");
@@ -297,8 +339,13 @@ int main(int argc, char **argv)
             }
         }
         lcm_destroy(lcm);
+        if (w.unverified > 0) {
+            (void)fprintf(stderr, "adcs-ground: %ld telemetry messages refused: they do not verify with this key\n",
+                          w.unverified);
+        }
         if (w.seen == 0) {
-            (void)fprintf(stderr, "adcs-ground: no telemetry on %s within %.1f s\n", ch.telemetry, timeout_s);
+            (void)fprintf(stderr, "adcs-ground: no telemetry of a table run on %s within %.1f s%s\n", ch.telemetry,
+                          timeout_s, w.got ? " (the OBC idles)" : "");
             return 3;
         }
         if ((w.count > 0) && (w.printed < w.count) && !sim_node_stop_requested()) {
@@ -311,54 +358,63 @@ int main(int argc, char **argv)
         adcs_command_t c;
         adcs_ground_cmd_t msg;
         ack_wait_t w;
+        watch_t tel;
         struct timespec ts;
-        double t_end;
         int rc = 3;
 
-        if (build_command(argc - i, &argv[i], &c) != 0) {
+        if ((build_command(argc - i, &argv[i], &c) != 0) || (load_key(key_path, key) != 0)) {
             return 2;
         }
-        if (key_path == NULL) {
-            (void)fprintf(stderr, "adcs-ground: --key FILE is needed to sign the command\n");
-            return 2;
-        }
-        if (sim_link_key_load(key_path, key, err, sizeof(err)) != 0) {
-            (void)fprintf(stderr, "adcs-ground: %s\n", err);
-            return 2;
-        }
-        (void)clock_gettime(CLOCK_REALTIME, &ts);
         (void)memset(&w, 0, sizeof(w));
-        w.seq = (seq_d >= 0.0) ? (int64_t)seq_d : (((int64_t)ts.tv_sec * 1000000) + (ts.tv_nsec / 1000));
+        (void)memset(&tel, 0, sizeof(tel));
+        tel.key = key;
         w.key = key;
-        c.id = (id_d >= 0.0) ? (uint32_t)id_d : (uint32_t)(w.seq & 0x7FFFFFFF);
-        sim_lcm_from_command(&c, w.seq, &msg);
-        if (sim_link_sign(&msg, key) != 0) {
-            (void)fprintf(stderr, "adcs-ground: the command does not encode\n");
-            return 2;
-        }
         lcm = lcm_create(url);
-        if ((lcm == NULL) || (lcm_subscribe(lcm, ch.ack, on_ack, &w) == NULL) ||
-            (adcs_ground_cmd_t_publish(lcm, ch.command, &msg) != 0)) {
+        if ((lcm == NULL) || (lcm_subscribe(lcm, ch.telemetry, on_telemetry, &tel) == NULL) ||
+            (lcm_subscribe(lcm, ch.ack, on_ack, &w) == NULL)) {
             (void)fprintf(stderr, "adcs-ground: LCM: cannot open %s\n", (url != NULL) ? url : "the default");
             return 3;
         }
-        t_end = sim_node_now_s() + timeout_s;
-        while (!w.got) {
-            double now = sim_node_now_s();
-            if ((now >= t_end) || (lcm_handle_timeout(lcm, (int)ceil((t_end - now) * 1e3)) < 0)) {
-                break;
+        /* the table run to command, and the last seq passed in it: from telemetry that verifies */
+        (void)sim_node_handle_until(lcm, &tel.got, sim_node_now_s() + timeout_s);
+        if (!tel.got || (tel.session == 0)) {
+            if (!tel.got) {
+                (void)fprintf(stderr, "adcs-ground: no telemetry that verifies with this key on %s within %.1f s%s\n",
+                              ch.telemetry, timeout_s,
+                              (tel.unverified > 0) ? " (some that does not: an OBC with another key, or a forgery)"
+                                                   : " (is adcs-obc running?)");
+            } else {
+                (void)fprintf(stderr, "adcs-ground: the OBC idles: no table run to command (start adcs-table)\n");
             }
+            lcm_destroy(lcm);
+            return 3;
         }
+        (void)clock_gettime(CLOCK_REALTIME, &ts);
+        w.seq = ((int64_t)ts.tv_sec * 1000000) + (ts.tv_nsec / 1000);
+        if ((tel.last_seq >= w.seq) && (tel.last_seq < INT64_MAX)) {
+            w.seq = tel.last_seq + 1; /* one passed before is newer than this clock: above it */
+        }
+        w.seq = (seq_d >= 1.0) ? (int64_t)seq_d : w.seq;
+        w.session = tel.session;
+        c.id = (id_d >= 0.0) ? (uint32_t)id_d : (uint32_t)(w.seq & 0x7FFFFFFF);
+        sim_lcm_from_command(&c, w.seq, &msg);
+        msg.session = w.session;
+        if ((sim_link_sign(&msg, key) != 0) || (adcs_ground_cmd_t_publish(lcm, ch.command, &msg) != 0)) {
+            (void)fprintf(stderr, "adcs-ground: the command could not be sent\n");
+            lcm_destroy(lcm);
+            return 3;
+        }
+        (void)sim_node_handle_until(lcm, &w.got, sim_node_now_s() + timeout_s);
         lcm_destroy(lcm);
         if (!w.got && w.unverified) {
             (void)fprintf(stderr,
                           "adcs-ground: no acknowledgement of seq %lld within %.1f s, none that verifies with this key: "
-                          "one came that does not (it says \"%s\"): an OBC with another key or none, or a forgery\n",
+                          "one came that does not (it says \"%s\"): a forgery\n",
                           (long long)w.seq, timeout_s, w.hint);
         } else if (!w.got) {
             (void)fprintf(stderr,
-                          "adcs-ground: no acknowledgement of seq %lld within %.1f s (is adcs-obc running, and the "
-                          "table sending samples?)\n",
+                          "adcs-ground: no acknowledgement of seq %lld within %.1f s (is the table still sending "
+                          "samples?)\n",
                           (long long)w.seq, timeout_s);
         } else if (w.ack.accepted) {
             (void)printf("accepted: seq %lld id %d\n", (long long)w.seq, (int)w.ack.id);

@@ -2,7 +2,8 @@
  * @file adcs_obc.c
  * @brief adcs-obc: the flight node. Subscribes to sensor samples, runs
  *        adcs_step() on each, publishes actuator commands and telemetry, takes
- *        authenticated ground commands and acknowledges them (sim_node.h).
+ *        authenticated ground commands and acknowledges them (sim_node.h). Every
+ *        message is signed with the lab's key and bound to a session (sim_link.h).
  */
 #define _POSIX_C_SOURCE 200809L
 
@@ -16,18 +17,21 @@
 static void usage(FILE *f)
 {
     (void)fprintf(f,
-                  "usage: adcs-obc [--scenario FILE] [--set key=value ...] [--key FILE] [--lcm-url URL]\n"
+                  "usage: adcs-obc --key FILE [--scenario FILE] [--set key=value ...] [--lcm-url URL]\n"
                   "                [--prefix P] [--lockstep | --speed N]\n"
                   "\n"
                   "The OBC node: runs adcs_step() on each sensor sample from P_SENSORS and publishes the wheel\n"
                   "torques on P_ACTUATORS and telemetry on P_TELEMETRY; takes ground commands on P_COMMAND and\n"
-                  "acknowledges each on P_COMMAND_ACK. Runs until SIGINT or SIGTERM.\n"
+                  "acknowledges each on P_COMMAND_ACK. Runs until SIGINT or SIGTERM, serving one table run after\n"
+                  "another: each run it admits restarts the executive as at boot. With no sample of its run for\n"
+                  "10 s (lockstep) or max(2 s, 20 control periods) it idles: no actuator command, every ground\n"
+                  "command refused, telemetry (mode SAFE) 5 times a second until a new run comes.\n"
                   "\n"
                   "  --scenario FILE   the flight configuration: the file's flight keys, control rate and table\n"
                   "                    masses (adcs-sim --help lists the keys; default: the built-in defaults)\n"
                   "  --set key=value   a scenario key, after the file (repeatable)\n"
-                  "  --key FILE        the pre-shared key (64 hex digits; adcs-ground keygen FILE writes one).\n"
-                  "                    Without it every ground command is refused\n"
+                  "  --key FILE        the lab's key (64 hex digits, mode 0600; adcs-ground keygen FILE writes one):\n"
+                  "                    every message is signed with it, and one that does not verify is refused\n"
                   "  --lcm-url URL     the LCM provider (default: $LCM_DEFAULT_URL, else LCM's default multicast)\n"
                   "  --prefix P        channel prefix (default ADCS)\n"
                   "  --lockstep        step on every sample only (the table waits for each answer)\n"
@@ -76,7 +80,11 @@ int main(int argc, char **argv)
         (void)fprintf(stderr, "%s\n", err);
         return 2;
     }
-    if ((key_path != NULL) && (sim_link_key_load(key_path, key, err, sizeof(err)) != 0)) {
+    if (key_path == NULL) {
+        (void)fprintf(stderr, "adcs-obc: --key FILE is required: every message of the link is signed (--help)\n");
+        return 2;
+    }
+    if (sim_link_key_load(key_path, key, err, sizeof(err)) != 0) {
         (void)fprintf(stderr, "adcs-obc: %s\n", err);
         return 2;
     }
@@ -86,14 +94,10 @@ int main(int argc, char **argv)
         return 1;
     }
     sim_flight_config(&sc, &cfg);
-    if (sim_obc_node_init(&node, lcm, prefix, &cfg, (key_path != NULL) ? key : NULL, lockstep, speed, err,
-                          sizeof(err)) != 0) {
+    if (sim_obc_node_init(&node, lcm, prefix, &cfg, key, lockstep, speed, err, sizeof(err)) != 0) {
         (void)fprintf(stderr, "adcs-obc: %s\n", err);
         lcm_destroy(lcm);
         return (strstr(err, "prefix") != NULL) ? 2 : 1;
-    }
-    if (key_path == NULL) {
-        (void)fprintf(stderr, "adcs-obc: no key (--key): every ground command will be refused\n");
     }
     (void)fprintf(stderr, "adcs-obc: %s on %s_*, %s\n", (url != NULL) ? url : "LCM default", prefix,
                   lockstep ? "lockstep" : "free-running");
@@ -107,11 +111,13 @@ int main(int argc, char **argv)
     {
         const sim_link_counters_t *c = &node.link;
         (void)fprintf(stderr,
-                      "adcs-obc: %llu steps; commands passed %d, refused: no key %d, tag %d, replayed %d, "
-                      "malformed %d, busy %d; samples malformed %d, lost %d, late %d; steps refused %d\n",
-                      (unsigned long long)node.steps, (int)c->cmd_passed, (int)c->cmd_no_key, (int)c->cmd_bad_tag,
+                      "adcs-obc: %llu steps; commands passed %d, refused: session %d, tag %d, replayed %d, "
+                      "malformed %d, busy %d; samples malformed %d, tag %d, session %d, lost %d, late %d; "
+                      "steps refused %d\n",
+                      (unsigned long long)node.steps, (int)c->cmd_passed, (int)c->cmd_session, (int)c->cmd_bad_tag,
                       (int)c->cmd_replayed, (int)c->cmd_malformed, (int)c->cmd_busy, (int)c->samples_malformed,
-                      (int)c->samples_lost, (int)c->samples_late, (int)c->steps_refused);
+                      (int)c->samples_bad_tag, (int)c->samples_session, (int)c->samples_lost, (int)c->samples_late,
+                      (int)c->steps_refused);
     }
     sim_obc_node_close(&node);
     lcm_destroy(lcm);

@@ -20,28 +20,30 @@
 static void usage(FILE *f)
 {
     (void)fprintf(f,
-                  "usage: adcs-table --scenario FILE [--out DIR] [--no-csv] [--seed N] [--duration S]\n"
-                  "                  [--set key=value ...] [--key FILE] [--lcm-url URL] [--prefix P]\n"
+                  "usage: adcs-table --scenario FILE --key FILE [--out DIR] [--no-csv] [--seed N] [--duration S]\n"
+                  "                  [--set key=value ...] [--lcm-url URL] [--prefix P]\n"
                   "                  [--lockstep | --speed N] [--timeout S] [--log FILE]\n"
                   "\n"
                   "The table node: simulates the scenario's table (as adcs-sim does), publishes each control\n"
                   "step's sensor sample on P_SENSORS and the truth on P_TRUTH, applies the wheel torques from\n"
-                  "P_ACTUATORS and sends the scenario's commands, signed, on P_COMMAND. Needs adcs-obc running.\n"
+                  "P_ACTUATORS and sends the scenario's commands on P_COMMAND. Needs adcs-obc running. Every\n"
+                  "message is signed with the lab's key; the run draws a session of its own and takes only\n"
+                  "the OBC's answers to it (what it refused is counted in link_refused_*).\n"
                   "Writes DIR/NAME.csv (adcs-sim's columns) and DIR/NAME.summary, and prints the summary.\n"
                   "\n"
                   "  --scenario FILE   scenario file (sim/scenarios/*.scn)\n"
                   "  --out DIR         where the CSV and summary go (default out; created if missing)\n"
                   "  --no-csv          no CSV\n"
                   "  --seed N, --duration S, --set key=value   as adcs-sim\n"
-                  "  --key FILE        signs the scenario's commands (needed when it has any)\n"
+                  "  --key FILE        the lab's key (64 hex digits, mode 0600; adcs-ground keygen FILE writes one)\n"
                   "  --lcm-url URL     the LCM provider (default: $LCM_DEFAULT_URL, else LCM's default multicast)\n"
                   "  --prefix P        channel prefix (default ADCS)\n"
                   "  --lockstep        wait for the OBC's answer to every step: the run is adcs-sim's, bit for bit\n"
                   "  --speed N         free-running at N times real time, 0.001..1e6 (default 1), holding the last command\n"
                   "  --timeout S       lockstep: seconds to wait for the OBC at the start and each step, 0.001..1e6\n"
                   "                    (default 5)\n"
-                  "  --log FILE        record every message seen to FILE, an LCM log (lcm-logplayer reads it;\n"
-                  "                    adcs-log2csv turns it into the CSV)\n"
+                  "  --log FILE        record every message on the run's channels to FILE, an LCM log\n"
+                  "                    (lcm-logplayer reads it; adcs-log2csv turns it into the CSV)\n"
                   "  --help            this text\n"
                   "\n"
                   "Exit status: 0 the run completed; 1 it failed (no OBC, a lost message in lockstep, LCM, an\n"
@@ -117,13 +119,15 @@ int main(int argc, char **argv)
         (void)fprintf(stderr, "adcs-table: a Monte Carlo scenario runs in adcs-sim only (monte_carlo_runs = 0 here)\n");
         return 2;
     }
-    if (key_path != NULL) {
-        if (sim_link_key_load(key_path, key, err, sizeof(err)) != 0) {
-            (void)fprintf(stderr, "adcs-table: %s\n", err);
-            return 2;
-        }
-        o.key = key;
+    if (key_path == NULL) {
+        (void)fprintf(stderr, "adcs-table: --key FILE is required: every message of the link is signed (--help)\n");
+        return 2;
     }
+    if (sim_link_key_load(key_path, key, err, sizeof(err)) != 0) {
+        (void)fprintf(stderr, "adcs-table: %s\n", err);
+        return 2;
+    }
+    o.key = key;
     if ((mkdir(out_dir, 0777) != 0) && (errno != EEXIST)) {
         (void)fprintf(stderr, "adcs-table: cannot create %s: %s\n", out_dir, strerror(errno));
         return 1;

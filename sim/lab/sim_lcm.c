@@ -119,7 +119,7 @@ void sim_lcm_telemetry(const adcs_output_t *out, const sim_link_counters_t *link
     msg->last_cmd_result = (int8_t)out->last_cmd_result;
     if (link != NULL) {
         msg->link_cmd_passed = link->cmd_passed;
-        msg->link_cmd_no_key = link->cmd_no_key;
+        msg->link_cmd_session = link->cmd_session;
         msg->link_cmd_bad_tag = link->cmd_bad_tag;
         msg->link_cmd_replayed = link->cmd_replayed;
         msg->link_cmd_malformed = link->cmd_malformed;
@@ -128,6 +128,8 @@ void sim_lcm_telemetry(const adcs_output_t *out, const sim_link_counters_t *link
         msg->link_samples_lost = link->samples_lost;
         msg->link_samples_late = link->samples_late;
         msg->link_steps_refused = link->steps_refused;
+        msg->link_samples_bad_tag = link->samples_bad_tag;
+        msg->link_samples_session = link->samples_session;
     }
 }
 
@@ -252,10 +254,10 @@ void sim_lcm_to_command(const adcs_ground_cmd_t *msg, adcs_command_t *cmd)
 int sim_lcm_decode_ack(const void *buf, int len, adcs_cmd_ack_t *msg)
 {
     /* the layout before the string: hash (8), seq (8), id (4), accepted (1), result (1); after it
-     * the tag (32): the whole message must be there, or the decoder would fail after it had
-     * allocated the string, and leak it */
+     * the session (8) and the tag (32): the whole message must be there, or the decoder would fail
+     * after it had allocated the string, and leak it */
     const int str_at = 8 + 8 + 4 + 1 + 1;
-    const int tag_len = (int)sizeof(msg->tag);
+    const int tag_len = 8 + (int)sizeof(msg->tag);
     const uint8_t *b = buf;
     int32_t slen;
 
@@ -272,6 +274,6 @@ int sim_lcm_decode_ack(const void *buf, int len, adcs_cmd_ack_t *msg)
 
 long long sim_lcm_refused_commands(const adcs_telemetry_t *msg)
 {
-    return (long long)msg->link_cmd_no_key + (long long)msg->link_cmd_bad_tag + (long long)msg->link_cmd_replayed +
+    return (long long)msg->link_cmd_session + (long long)msg->link_cmd_bad_tag + (long long)msg->link_cmd_replayed +
            (long long)msg->link_cmd_malformed + (long long)msg->link_cmd_busy + (long long)msg->counters[5];
 }

@@ -47,9 +47,9 @@ void sim_lcm_telemetry(const adcs_output_t *out, const sim_link_counters_t *link
 void sim_lcm_to_output(const adcs_telemetry_t *msg, adcs_output_t *out);
 
 /**
- * @brief The ground commands a telemetry message says were refused: the link's refusals (no key,
+ * @brief The ground commands a telemetry message says were refused: the link's refusals (session,
  *        bad tag, replayed, malformed, busy) and the executive's rejected commands, summed in 64
- *        bits (six int32 counters from the wire; forged, each may be INT32_MAX).
+ *        bits (six int32 counters from the wire, each up to INT32_MAX).
  */
 long long sim_lcm_refused_commands(const adcs_telemetry_t *msg);
 

@@ -1,6 +1,6 @@
 /**
  * @file sim_link.c
- * @brief The command link's key, tag and gate (see sim_link.h).
+ * @brief The link's key, tags, sessions and command gate (see sim_link.h).
  */
 #define _POSIX_C_SOURCE 200809L
 
@@ -15,8 +15,8 @@
 #include <unistd.h>
 
 /* the largest encoding of a tagged message: adcs_ground_cmd_t (fixed size), adcs_cmd_ack_t with a
- * text of up to 197 characters (59 bytes besides it) */
-#define SIM_LINK_MSG_MAX 256
+ * text of up to 197 characters (67 bytes besides it) */
+#define SIM_LINK_MSG_MAX 264
 
 static int hex_digit(int c)
 {
@@ -118,70 +118,102 @@ int sim_link_key_generate(const char *path, char *err, size_t err_len)
     return rc;
 }
 
-/* the message's encoding with the tag all zero, into buf; its length or -1 */
-static int untagged_encoding(const adcs_ground_cmd_t *msg, uint8_t *buf)
+/* the tag of buf[0, len) with its last SIM_LINK_TAG_BYTES taken as zero, into tag (len >= the tag) */
+static void tag_of(const uint8_t *buf, size_t len, const uint8_t key[SIM_LINK_KEY_BYTES],
+                   uint8_t tag[crypto_auth_BYTES])
 {
-    adcs_ground_cmd_t m = *msg;
-    int len;
+    static const uint8_t ZERO[SIM_LINK_TAG_BYTES] = {0U};
+    crypto_auth_hmacsha512256_state st;
 
-    (void)memset(m.tag, 0, sizeof(m.tag));
-    len = adcs_ground_cmd_t_encoded_size(&m);
-    if ((len <= 0) || (len > SIM_LINK_MSG_MAX)) {
-        return -1;
-    }
-    return adcs_ground_cmd_t_encode(buf, 0, len, &m);
+    (void)crypto_auth_hmacsha512256_init(&st, key, SIM_LINK_KEY_BYTES);
+    (void)crypto_auth_hmacsha512256_update(&st, buf, (unsigned long long)(len - SIM_LINK_TAG_BYTES));
+    (void)crypto_auth_hmacsha512256_update(&st, ZERO, sizeof(ZERO));
+    (void)crypto_auth_hmacsha512256_final(&st, tag);
+    sodium_memzero(&st, sizeof(st));
 }
 
-/* the tag of an untagged encoding of len bytes (-1: none) into tag_out[32]; 0, or -1 */
-static int tag_into(uint8_t *tag_out, const uint8_t *buf, int len, const uint8_t key[SIM_LINK_KEY_BYTES])
+int sim_link_seal(uint8_t *buf, size_t len, const uint8_t key[SIM_LINK_KEY_BYTES])
 {
     uint8_t tag[crypto_auth_BYTES];
 
-    if (len < 0) {
+    if (len < SIM_LINK_TAG_BYTES) {
         return -1;
     }
-    (void)crypto_auth(tag, buf, (unsigned long long)len, key);
-    (void)memcpy(tag_out, tag, sizeof(tag));
+    tag_of(buf, len, key, tag);
+    (void)memcpy(&buf[len - SIM_LINK_TAG_BYTES], tag, sizeof(tag));
     return 0;
+}
+
+bool sim_link_opens(const uint8_t *buf, size_t len, const uint8_t key[SIM_LINK_KEY_BYTES])
+{
+    uint8_t tag[crypto_auth_BYTES];
+
+    if (len < SIM_LINK_TAG_BYTES) {
+        return false;
+    }
+    tag_of(buf, len, key, tag);
+    return crypto_verify_32(tag, &buf[len - SIM_LINK_TAG_BYTES]) == 0;
+}
+
+int64_t sim_link_new_session(void)
+{
+    uint64_t r = 0U;
+
+    if (sodium_init() < 0) {
+        /* randombytes_buf still draws from the kernel's generator */
+    }
+    while ((r & (uint64_t)INT64_MAX) == 0U) {
+        randombytes_buf(&r, sizeof(r));
+    }
+    return (int64_t)(r & (uint64_t)INT64_MAX);
+}
+
+/* a command's encoding into buf (SIM_LINK_MSG_MAX); its length, or -1 */
+static int cmd_encoding(const adcs_ground_cmd_t *msg, uint8_t *buf)
+{
+    int len = adcs_ground_cmd_t_encoded_size(msg);
+
+    return ((len <= 0) || (len > SIM_LINK_MSG_MAX)) ? -1 : adcs_ground_cmd_t_encode(buf, 0, len, msg);
 }
 
 int sim_link_sign(adcs_ground_cmd_t *msg, const uint8_t key[SIM_LINK_KEY_BYTES])
 {
     uint8_t buf[SIM_LINK_MSG_MAX];
-    int len = untagged_encoding(msg, buf);
+    int len = cmd_encoding(msg, buf);
 
-    return tag_into(msg->tag, buf, len, key);
+    if ((len < 0) || (sim_link_seal(buf, (size_t)len, key) != 0)) {
+        return -1;
+    }
+    (void)memcpy(msg->tag, &buf[(size_t)len - SIM_LINK_TAG_BYTES], SIM_LINK_TAG_BYTES);
+    return 0;
 }
 
-void sim_link_init(sim_link_t *gate, const uint8_t *key)
+void sim_link_init(sim_link_t *gate, const uint8_t key[SIM_LINK_KEY_BYTES])
 {
     (void)memset(gate, 0, sizeof(*gate));
-    gate->have_key = (key != NULL);
-    if (key != NULL) {
-        (void)memcpy(gate->key, key, SIM_LINK_KEY_BYTES);
-    }
-    gate->last_seq = INT64_MIN;
+    (void)memcpy(gate->key, key, SIM_LINK_KEY_BYTES);
+}
+
+void sim_link_begin(sim_link_t *gate, int64_t session)
+{
+    gate->session = session;
+    gate->last_seq = 0;
 }
 
 sim_link_result_t sim_link_check(sim_link_t *gate, const adcs_ground_cmd_t *msg)
 {
     uint8_t buf[SIM_LINK_MSG_MAX];
-    uint8_t tag[crypto_auth_BYTES];
     sim_link_result_t r = SIM_LINK_PASSED;
-    int len;
+    int len = cmd_encoding(msg, buf);
 
-    if (!gate->have_key) {
-        r = SIM_LINK_NO_KEY;
+    if ((len < 0) || !sim_link_opens(buf, (size_t)len, gate->key)) {
+        r = SIM_LINK_BAD_TAG;
+    } else if ((gate->session == 0) || (msg->session != gate->session)) {
+        r = SIM_LINK_SESSION;
+    } else if (msg->seq <= gate->last_seq) {
+        r = SIM_LINK_REPLAYED;
     } else {
-        len = untagged_encoding(msg, buf);
-        (void)memcpy(tag, msg->tag, sizeof(tag));
-        if ((len < 0) || (crypto_auth_verify(tag, buf, (unsigned long long)len, gate->key) != 0)) {
-            r = SIM_LINK_BAD_TAG;
-        } else if (msg->seq <= gate->last_seq) {
-            r = SIM_LINK_REPLAYED;
-        } else {
-            gate->last_seq = msg->seq;
-        }
+        gate->last_seq = msg->seq;
     }
     return r;
 }
@@ -197,8 +229,8 @@ void sim_link_count(sim_link_counters_t *c, sim_link_result_t r)
     case SIM_LINK_PASSED:
         sim_link_add(&c->cmd_passed, 1);
         break;
-    case SIM_LINK_NO_KEY:
-        sim_link_add(&c->cmd_no_key, 1);
+    case SIM_LINK_SESSION:
+        sim_link_add(&c->cmd_session, 1);
         break;
     case SIM_LINK_BAD_TAG:
         sim_link_add(&c->cmd_bad_tag, 1);
@@ -232,7 +264,7 @@ const char *sim_link_reason(int result)
         "unknown estimator",
         "a mass displacement beyond 1000 mm"};
     static const char *const LINK[6] = {
-        "the OBC has no key: it refuses every command",
+        "not for the table run the OBC serves (another run's or an earlier boot's, or the OBC idles)",
         "the authentication tag does not verify",
         "replayed or old sequence number",
         "malformed or truncated message",
@@ -250,32 +282,30 @@ const char *sim_link_reason(int result)
     return s;
 }
 
-/* the acknowledgement's encoding with the tag all zero, into buf (SIM_LINK_MSG_MAX); its length or -1 */
-static int untagged_ack(const adcs_cmd_ack_t *msg, uint8_t *buf)
+/* an acknowledgement's encoding into buf (SIM_LINK_MSG_MAX); its length, or -1 */
+static int ack_encoding(const adcs_cmd_ack_t *msg, uint8_t *buf)
 {
-    adcs_cmd_ack_t m = *msg;
-    int len;
+    int len = (msg->text == NULL) ? -1 : adcs_cmd_ack_t_encoded_size(msg);
 
-    (void)memset(m.tag, 0, sizeof(m.tag));
-    len = (m.text == NULL) ? -1 : adcs_cmd_ack_t_encoded_size(&m);
-    if ((len <= 0) || (len > SIM_LINK_MSG_MAX)) {
-        return -1;
-    }
-    return adcs_cmd_ack_t_encode(buf, 0, len, &m);
+    return ((len <= 0) || (len > SIM_LINK_MSG_MAX)) ? -1 : adcs_cmd_ack_t_encode(buf, 0, len, msg);
 }
 
 int sim_link_sign_ack(adcs_cmd_ack_t *msg, const uint8_t key[SIM_LINK_KEY_BYTES])
 {
     uint8_t buf[SIM_LINK_MSG_MAX];
-    int len = untagged_ack(msg, buf);
+    int len = ack_encoding(msg, buf);
 
-    return tag_into(msg->tag, buf, len, key);
+    if ((len < 0) || (sim_link_seal(buf, (size_t)len, key) != 0)) {
+        return -1;
+    }
+    (void)memcpy(msg->tag, &buf[(size_t)len - SIM_LINK_TAG_BYTES], SIM_LINK_TAG_BYTES);
+    return 0;
 }
 
 bool sim_link_ack_verifies(const adcs_cmd_ack_t *msg, const uint8_t key[SIM_LINK_KEY_BYTES])
 {
     uint8_t buf[SIM_LINK_MSG_MAX];
-    int len = untagged_ack(msg, buf);
+    int len = ack_encoding(msg, buf);
 
-    return (len >= 0) && (crypto_auth_verify(msg->tag, buf, (unsigned long long)len, key) == 0);
+    return (len >= 0) && sim_link_opens(buf, (size_t)len, key);
 }

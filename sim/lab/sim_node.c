@@ -13,7 +13,7 @@
 #include <string.h>
 #include <time.h>
 
-#define HELLO_PERIOD_S 0.2 /* [s] the OBC's announcement until its first sample */
+#define HELLO_PERIOD_S 0.2 /* [s] the OBC's announcement whenever it has not stepped for as long */
 #define WATCHDOG_PERIODS 1.5 /* free-running: control periods without a sample before the OBC steps alone */
 
 static volatile sig_atomic_t g_stop_signal = 0;
@@ -65,10 +65,27 @@ int sim_channels_init(sim_channels_t *ch, const char *prefix)
     return 0;
 }
 
+/* ---- signed messages ------------------------------------------------------------ */
+
+/* the largest encoding the nodes publish (telemetry: about 800 bytes) */
+#define NODE_MSG_MAX 2048
+
+/* publish an encoding of n bytes (an lcm-gen encoder's result: < 0 when it failed), sealed under key */
+static int publish_sealed(lcm_t *lcm, const char *channel, uint8_t *buf, int n, const uint8_t *key)
+{
+    if ((n <= 0) || (sim_link_seal(buf, (size_t)n, key) != 0)) {
+        return -1;
+    }
+    return lcm_publish(lcm, channel, buf, (unsigned int)n);
+}
+
 /* ---- the OBC node ------------------------------------------------------------ */
 
+#define IDLE_AFTER_LOCKSTEP_S 10.0 /* [s] lockstep: no sample of the run for this long: idle */
+#define IDLE_AFTER_S 2.0           /* [s] free-running: at least this long, */
+#define IDLE_AFTER_PERIODS 20.0    /* and at least these control periods */
 
-static void obc_ack(sim_obc_node_t *n, int64_t seq, int32_t id, int result)
+static void obc_ack(sim_obc_node_t *n, int64_t seq, int32_t id, int64_t session, int result)
 {
     adcs_cmd_ack_t a;
     char text[160];
@@ -79,24 +96,46 @@ static void obc_ack(sim_obc_node_t *n, int64_t seq, int32_t id, int result)
     a.accepted = (result == 0) ? 1 : 0;
     a.result = (int8_t)result;
     a.text = text;
-    (void)memset(a.tag, 0, sizeof(a.tag)); /* an OBC without a key cannot sign */
-    if (n->gate.have_key) {
-        (void)sim_link_sign_ack(&a, n->gate.key);
+    a.session = session;
+    if (sim_link_sign_ack(&a, n->gate.key) == 0) {
+        (void)adcs_cmd_ack_t_publish(n->lcm, n->ch.ack, &a);
     }
-    (void)adcs_cmd_ack_t_publish(n->lcm, n->ch.ack, &a);
+}
+
+/* the waiting command, if any, dropped with its acknowledgement (its run is over) */
+static void obc_drop_pending(sim_obc_node_t *n)
+{
+    if (n->pending) {
+        n->pending = false;
+        obc_ack(n, n->cmd_seq, (int32_t)n->cmd.id, n->cmd_session, (int)SIM_LINK_SESSION);
+    }
 }
 
 static void obc_publish_telemetry(sim_obc_node_t *n, int64_t seq, double t_s)
 {
     adcs_telemetry_t tm;
+    uint8_t buf[NODE_MSG_MAX];
+    size_t i;
+
     sim_lcm_telemetry(&n->obc.out, &n->link, seq, t_s, &tm);
-    (void)adcs_telemetry_t_publish(n->lcm, n->ch.telemetry, &tm);
+    tm.cmd_last_seq = n->gate.last_seq;
+    tm.table_session = n->run_table_session;
+    tm.obc_session = n->obc_session;
+    if (n->run_table_session == 0) { /* idle: no table, no wheel commanded */
+        tm.mode = (int8_t)ADCS_MODE_SAFE;
+        for (i = 0U; i < ADCS_WHEELS_MAX; i++) {
+            tm.wheel_torque_Nm[i] = 0.0;
+        }
+    }
+    (void)publish_sealed(n->lcm, n->ch.telemetry, buf, adcs_telemetry_t_encode(buf, 0, (int)sizeof(buf), &tm),
+                         n->gate.key);
 }
 
 /* one control step on in: the waiting command, adcs_step, telemetry, actuators, the ack */
 static void obc_step(sim_obc_node_t *n, adcs_input_t *in, int64_t seq)
 {
     adcs_actuator_cmd_t act;
+    uint8_t buf[NODE_MSG_MAX];
     adcs_status_t st;
     size_t i;
 
@@ -114,6 +153,7 @@ static void obc_step(sim_obc_node_t *n, adcs_input_t *in, int64_t seq)
     n->started = true;
     n->steps++;
     obc_publish_telemetry(n, seq, in->t_s);
+    (void)memset(&act, 0, sizeof(act));
     act.seq = seq;
     act.t_s = in->t_s;
     for (i = 0U; i < ADCS_WHEELS_MAX; i++) {
@@ -124,13 +164,45 @@ static void obc_step(sim_obc_node_t *n, adcs_input_t *in, int64_t seq)
     }
     act.masses_drive = n->obc.out.masses_drive ? 1 : 0;
     act.status = (int32_t)st;
-    (void)adcs_actuator_cmd_t_publish(n->lcm, n->ch.actuators, &act);
+    act.table_session = n->run_table_session;
+    act.obc_session = n->obc_session;
+    (void)publish_sealed(n->lcm, n->ch.actuators, buf, adcs_actuator_cmd_t_encode(buf, 0, (int)sizeof(buf), &act),
+                         n->gate.key);
     if (n->pending) {
         n->pending = false;
-        obc_ack(n, n->cmd_seq, (int32_t)n->cmd.id,
+        obc_ack(n, n->cmd_seq, (int32_t)n->cmd.id, n->cmd_session,
                 (st == ADCS_OK) ? (int)n->obc.out.last_cmd_result : (int)SIM_LINK_STEP_REFUSED);
     }
-    n->deadline_wall_s = sim_node_now_s() + (WATCHDOG_PERIODS * n->period_wall_s);
+    n->last_step_wall_s = sim_node_now_s();
+    n->deadline_wall_s = n->last_step_wall_s + (WATCHDOG_PERIODS * n->period_wall_s);
+}
+
+/* a new table run: the executive restarts as at boot, the gate starts afresh, and the session it
+ * was admitted under is spent (a new one is announced) */
+static void obc_admit(sim_obc_node_t *n, int64_t table_session)
+{
+    adcs_config_field_t bad = ADCS_CFG_OK;
+
+    obc_drop_pending(n);
+    (void)sim_obc_init(&n->obc, &n->cfg, &bad); /* the configuration passed at the node's start */
+    n->run_table_session = table_session;
+    n->run_obc_session = n->obc_session;
+    n->obc_session = sim_link_new_session();
+    sim_link_begin(&n->gate, table_session);
+    n->started = false;
+    n->last_seq = -1;
+    n->last_sample_wall_s = sim_node_now_s(); /* the idle clock starts (a command may admit the run) */
+}
+
+/* no table: serve no run until a new one is admitted */
+static void obc_idle(sim_obc_node_t *n)
+{
+    obc_drop_pending(n);
+    n->run_table_session = 0;
+    n->run_obc_session = 0;
+    sim_link_begin(&n->gate, 0);
+    n->started = false;
+    n->hello_wall_s = 0.0; /* announce at once */
 }
 
 static void on_sample(const lcm_recv_buf_t *rbuf, const char *channel, void *user)
@@ -140,20 +212,32 @@ static void on_sample(const lcm_recv_buf_t *rbuf, const char *channel, void *use
     adcs_input_t in;
 
     (void)channel;
-    if ((adcs_sensor_sample_t_decode(rbuf->data, 0, (int)rbuf->data_size, &msg) < 0) || (msg.seq < 0)) {
-        sim_link_add(&n->link.samples_malformed, 1); /* seq counts control steps from 0 */
+    if (adcs_sensor_sample_t_decode(rbuf->data, 0, (int)rbuf->data_size, &msg) != (int)rbuf->data_size) {
+        sim_link_add(&n->link.samples_malformed, 1);
         return;
     }
-    if (n->started && (msg.seq <= n->last_seq)) {
-        sim_link_add(&n->link.samples_late, 1); /* its step was taken without it, or a duplicate */
+    if (!sim_link_opens(rbuf->data, rbuf->data_size, n->gate.key)) {
+        sim_link_add(&n->link.samples_bad_tag, 1);
+        return;
+    }
+    if ((n->run_table_session == 0) || (msg.table_session != n->run_table_session) ||
+        (msg.obc_session != n->run_obc_session)) {
+        if ((msg.obc_session != n->obc_session) || (msg.table_session <= 0)) {
+            sim_link_add(&n->link.samples_session, 1); /* recorded in another run or boot, or not admitted */
+            return;
+        }
+        obc_admit(n, msg.table_session);
+    }
+    n->last_sample_wall_s = sim_node_now_s();
+    if ((msg.seq < 0) || (n->started && (msg.seq <= n->last_seq))) {
+        /* seq counts control steps from 0; at or below the last: its step was taken without it, or a duplicate */
+        sim_link_add((msg.seq < 0) ? &n->link.samples_malformed : &n->link.samples_late, 1);
         return;
     }
     sim_lcm_to_input(&msg, &in);
     if (n->started && ((msg.seq - n->last_seq) > 1)) {
         /* a gap: its span in seq (control steps of dt_s) must agree with its span in time, and be
-         * one the executive would step across (max_time_jump_s); else a single sample of seq
-         * INT64_MAX (unauthenticated) made every later true sample "late" and the table flew
-         * uncontrolled. A step in time alone (seq + 1) is the executive's to judge. */
+         * one the executive would step across (max_time_jump_s) */
         double span_s = (double)(msg.seq - n->last_seq) * n->dt_s;
         if (!(fabs((in.t_s - n->last_in.t_s) - span_s) <= (0.5 * n->dt_s)) ||
             !(span_s <= n->obc.adcs.config.limits.max_time_jump_s)) {
@@ -172,22 +256,29 @@ static void on_command(const lcm_recv_buf_t *rbuf, const char *channel, void *us
     sim_link_result_t r;
 
     (void)channel;
-    if (adcs_ground_cmd_t_decode(rbuf->data, 0, (int)rbuf->data_size, &msg) < 0) {
+    if (adcs_ground_cmd_t_decode(rbuf->data, 0, (int)rbuf->data_size, &msg) != (int)rbuf->data_size) {
         sim_link_count(&n->link, SIM_LINK_MALFORMED);
-        obc_ack(n, -1, -1, (int)SIM_LINK_MALFORMED);
+        obc_ack(n, -1, -1, 0, (int)SIM_LINK_MALFORMED);
         return;
     }
     r = sim_link_check(&n->gate, &msg);
+    if ((r == SIM_LINK_SESSION) && (msg.session > 0) && (msg.obc_session == n->obc_session)) {
+        /* signed, and presenting the session announced now: a new run's first command (the table
+         * sends a step's command before its sample) admits the run as its first sample would */
+        obc_admit(n, msg.session);
+        r = sim_link_check(&n->gate, &msg);
+    }
     if ((r == SIM_LINK_PASSED) && n->pending) {
         r = SIM_LINK_BUSY; /* its seq is spent: the sender sends it again with a new one */
     }
     sim_link_count(&n->link, r);
     if (r != SIM_LINK_PASSED) {
-        obc_ack(n, msg.seq, msg.id, (int)r);
+        obc_ack(n, msg.seq, msg.id, msg.session, (int)r);
         return;
     }
     sim_lcm_to_command(&msg, &n->cmd); /* the executive's gate judges the values in the next step */
     n->cmd_seq = msg.seq;
+    n->cmd_session = msg.session;
     n->pending = true;
 }
 
@@ -201,7 +292,13 @@ int sim_obc_node_init(sim_obc_node_t *n, lcm_t *lcm, const char *prefix, const a
     n->lockstep = lockstep;
     n->dt_s = cfg->control_period_s;
     n->period_wall_s = (speed > 0.0) ? (cfg->control_period_s / speed) : cfg->control_period_s;
+    n->idle_after_wall_s = lockstep ? IDLE_AFTER_LOCKSTEP_S : fmax(IDLE_AFTER_S, IDLE_AFTER_PERIODS * n->period_wall_s);
     n->last_seq = -1;
+    n->cfg = *cfg;
+    if (key == NULL) {
+        (void)snprintf(err, err_len, "the link's key is required (every message is signed)");
+        return -1;
+    }
     if (sim_channels_init(&n->ch, prefix) != 0) {
         (void)snprintf(err, err_len, "bad channel prefix '%s' (letters, digits, _; at most 40)", prefix);
         return -1;
@@ -211,6 +308,7 @@ int sim_obc_node_init(sim_obc_node_t *n, lcm_t *lcm, const char *prefix, const a
         return -1;
     }
     sim_link_init(&n->gate, key);
+    n->obc_session = sim_link_new_session();
     n->sub_sensors = lcm_subscribe(lcm, n->ch.sensors, on_sample, n);
     n->sub_command = lcm_subscribe(lcm, n->ch.command, on_command, n);
     if ((n->sub_sensors == NULL) || (n->sub_command == NULL)) {
@@ -222,34 +320,42 @@ int sim_obc_node_init(sim_obc_node_t *n, lcm_t *lcm, const char *prefix, const a
     return 0;
 }
 
+/* [ms] from now to t, for LCM's wait: never negative (lcm_handle_timeout() fails on it), at most cap */
+static int wait_until_ms(double now, double t, int cap)
+{
+    double left_ms = (t - now) * 1e3;
+    return (left_ms < (double)cap) ? (int)ceil(fmax(left_ms, 0.0)) : cap;
+}
+
 int sim_obc_node_poll(sim_obc_node_t *n, int timeout_ms)
 {
     double t = sim_node_now_s();
+    double hello_due = fmax(n->hello_wall_s, n->last_step_wall_s + HELLO_PERIOD_S);
     int wait_ms = timeout_ms;
 
-    if (!n->started && (t >= n->hello_wall_s)) {
-        obc_publish_telemetry(n, -1, 0.0); /* here, and not stepping yet */
+    if ((n->run_table_session != 0) && ((t - n->last_sample_wall_s) > n->idle_after_wall_s)) {
+        obc_idle(n);
+        hello_due = t;
+    }
+    if (t >= hello_due) {
+        obc_publish_telemetry(n, -1, 0.0); /* here, and not stepping */
         n->hello_wall_s = t + HELLO_PERIOD_S;
+        hello_due = n->hello_wall_s;
     }
     if (!n->lockstep && n->started) {
-        double left_ms = (n->deadline_wall_s - t) * 1e3;
-        if ((left_ms <= 0.0) && (n->last_seq < INT64_MAX)) { /* no sample in time: step on the last one, stale */
+        if ((t >= n->deadline_wall_s) && (n->last_seq < INT64_MAX)) { /* no sample in time: step on the last one, stale */
             adcs_input_t in = n->last_in;
             in.t_s += n->dt_s;
             sim_link_add(&n->link.samples_lost, 1);
             obc_step(n, &in, n->last_seq + 1);
             return 0;
         }
-        if (left_ms < (double)wait_ms) {
-            wait_ms = (int)ceil(fmax(left_ms, 0.0)); /* never negative: lcm_handle_timeout() fails on it */
-        }
+        wait_ms = wait_until_ms(t, n->deadline_wall_s, wait_ms);
     }
-    if (!n->started) {
-        double left_ms = (n->hello_wall_s - t) * 1e3;
-        if (left_ms < (double)wait_ms) {
-            wait_ms = (int)ceil(fmax(left_ms, 0.0));
-        }
+    if (n->run_table_session != 0) {
+        wait_ms = wait_until_ms(t, n->last_sample_wall_s + n->idle_after_wall_s, wait_ms);
     }
+    wait_ms = wait_until_ms(t, hello_due, wait_ms);
     return (lcm_handle_timeout(n->lcm, wait_ms) < 0) ? -1 : 0;
 }
 
@@ -267,6 +373,8 @@ void sim_obc_node_close(sim_obc_node_t *n)
 
 /* ---- the table node ------------------------------------------------------------- */
 
+#define TABLE_UNACKED_MAX 64U /* commands awaiting their acknowledgement (an older one is forgotten) */
+
 typedef struct {
     sim_table_t tab;
     sim_channels_t ch;
@@ -280,10 +388,13 @@ typedef struct {
     adcs_actuator_cmd_t act;
     adcs_telemetry_t tel;
     sim_node_stats_t *stats;
-    const uint8_t *key; /* the link's key (NULL: the run sends no command) */
-    bool lockstep;      /* the run is in lockstep */
-    int64_t cmd_seq; /* the seq of the last command this run sent (from 1) */
-    int64_t ack_seq; /* the seq of the last of them acknowledged */
+    const uint8_t *key;  /* the lab's key */
+    bool lockstep;       /* the run is in lockstep */
+    int64_t session;     /* this run's table_session */
+    int64_t obc_session; /* the OBC's, heard before the first sample: every sample presents it */
+    bool sampling;       /* the first sample is out: obc_session is fixed */
+    int64_t cmd_seq;     /* the seq of the last command this run sent */
+    int64_t unacked[TABLE_UNACKED_MAX]; /* the seqs of those sent and not yet acknowledged (0: free) */
 } table_node_t;
 
 bool sim_table_actuator_ok(const adcs_actuator_cmd_t *m)
@@ -300,20 +411,35 @@ bool sim_table_actuator_ok(const adcs_actuator_cmd_t *m)
     return ok;
 }
 
+/* decoded exactly (n: the decoder's result), signed with the key, of this run: else counted; whether to take it */
+static bool table_takes(table_node_t *t, const lcm_recv_buf_t *rbuf, int n, int64_t table_session)
+{
+    bool ok = false;
+
+    if ((n != (int)rbuf->data_size) || !sim_link_opens(rbuf->data, rbuf->data_size, t->key)) {
+        t->stats->refused_unverified++;
+    } else if (table_session != t->session) {
+        t->stats->refused_session++;
+    } else {
+        ok = true;
+    }
+    return ok;
+}
+
 static void on_actuators(const lcm_recv_buf_t *rbuf, const char *channel, void *user)
 {
     table_node_t *t = user;
     adcs_actuator_cmd_t m;
+    int n = adcs_actuator_cmd_t_decode(rbuf->data, 0, (int)rbuf->data_size, &m);
 
     (void)channel;
-    if (adcs_actuator_cmd_t_decode(rbuf->data, 0, (int)rbuf->data_size, &m) < 0) {
-        /* not one: another type on the channel */
+    if (!table_takes(t, rbuf, n, (n >= 0) ? m.table_session : 0)) {
+        /* counted */
     } else if (!sim_table_actuator_ok(&m)) {
         t->stats->actuators_refused++;
-    } else if (!t->lockstep || (m.seq == t->want_seq)) {
-        /* lockstep: the answer to this step only; free-running: the last to arrive, whatever its
-         * seq (the OBC's watchdog steps may run its seq ahead of the table's; holding the highest
-         * seq let one forged message of seq INT64_MAX hold every later true command off) */
+    } else if (t->lockstep ? (m.seq == t->want_seq) : (m.seq > t->act.seq)) {
+        /* lockstep: the answer to this step only; free-running: the newest (the OBC's watchdog steps
+         * may run its seq ahead of the table's, never back) */
         t->act = m;
         t->got_act = true;
         t->answered = t->got_act && t->got_tel;
@@ -326,15 +452,22 @@ static void on_telemetry(const lcm_recv_buf_t *rbuf, const char *channel, void *
 {
     table_node_t *t = user;
     adcs_telemetry_t m;
+    int n = adcs_telemetry_t_decode(rbuf->data, 0, (int)rbuf->data_size, &m);
 
     (void)channel;
-    if (adcs_telemetry_t_decode(rbuf->data, 0, (int)rbuf->data_size, &m) >= 0) {
-        t->obc_seen = true;
-        if (m.seq >= t->tel.seq) {
-            t->tel = m;
-            t->got_tel = t->got_tel || (m.seq == t->want_seq);
-            t->answered = t->got_act && t->got_tel;
+    if (!t->sampling) {
+        /* before the first sample: any signed announcement gives the OBC's session */
+        if ((n == (int)rbuf->data_size) && sim_link_opens(rbuf->data, rbuf->data_size, t->key) &&
+            (m.obc_session > 0)) {
+            t->obc_session = m.obc_session;
+            t->obc_seen = true;
         }
+    } else if (table_takes(t, rbuf, n, (n >= 0) ? m.table_session : 0) && (m.seq >= t->tel.seq)) {
+        t->tel = m;
+        t->got_tel = t->got_tel || (m.seq == t->want_seq);
+        t->answered = t->got_act && t->got_tel;
+    } else {
+        /* counted, or older */
     }
 }
 
@@ -342,23 +475,28 @@ static void on_ack(const lcm_recv_buf_t *rbuf, const char *channel, void *user)
 {
     table_node_t *t = user;
     adcs_cmd_ack_t m;
+    size_t i;
+    int n = sim_lcm_decode_ack(rbuf->data, (int)rbuf->data_size, &m);
 
     (void)channel;
-    if (sim_lcm_decode_ack(rbuf->data, (int)rbuf->data_size, &m) < 0) {
-        /* not one */
-    } else if ((m.seq <= t->ack_seq) || (m.seq > t->cmd_seq) || (t->key == NULL) ||
-               !sim_link_ack_verifies(&m, t->key)) {
-        adcs_cmd_ack_t_decode_cleanup(&m); /* another sender's (the ground's), counted already, or not the OBC's */
-    } else {
-        t->ack_seq = m.seq;
-        t->stats->cmds_acked++;
-        if (!m.accepted) {
-            t->stats->cmds_rejected++;
-            (void)fprintf(stderr, "adcs-table: command %d (seq %lld) rejected: %s\n", (int)m.id, (long long)m.seq,
-                          sim_link_reason(m.result));
-        }
-        adcs_cmd_ack_t_decode_cleanup(&m);
+    if (n < 0) {
+        t->stats->refused_unverified++; /* not one */
+        return;
     }
+    if (table_takes(t, rbuf, n, m.session)) {
+        for (i = 0U; i < TABLE_UNACKED_MAX; i++) {
+            if ((t->unacked[i] != 0) && (t->unacked[i] == m.seq)) {
+                t->unacked[i] = 0; /* this run's command, answered once: the ground's are not counted */
+                t->stats->cmds_acked++;
+                if (!m.accepted) {
+                    t->stats->cmds_rejected++;
+                    (void)fprintf(stderr, "adcs-table: command %d (seq %lld) rejected: %s\n", (int)m.id,
+                                  (long long)m.seq, sim_link_reason(m.result));
+                }
+            }
+        }
+    }
+    adcs_cmd_ack_t_decode_cleanup(&m);
 }
 
 static void on_any(const lcm_recv_buf_t *rbuf, const char *channel, void *user)
@@ -380,34 +518,62 @@ int sim_node_parse_number(const char *s, double *x)
     return rc;
 }
 
+/* the scenario's command of this step, signed, with a seq above every one the OBC has passed in the run */
+static int table_publish_command(table_node_t *t, const adcs_command_t *cmd)
+{
+    adcs_ground_cmd_t c;
+    int64_t seq = t->cmd_seq + 1;
+
+    if (t->tel.cmd_last_seq >= seq) {
+        seq = (t->tel.cmd_last_seq < INT64_MAX) ? (t->tel.cmd_last_seq + 1) : -1; /* a ground command took it */
+    }
+    if (seq < 0) {
+        return -1;
+    }
+    t->cmd_seq = seq;
+    sim_lcm_from_command(cmd, seq, &c);
+    c.session = t->session;
+    c.obc_session = t->obc_session;
+    if ((sim_link_sign(&c, t->key) != 0) || (adcs_ground_cmd_t_publish(t->lcm, t->ch.command, &c) != 0)) {
+        return -1;
+    }
+    t->unacked[t->stats->cmds_sent % TABLE_UNACKED_MAX] = seq;
+    t->stats->cmds_sent++;
+    return 0;
+}
+
 /* publish step k: the scenario's command (signed), the truth, the sample */
-static int table_publish(table_node_t *t, const sim_table_node_opts_t *o, adcs_input_t *in, int64_t k)
+static int table_publish(table_node_t *t, adcs_input_t *in, int64_t k)
 {
     adcs_sensor_sample_t s;
     adcs_table_truth_t tr;
     sim_truth_t truth;
+    uint8_t buf[NODE_MSG_MAX];
+    int rc = 0;
 
     if (in->has_command) {
-        adcs_ground_cmd_t c;
-        t->cmd_seq++;
-        sim_lcm_from_command(&in->command, t->cmd_seq, &c);
-        if ((sim_link_sign(&c, o->key) != 0) || (adcs_ground_cmd_t_publish(t->lcm, t->ch.command, &c) != 0)) {
-            return -1;
-        }
-        t->stats->cmds_sent++;
+        rc = table_publish_command(t, &in->command);
         in->has_command = false;
     }
     sim_truth_of(&t->tab.plant, &t->tab.sens, &truth);
     sim_lcm_from_truth(&truth, k, &tr);
+    tr.table_session = t->session;
+    tr.obc_session = t->obc_session;
     sim_lcm_from_input(in, k, &s);
-    return ((adcs_table_truth_t_publish(t->lcm, t->ch.truth, &tr) == 0) &&
-            (adcs_sensor_sample_t_publish(t->lcm, t->ch.sensors, &s) == 0))
-               ? 0
-               : -1;
+    s.table_session = t->session;
+    s.obc_session = t->obc_session;
+    t->sampling = true;
+    if ((rc != 0) ||
+        (publish_sealed(t->lcm, t->ch.truth, buf, adcs_table_truth_t_encode(buf, 0, (int)sizeof(buf), &tr), t->key) !=
+         0) ||
+        (publish_sealed(t->lcm, t->ch.sensors, buf, adcs_sensor_sample_t_encode(buf, 0, (int)sizeof(buf), &s),
+                        t->key) != 0)) {
+        rc = -1;
+    }
+    return rc;
 }
 
-/* handle messages until *done (NULL: never) or the deadline; 1 done, 0 the deadline, -1 an LCM failure */
-static int handle_until(lcm_t *lcm, const bool *done, double deadline)
+int sim_node_handle_until(lcm_t *lcm, const bool *done, double deadline)
 {
     while ((done == NULL) || !*done) {
         double left_ms = (deadline - sim_node_now_s()) * 1e3;
@@ -447,15 +613,15 @@ int sim_table_node_run(lcm_t *lcm, const sim_scenario_t *sc, FILE *csv, const si
     t->stats = stats;
     t->key = o->key;
     t->lockstep = o->lockstep;
-    if (sim_channels_init(&t->ch, o->prefix) != 0) {
+    t->session = sim_link_new_session();
+    if (o->key == NULL) {
+        (void)snprintf(err, err_len, "the link's key is required (every message is signed)");
+        rc = -1;
+    } else if (sim_channels_init(&t->ch, o->prefix) != 0) {
         (void)snprintf(err, err_len, "bad channel prefix '%s' (letters, digits, _; at most 40)", o->prefix);
         rc = -1;
-    }
-    for (i = 0U; (rc == 0) && (i < sc->n_events); i++) {
-        if ((sc->events[i].kind != SIM_EV_FAULT) && (o->key == NULL)) {
-            (void)snprintf(err, err_len, "the scenario sends commands: the table needs the key to sign them (--key)");
-            rc = -1;
-        }
+    } else {
+        /* the key and the prefix are good */
     }
     if ((rc == 0) && (sim_table_init(&t->tab, sc, csv, err, err_len) != 0)) {
         rc = -1;
@@ -479,8 +645,9 @@ int sim_table_node_run(lcm_t *lcm, const sim_scenario_t *sc, FILE *csv, const si
     }
     /* wait for the OBC's announcement */
     t->want_seq = -1;
-    if ((rc == 0) && (handle_until(lcm, &t->obc_seen, sim_node_now_s() + o->timeout_s) != 1)) {
-        (void)snprintf(err, err_len, "no OBC on %s within %.1f s", t->ch.telemetry, o->timeout_s);
+    if ((rc == 0) && (sim_node_handle_until(lcm, &t->obc_seen, sim_node_now_s() + o->timeout_s) != 1)) {
+        (void)snprintf(err, err_len, "no OBC on %s within %.1f s (none whose telemetry verifies with this key)",
+                       t->ch.telemetry, o->timeout_s);
         rc = -1;
     }
     t_start = sim_node_now_s();
@@ -495,17 +662,18 @@ int sim_table_node_run(lcm_t *lcm, const sim_scenario_t *sc, FILE *csv, const si
         t->got_tel = false;
         t->answered = false;
         t0 = sim_node_now_s();
-        if (table_publish(t, o, &in, k) != 0) {
+        if (table_publish(t, &in, k) != 0) {
             (void)snprintf(err, err_len, "LCM: publish failed at step %lld", (long long)k);
             rc = -1;
             break;
         }
         if (o->lockstep) {
-            int h = handle_until(lcm, &t->answered, t0 + o->timeout_s);
+            int h = sim_node_handle_until(lcm, &t->answered, t0 + o->timeout_s);
             if (h != 1) {
-                (void)snprintf(err, err_len, "%s at step %lld (t = %.2f s): %s", (h < 0) ? "LCM failed" : "no answer",
+                (void)snprintf(err, err_len, "%s at step %lld (t = %.2f s): %s%s", (h < 0) ? "LCM failed" : "no answer",
                                (long long)k, t->tab.plant.t_s,
-                               t->got_act ? "no telemetry" : "no actuator command within the timeout");
+                               t->got_act ? "no telemetry" : "no actuator command within the timeout",
+                               (k == 0) ? " (another table run admitted by the OBC first?)" : "");
                 rc = -1;
                 break;
             }
@@ -513,7 +681,7 @@ int sim_table_node_run(lcm_t *lcm, const sim_scenario_t *sc, FILE *csv, const si
             st = (adcs_status_t)t->act.status;
         } else { /* free-running: whatever has come by the next tick */
             next_wall += period_wall;
-            if (handle_until(lcm, NULL, next_wall) < 0) {
+            if (sim_node_handle_until(lcm, NULL, next_wall) < 0) {
                 (void)snprintf(err, err_len, "LCM failed at step %lld", (long long)k);
                 rc = -1;
                 break;
@@ -543,7 +711,7 @@ int sim_table_node_run(lcm_t *lcm, const sim_scenario_t *sc, FILE *csv, const si
     }
     if (rc == 0) {
         /* the acknowledgement of a last-step command may still be on its way */
-        (void)handle_until(lcm, NULL, sim_node_now_s() + (o->lockstep ? 0.05 : 0.2));
+        (void)sim_node_handle_until(lcm, NULL, sim_node_now_s() + (o->lockstep ? 0.05 : 0.2));
         sim_table_finish(&t->tab, sum);
     }
     for (i = 0U; i < 4U; i++) {
@@ -566,6 +734,8 @@ void sim_node_stats_print(FILE *f, const sim_node_stats_t *s, bool lockstep)
         (void)fprintf(f, "actuators_missed: %u\n", s->actuators_missed);
     }
     (void)fprintf(f, "actuators_refused: %u\n", s->actuators_refused);
+    (void)fprintf(f, "link_refused_unverified: %u\nlink_refused_other_session: %u\n", s->refused_unverified,
+                  s->refused_session);
     (void)fprintf(f, "commands_sent: %u\ncommands_acked: %u\ncommands_rejected: %u\n", s->cmds_sent, s->cmds_acked,
                   s->cmds_rejected);
 }

@@ -8,12 +8,24 @@
  *        thin command lines over these; a test can run both nodes on one memq://
  *        instance in one thread.
  *
+ * Every message is signed with the lab's key and bound to a session
+ * (sim_link.h): a node takes nothing whose tag does not verify, nor anything of
+ * another session, and counts what it refuses.
+ *
  * Lockstep: the table publishes step k's sample and waits for the OBC's actuator
  * command and telemetry of step k before it advances the plant, so a distributed
  * run is the in-process run (sim_run), bit for bit: the same CSV. The OBC
- * announces itself with telemetry of seq -1 every 0.2 s until its first sample,
- * and the table starts when it has heard it. A message lost in lockstep stops
- * the run with an error naming the step (there is no retransmission).
+ * announces itself with telemetry of seq -1 every 0.2 s whenever it has not
+ * stepped for 0.2 s, and the table starts when it has heard it (its session).
+ * A message lost in lockstep stops the run with an error naming the step (there
+ * is no retransmission).
+ *
+ * A table run the OBC admits restarts the executive as at boot, so a long-running
+ * OBC flies run after run, each as if freshly started. With no sample of its run
+ * for 10 s (lockstep) or max(2 s, 20 control periods) (free-running) the OBC
+ * idles: it serves no run, refuses every command, publishes no actuator
+ * command, and announces itself (mode SAFE, no torque) 5 times a second until a
+ * new run comes.
  *
  * Free-running: the table steps on its own clock at `speed` times real time and
  * holds the last actuator command received; the OBC steps on each sample and,
@@ -60,6 +72,13 @@ void sim_node_stop_on_signals(void);
 /** @return whether SIGINT or SIGTERM came since sim_node_stop_on_signals() */
 bool sim_node_stop_requested(void);
 
+/**
+ * @brief Handle messages until *done (done NULL: never) or the deadline.
+ * @param[in] deadline [s] on sim_node_now_s()'s clock
+ * @return 1 done, 0 the deadline came first, -1 LCM failed
+ */
+int sim_node_handle_until(lcm_t *lcm, const bool *done, double deadline);
+
 /** A finite number that is the whole of s (the programs' option values). @return 0, or -1 (x untouched) */
 int sim_node_parse_number(const char *s, double *x);
 
@@ -71,7 +90,14 @@ typedef struct {
     lcm_t *lcm;                  /**< its LCM instance (not owned) */
     sim_channels_t ch;           /**< its channels */
     sim_obc_t obc;               /**< the executive */
-    sim_link_t gate;             /**< the command gate */
+    sim_link_t gate;             /**< the command gate (it holds the key) */
+    adcs_config_t cfg;           /**< the flight configuration: a table run admitted restarts the executive on it */
+    int64_t obc_session;         /**< the session announced now: a new table run presents it to be admitted */
+    int64_t run_table_session;   /**< the table run served (0: none, the OBC idles) */
+    int64_t run_obc_session;     /**< the obc_session that run was admitted under (its samples carry it) */
+    double idle_after_wall_s;    /**< [s] no sample of the run for this long: the OBC idles */
+    double last_sample_wall_s;   /**< [s] when the last sample of the run came (monotonic clock) */
+    double last_step_wall_s;     /**< [s] when the last step was taken */
     sim_link_counters_t link;    /**< the link counters */
     bool lockstep;               /**< step on every sample, never on the watchdog */
     double period_wall_s;        /**< [s] free-running: the control period over the speed-up */
@@ -79,11 +105,12 @@ typedef struct {
     bool pending;                /**< a command waits for the next step */
     adcs_command_t cmd;          /**< it */
     int64_t cmd_seq;             /**< its seq */
-    bool started;                /**< a sample has arrived */
+    int64_t cmd_session;         /**< its session */
+    bool started;                /**< a sample of the run has been stepped */
     int64_t last_seq;            /**< the last step's seq */
     adcs_input_t last_in;        /**< the last step's input */
     double deadline_wall_s;      /**< [s] free-running: the watchdog's next deadline (monotonic clock) */
-    double hello_wall_s;         /**< [s] when the next announcement is due */
+    double hello_wall_s;         /**< [s] the earliest time of the next announcement */
     uint64_t steps;              /**< steps taken */
     lcm_subscription_t *sub_sensors; /**< subscription */
     lcm_subscription_t *sub_command; /**< subscription */
@@ -91,7 +118,7 @@ typedef struct {
 
 /**
  * @brief Set up the OBC node and subscribe.
- * @param[in] key      the pre-shared key, or NULL: every command is refused (SIM_LINK_NO_KEY)
+ * @param[in] key      the lab's key (required: every message is signed and verified with it)
  * @param[in] speed    free-running: the speed-up over real time (ignored in lockstep)
  * @return 0, or -1 with the reason in err
  */
@@ -114,6 +141,8 @@ typedef struct {
     uint32_t cmds_rejected;    /**< acknowledged as rejected */
     uint32_t actuators_missed; /**< free-running: steps with no fresh actuator command */
     uint32_t actuators_refused; /**< actuator commands refused (sim_table_actuator_ok) */
+    uint32_t refused_unverified; /**< actuator commands, telemetry and acknowledgements whose tag does not verify */
+    uint32_t refused_session;    /**< those that verify but belong to another table run */
 } sim_node_stats_t;
 
 /**
@@ -132,7 +161,7 @@ typedef struct {
     bool lockstep;       /**< lockstep, else free-running */
     double speed;        /**< free-running: times real time (> 0) */
     double timeout_s;    /**< lockstep: how long to wait for the OBC at each step (and at the start) */
-    const uint8_t *key;  /**< signs the scenario's commands; NULL: a scenario with commands is refused */
+    const uint8_t *key;  /**< the lab's key (required): signs the samples, truth and commands, verifies the rest */
     lcm_t *log;          /**< every message seen is also written here (a file:// instance), or NULL */
 } sim_table_node_opts_t;
 
@@ -141,7 +170,7 @@ typedef struct {
  * @param[in]  csv   the log (sim_csv_header already written), or NULL
  * @param[out] sum   the run's figures (as sim_run's)
  * @param[out] stats the node's figures
- * @return 0, or -1 with the reason in err (no OBC, a lost message in lockstep, LCM failed)
+ * @return 0, or -1 with the reason in err (no key, no OBC, a lost message in lockstep, LCM failed)
  */
 int sim_table_node_run(lcm_t *lcm, const sim_scenario_t *sc, FILE *csv, const sim_table_node_opts_t *o,
                        sim_summary_t *sum, sim_node_stats_t *stats, char *err, size_t err_len);

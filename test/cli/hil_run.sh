@@ -6,9 +6,11 @@
 #   - sim/lab/hil-run in lockstep: the CSV and summary are adcs-sim's, byte for byte;
 #     its LCM log converts (adcs-log2csv) to the same CSV; the round trip is reported
 #   - free-running table and OBC at 20x real time, with adcs-ground: an accepted
-#     command; a wrong key, a replayed seq and an out-of-range value rejected with
-#     their reasons (exit 1); the live view (watch); no OBC (exit 3); an OBC with no
-#     key refuses everything and says so at start-up
+#     command; a replayed seq and an out-of-range value rejected with their reasons
+#     (exit 1); another key's ground believes no telemetry (exit 3); the live view
+#     (watch); no OBC (exit 3); a second table run flown by the same OBC, after a
+#     ground command of seq 9e15, with every one of its commands accepted; the OBC
+#     idles after its table has gone
 # Usage: test/cli/hil_run.sh BUILD_DIR
 set -u
 build=$1
@@ -54,8 +56,10 @@ else
     bad set-value-with-spaces "$(tail -2 "$tmp/shil.err")"
 fi
 "$bin/adcs-sim" --scenario sim/scenarios/maneuver.scn --out "$tmp/sim" > /dev/null
+"$bin/adcs-ground" keygen "$tmp/key" > /dev/null
+"$bin/adcs-ground" keygen "$tmp/other" > /dev/null
 if timeout 120 sim/lab/hil-run --scenario sim/scenarios/maneuver.scn --out "$tmp/hil" --lcm-url "$url" \
-    --log "$tmp/run.lcmlog" > "$tmp/hil.out" 2> "$tmp/hil.err"; then
+    --key "$tmp/key" --log "$tmp/run.lcmlog" > "$tmp/hil.out" 2> "$tmp/hil.err"; then
     if cmp -s "$tmp/sim/maneuver.csv" "$tmp/hil/maneuver.csv" && cmp -s "$tmp/sim/maneuver.summary" "$tmp/hil/maneuver.summary"; then
         ok lockstep-csv-identical
     else
@@ -66,18 +70,22 @@ if timeout 120 sim/lab/hil-run --scenario sim/scenarios/maneuver.scn --out "$tmp
     else
         bad lockstep-round-trip-reported "$(tail -3 "$tmp/hil.out")"
     fi
-    if "$bin/adcs-log2csv" "$tmp/run.lcmlog" "$tmp/log.csv" 2> /dev/null && cmp -s "$tmp/log.csv" "$tmp/sim/maneuver.csv"; then
+    if "$bin/adcs-log2csv" --key "$tmp/key" "$tmp/run.lcmlog" "$tmp/log.csv" 2> /dev/null &&
+        cmp -s "$tmp/log.csv" "$tmp/sim/maneuver.csv"; then
         ok log-to-csv-identical
     else
         bad log-to-csv-identical "the CSV from the log differs"
     fi
+    # with another key nothing of the log is believed
+    "$bin/adcs-log2csv" --key "$tmp/other" "$tmp/run.lcmlog" "$tmp/log2.csv" 2> "$tmp/l2.err"
+    rc=$?
+    if [ $rc -eq 1 ] && grep -q '^adcs-log2csv: 0 rows; [0-9]* messages refused: they do not verify' "$tmp/l2.err"; then
+        ok log-other-key-refused; else bad log-other-key-refused "exit $rc: $(cat "$tmp/l2.err")"; fi
 else
     bad lockstep "hil-run failed: $(cat "$tmp/hil.err")"
 fi
 
 # ---- free-running at 20x with the ground station
-"$bin/adcs-ground" keygen "$tmp/key" > /dev/null
-"$bin/adcs-ground" keygen "$tmp/other" > /dev/null
 "$bin/adcs-obc" --key "$tmp/key" --speed 20 --scenario sim/scenarios/maneuver.scn 2> "$tmp/obc.err" &
 pids="$pids $!"
 obc=$!
@@ -97,31 +105,20 @@ rc=$(g --key "$tmp/key" target 0 120 0)
 if [ "$rc" -eq 1 ] && grep -q 'Euler angles out of range' "$tmp/g.out"; then ok ground-out-of-range; else bad ground-out-of-range "exit $rc: $(cat "$tmp/g.out")"; fi
 rc=$(g --key "$tmp/key" mode point)
 if [ "$rc" -eq 0 ]; then ok ground-accepted-again; else bad ground-accepted-again "exit $rc: $(cat "$tmp/g.out")"; fi
-# another key: the OBC's refusal is signed with its own key, which the ground cannot verify: not
-# trusted, reported as such (a forged "accepted" was reported as accepted). After the table is
-# back in POINT: the wait lasts the whole timeout, and a table left in RATE_DAMP at 30 deg touches down.
+# another key: no telemetry verifies, so the ground has no session to command and sends nothing
+# (a forged "accepted" was reported as accepted). After the table is back in POINT: the wait lasts
+# the whole timeout, and a table left in RATE_DAMP at 30 deg touches down.
 rc=$(g --key "$tmp/other" --timeout 0.5 mode point)
-if [ "$rc" -eq 3 ] && grep -q 'none that verifies with this key.*it says "rejected: the authentication tag does not verify"' "$tmp/g.out"; then
+if [ "$rc" -eq 3 ] && grep -q 'no telemetry that verifies with this key.*some that does not' "$tmp/g.out"; then
     ok ground-wrong-key; else bad ground-wrong-key "exit $rc: $(cat "$tmp/g.out")"; fi
-rc=$(g watch 5)
+rc=$(g --key "$tmp/key" watch 5)
 rows=$(grep -c '^ *[0-9]' "$tmp/g.out")
 if [ "$rc" -eq 0 ] && [ "$rows" -eq 5 ] && grep -q 'mode' "$tmp/g.out" && grep -q ' point ' "$tmp/g.out"; then
     ok ground-watch; else bad ground-watch "exit $rc, $rows rows: $(cat "$tmp/g.out")"; fi
 rc=$(g --key "$tmp/key" --prefix NOBODY --timeout 0.5 mode point)
-if [ "$rc" -eq 3 ] && grep -q 'no acknowledgement' "$tmp/g.out"; then ok ground-no-obc; else bad ground-no-obc "exit $rc"; fi
+if [ "$rc" -eq 3 ] && grep -q 'no telemetry that verifies' "$tmp/g.out"; then ok ground-no-obc; else bad ground-no-obc "exit $rc"; fi
 rc=$(g mode point)
 if [ "$rc" -eq 2 ] && grep -q -- '--key FILE is needed' "$tmp/g.out"; then ok ground-needs-key; else bad ground-needs-key "exit $rc"; fi
-
-# an OBC with no key (and a table for it to step on)
-"$bin/adcs-obc" --prefix NOKEY --speed 20 2> "$tmp/nokey.err" &
-pids="$pids $!"
-"$bin/adcs-table" --prefix NOKEY --speed 20 --scenario sim/scenarios/maneuver.scn --set duration_s=20 --no-csv \
-    --out "$tmp/nk" > /dev/null 2>&1 &
-pids="$pids $!"
-sleep 0.5
-rc=$(g --key "$tmp/key" --prefix NOKEY --timeout 0.5 mode point)
-if [ "$rc" -eq 3 ] && grep -q 'it says "rejected: the OBC has no key' "$tmp/g.out" && grep -q 'no key (--key): every ground command will be refused' "$tmp/nokey.err"; then
-    ok obc-without-key; else bad obc-without-key "exit $rc: $(cat "$tmp/g.out")"; fi
 
 if wait "$table"; then
     if grep -q '^actuators_missed: ' "$tmp/free.out" && [ "$(wc -l < "$tmp/free/maneuver.csv")" -eq 602 ]; then
@@ -137,6 +134,22 @@ if wait "$table"; then
 else
     bad free-running-run "the table failed: $(cat "$tmp/free.err")"
 fi
+# the same OBC, still running, flies a second table run: a ground command of seq 9e15 in the first
+# run does not lock the second run's commands out, and its samples are not "late" (each run is a
+# session of its own; they were, and its commands "replayed", until the OBC restarted)
+rc=$(g --key "$tmp/key" --seq 9000000000000000 mode point)
+if [ "$rc" -eq 2 ] || [ "$rc" -eq 3 ]; then bad ground-seq-far-ahead "exit $rc: $(cat "$tmp/g.out")"; fi
+"$bin/adcs-table" --key "$tmp/key" --speed 20 --scenario sim/scenarios/maneuver.scn --set duration_s=20 \
+    --no-csv --out "$tmp/free2" > "$tmp/free2.out" 2> "$tmp/free2.err"
+rc=$?
+missed=$(sed -n 's/^actuators_missed: //p' "$tmp/free2.out")
+if [ $rc -eq 0 ] && grep -q '^commands_rejected: 0$' "$tmp/free2.out" && [ -n "$missed" ] && [ "$missed" -lt 20 ] &&
+    [ "$(sed -n 's/^commands_acked: //p' "$tmp/free2.out")" = "$(sed -n 's/^commands_sent: //p' "$tmp/free2.out")" ]; then
+    ok second-run-same-obc; else bad second-run-same-obc "exit $rc: $(tail -4 "$tmp/free2.out") $(tail -2 "$tmp/free2.err")"; fi
+# its table gone, the OBC idles within 2 s: it refuses commands, and says so
+sleep 2.5
+rc=$(g --key "$tmp/key" --timeout 1 mode point)
+if [ "$rc" -eq 3 ] && grep -q 'the OBC idles' "$tmp/g.out"; then ok obc-idles; else bad obc-idles "exit $rc: $(cat "$tmp/g.out")"; fi
 kill "$obc" 2>/dev/null
 wait "$obc" 2>/dev/null
-if grep -q 'commands passed [1-9].*tag 1, replayed 1' "$tmp/obc.err"; then ok obc-counters; else bad obc-counters "$(tail -1 "$tmp/obc.err")"; fi
+if grep -q 'commands passed [1-9].*replayed 1, malformed 0' "$tmp/obc.err"; then ok obc-counters; else bad obc-counters "$(tail -1 "$tmp/obc.err")"; fi

@@ -16,7 +16,7 @@ bad() { echo "FAIL  lcm-nodes $1: $2"; }
 for p in adcs-table:--lockstep:--speed:--timeout:--log:--key:--lcm-url:--prefix \
          adcs-obc:--lockstep:--speed:--key:--lcm-url:--prefix:--scenario \
          adcs-ground:--key:--lcm-url:--prefix:--timeout:--seq:--id:--every:keygen:watch \
-         adcs-log2csv:--prefix; do
+         adcs-log2csv:--prefix:--key; do
     prog=${p%%:*}
     if "$bin/$prog" --help > "$tmp/help" 2>&1; then
         missing=$(echo "${p#*:}" | tr ':' '\n' | while read -r o; do grep -q -- "$o" "$tmp/help" || echo "$o"; done)
@@ -47,9 +47,17 @@ expect2 obc-bad-speed 'a number in \[0.001, 1e6\]' "$bin/adcs-obc" --speed -1
 expect2 obc-bad-set 'tilt_limit_deg' "$bin/adcs-obc" --set tilt_limit_deg=0
 expect2 ground-no-command 'a command is needed' "$bin/adcs-ground"
 expect2 ground-bad-mode 'not one of standby, rate_damp, point' "$bin/adcs-ground" --key /dev/null mode safe
+# every message of the link is signed: no node runs without the key (an OBC without one stepped on
+# any sample at all, and the ground believed any telemetry)
+expect2 obc-needs-key '--key FILE is required' "$bin/adcs-obc" --speed 20
+expect2 table-needs-key '--key FILE is required' "$bin/adcs-table" --scenario sim/scenarios/maneuver.scn
+expect2 ground-watch-needs-key '--key FILE is needed' "$bin/adcs-ground" watch 3
+expect2 log2csv-needs-key '--key FILE, a LOG' "$bin/adcs-log2csv" "$tmp/none.lcmlog"
+expect2 ground-seq-zero '--seq 0: out of range' "$bin/adcs-ground" --seq 0 mode point
 expect2 ground-bad-number "'x' is not a number" "$bin/adcs-ground" target 1 x 3
 expect2 ground-bad-seq '--seq -3: out of range' "$bin/adcs-ground" --seq -3 mode point
 expect2 ground-timeout-beyond-an-int '--timeout 3e6: out of range' "$bin/adcs-ground" --timeout 3e6 mode point
+expect2 hil-run-log-needs-key '--log needs --key' sim/lab/hil-run --scenario sim/scenarios/maneuver.scn --out "$tmp/h" --log "$tmp/l"
 expect2 hil-run-memq 'in-process only' sim/lab/hil-run --scenario sim/scenarios/maneuver.scn --out "$tmp/h" --lcm-url memq://
 
 # key files
@@ -73,6 +81,6 @@ mkfifo "$tmp/fifo"
 expect2 key-is-a-fifo 'not a regular file' timeout 10 "$bin/adcs-obc" --key "$tmp/fifo"
 expect2 table-missing-key 'No such file' "$bin/adcs-table" --scenario sim/scenarios/maneuver.scn --key "$tmp/none"
 
-"$bin/adcs-log2csv" "$tmp/none.lcmlog" > /dev/null 2> "$tmp/err"
+"$bin/adcs-log2csv" --key "$tmp/k" "$tmp/none.lcmlog" > /dev/null 2> "$tmp/err"
 rc=$?
 if [ $rc -eq 1 ] && grep -q 'cannot read' "$tmp/err"; then ok log2csv-missing; else bad log2csv-missing "exit $rc"; fi

@@ -3,11 +3,13 @@
  * @brief libFuzzer harness for the LCM link: the first byte picks what the rest
  *        becomes, then the OBC node (sim_node.h, on memq:// in this process)
  *        handles it:
- *          0  raw bytes on the sensor channel (the sample decoder, then a step)
+ *          0  raw bytes on the sensor channel, unsigned and then signed with the
+ *             key (the decoder, the tag, the session and seq checks, a step)
  *          1  raw bytes on the command channel (the decoder and the link's gate)
  *          2  a ground command built field by field from hostile numbers, signed
- *             with the key and a fresh seq, so that it passes the gate and its
- *             values reach the executive's gate in the next step
+ *             with the key, for the run the OBC serves, with a fresh seq, so that
+ *             it passes the gate and its values reach the executive's gate in the
+ *             next step (a signed sample of that run; the first admits it)
  *          3  raw bytes through the telemetry, truth and actuator decoders, and
  *             the acknowledgement's guarded decoder (sim_lcm_decode_ack)
  *        Invariants: no sanitizer report; every acknowledgement decodes; the
@@ -31,6 +33,7 @@ static const uint8_t KEY[SIM_LINK_KEY_BYTES] = {7, 1, 4, 2, 8, 5, 7, 1, 4, 2, 8,
 static lcm_t *g_lcm;
 static sim_obc_node_t g_node;
 static int64_t g_seq;
+static const int64_t TABLE_SESSION = 4242; /* the harness's table run */
 static long g_acks;
 
 static void on_ack(const lcm_recv_buf_t *rbuf, const char *channel, void *user)
@@ -81,12 +84,30 @@ static void check_node(void)
             abort();
         }
     }
-    if ((c->cmd_passed < 0) || (c->cmd_bad_tag < 0) || (c->cmd_malformed < 0) || (c->samples_malformed < 0)) {
+    if ((c->cmd_passed < 0) || (c->cmd_bad_tag < 0) || (c->cmd_malformed < 0) || (c->samples_malformed < 0) ||
+        (c->samples_bad_tag < 0) || (c->samples_session < 0) || (c->cmd_session < 0)) {
         abort();
     }
 }
 
 int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size);
+
+/* a sample of the harness's run, signed: the one that admits it while the OBC serves none */
+static void publish_sample(adcs_input_t *in, int64_t seq)
+{
+    adcs_sensor_sample_t s;
+    uint8_t buf[1024];
+    int n;
+
+    sim_lcm_from_input(in, seq, &s);
+    s.table_session = TABLE_SESSION;
+    s.obc_session = (g_node.run_table_session == TABLE_SESSION) ? g_node.run_obc_session : g_node.obc_session;
+    n = adcs_sensor_sample_t_encode(buf, 0, (int)sizeof(buf), &s);
+    if ((n <= 0) || (sim_link_seal(buf, (size_t)n, KEY) != 0)) {
+        abort();
+    }
+    (void)lcm_publish(g_lcm, g_node.ch.sensors, buf, (unsigned)n);
+}
 
 int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
 {
@@ -101,12 +122,17 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
     }
     what = (uint8_t)(fuzz_u8(&b) % 4U);
     if (what == 0U) {
+        uint8_t buf[4096];
+        size_t n = (b.n < sizeof(buf)) ? b.n : sizeof(buf);
         (void)lcm_publish(g_lcm, g_node.ch.sensors, b.p, (unsigned)b.n);
+        (void)memcpy(buf, b.p, n);
+        if (sim_link_seal(buf, n, KEY) == 0) {
+            (void)lcm_publish(g_lcm, g_node.ch.sensors, buf, (unsigned)n);
+        }
     } else if (what == 1U) {
         (void)lcm_publish(g_lcm, g_node.ch.command, b.p, (unsigned)b.n);
     } else if (what == 2U) {
         adcs_ground_cmd_t m;
-        adcs_sensor_sample_t s;
         adcs_input_t in;
         size_t i;
         (void)memset(&m, 0, sizeof(m));
@@ -123,6 +149,8 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
         }
         m.slew_rate_radps = fuzz_double(&b, 0.5);
         m.estimator = (int8_t)fuzz_u8(&b);
+        m.session = TABLE_SESSION;
+        m.obc_session = g_node.obc_session; /* admits the run when the OBC serves none */
         if (sim_link_sign(&m, KEY) != 0) {
             abort();
         }
@@ -134,8 +162,7 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
         in.gyro_B_radps = adcs_vec3(fuzz_double(&b, 0.1), fuzz_double(&b, 0.1), fuzz_double(&b, 0.1));
         in.gyro_t_s = in.t_s;
         in.gyro_valid = true;
-        sim_lcm_from_input(&in, g_node.last_seq + 1, &s);
-        (void)adcs_sensor_sample_t_publish(g_lcm, g_node.ch.sensors, &s);
+        publish_sample(&in, g_node.last_seq + 1);
     } else {
         adcs_telemetry_t tm;
         adcs_table_truth_t tr;
