@@ -138,6 +138,8 @@ $(LCM_PROGS:%=$(BUILD)/bin/%):
 	@mkdir -p $(@D)
 	$(HOST_CC) $^ $(LCM_LIBS) -lm -o $@
 $(eval $(call host_variant,$(BUILD)/asan,$(ASAN)))
+# the coverage build (make coverage): -O0, so that a line and a branch are the source's
+$(eval $(call host_variant,$(BUILD)/cov,--coverage -O0))
 
 HOST_TESTS := $(TESTS:%=$(BUILD)/test/%)
 ASAN_TESTS := $(TESTS:%=$(BUILD)/asan/test/%)
@@ -209,10 +211,22 @@ $(BUILD)/fuzz/%: test/fuzz/%.c test/fuzz/fuzz_util.h $(LIB_SRC) $(SIM_SRC) $(LIB
 	@mkdir -p $(@D)
 	$(FUZZ_CC) $(FUZZ_FLAGS) $(FUZZ_EXTRA_$*) $(INC) -Isrc -Isim -Isim/lab -Itest/fuzz $< $(LIB_SRC) $(SIM_SRC) $(FUZZ_LIBS_$*) -lm -o $@
 $(BUILD)/fuzz/fuzz_env_row: tools/adcs_env.c
-# the LCM harness: the node, the link and lcm-gen's C, linked with LCM and libsodium
+# the LCM harnesses: the nodes, the link and lcm-gen's C, linked with LCM and libsodium
 FUZZ_EXTRA_fuzz_lcm = -std=gnu99 -I$(BUILD)/lcm $(LCM_CFLAGS)
 FUZZ_LIBS_fuzz_lcm = $(LCM_SIM_SRC) $(LCM_GEN_C) $(LCM_LIBS)
 $(BUILD)/fuzz/fuzz_lcm: $(LCM_SIM_SRC) $(LCM_GEN_C) $(LCM_GEN_H)
+FUZZ_EXTRA_fuzz_link_seq = $(FUZZ_EXTRA_fuzz_lcm)
+FUZZ_LIBS_fuzz_link_seq = $(FUZZ_LIBS_fuzz_lcm)
+$(BUILD)/fuzz/fuzz_link_seq: $(LCM_SIM_SRC) $(LCM_GEN_C) $(LCM_GEN_H)
+
+# ---- coverage (gcovr) -----------------------------------------------------------
+
+# the flight library's line and branch coverage under the host tests (those of the flight library
+# and the simulator's: the LCM nodes and the soak add nothing of src/ that these do not reach)
+COV_TESTS := $(filter-out $(LCM_TESTS) test_sim_soak,$(TESTS))
+.PHONY: coverage
+coverage: $(COV_TESTS:%=$(BUILD)/cov/test/%)
+	@sh tools/coverage.sh $(BUILD) $(COV_TESTS)
 
 .PHONY: soak
 # the soak for a full simulated day (make test runs an hour of it)
@@ -342,6 +356,8 @@ help:
 	@echo "                 round trip (in a private network namespace), and the summary"
 	@echo "                 table of doc/performance.md rewritten with every figure"
 	@echo "make lint        cppcheck with the MISRA C:2012 addon, and clang-tidy-14"
+	@echo "make coverage    the flight library's line and branch coverage under the host tests (gcovr):"
+	@echo "                 build/cov/coverage.txt, per file; fails below the floors in tools/coverage.sh"
 	@echo "make target-test run the self-checks on QEMU (mps2-an500, mps2-an386) and compare with the host"
 	@echo "make igrf-table  regenerate src/adcs_igrf_table.[ch] from tools/igrf/igrf14coeffs.txt"
 	@echo "make install     headers, libadcs.a (host, and the M7/M4F archives under lib/arm-none-eabi/),"

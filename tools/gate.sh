@@ -98,6 +98,10 @@ for t in "$BUILD"/asan/test/test_*; do
     [ -x "$t" ] && cmocka "$t"
 done
 
+stage "coverage (the flight library's lines and branches under the host tests, gcovr)"
+check coverage "$MAKE" -s -j"$JOBS" coverage
+grep '^coverage ' "$LOG/coverage.log" | sed 's/^/      /'
+
 # the libFuzzer harnesses, briefly (make fuzz runs them for longer)
 counted fuzz "^pass  fuzz " "^FAIL  fuzz " "$MAKE" -s fuzz FUZZ_SECONDS=6
 
