@@ -140,6 +140,120 @@ static adcs_command_t target_cmd(double roll, double pitch, double yaw, uint32_t
 
 /* ---- configuration and time ----------------------------------------------------- */
 
+/* a bound of the executive's own configuration, and the field adcs_init names for it */
+typedef struct {
+    test_bound_t b;
+    adcs_config_field_t field;
+} exec_bound_t;
+
+#define XD(f, v, st, fld) {{#f, offsetof(adcs_config_t, f), false, (v), (st)}, (fld)}
+#define XU(f, v, fld) {{#f, offsetof(adcs_config_t, f), true, (v), ADCS_ERR_RANGE}, (fld)}
+#define XR(f, v, fld) XD(f, v, ADCS_ERR_RANGE, fld)
+
+/*
+ * Every bound adcs_init checks of the executive's own fields, one case each (each term of each
+ * check made true alone, from the defaults): refused with the status and the field named, the
+ * state untouched. And the values just inside the bounds that are not the defaults' are accepted.
+ */
+static void test_every_bound_of_the_configuration_refused(void **state)
+{
+    static const exec_bound_t CASES[] = {
+        XR(site.lat_rad, 2.0, ADCS_CFG_SITE),
+        XR(site.lon_rad, 7.0, ADCS_CFG_SITE),
+        XR(site.alt_m, ADCS_SITE_ALT_MIN_M - 0.5, ADCS_CFG_SITE),
+        XR(site.alt_m, ADCS_SITE_ALT_MAX_M + 0.5, ADCS_CFG_SITE),
+        XR(control_period_s, 0.0, ADCS_CFG_CONTROL_PERIOD),
+        XR(control_period_s, INFINITY, ADCS_CFG_CONTROL_PERIOD),
+        XR(estimator_period_s, 0.05, ADCS_CFG_ESTIMATOR_PERIOD),
+        XR(estimator_period_s, INFINITY, ADCS_CFG_ESTIMATOR_PERIOD),
+        XR(sigma_mag_dir_rad, 0.0, ADCS_CFG_SIGMA_DIRECTIONS),
+        XR(sigma_sun_dir_rad, 0.0, ADCS_CFG_SIGMA_DIRECTIONS),
+        XR(sigma_grav_dir_rad, 0.0, ADCS_CFG_SIGMA_DIRECTIONS),
+        XR(sigma_mag_dir_rad, INFINITY, ADCS_CFG_SIGMA_DIRECTIONS),
+        XR(sigma_sun_dir_rad, INFINITY, ADCS_CFG_SIGMA_DIRECTIONS),
+        XR(sigma_grav_dir_rad, INFINITY, ADCS_CFG_SIGMA_DIRECTIONS),
+        XR(limits.gyro_max_radps, INFINITY, ADCS_CFG_LIMITS),
+        XR(limits.masses_travel_mm, 0.0, ADCS_CFG_LIMITS),
+        XR(limits.masses_travel_mm, 1000.5, ADCS_CFG_LIMITS),
+        XR(limits.gyro_max_radps, 0.0, ADCS_CFG_LIMITS),
+        XR(limits.accel_max_mps2, 0.0, ADCS_CFG_LIMITS),
+        XR(limits.mag_max_nT, 0.0, ADCS_CFG_LIMITS),
+        XR(limits.sun_norm_tol, 0.0, ADCS_CFG_LIMITS),
+        XR(limits.max_time_jump_s, 0.5, ADCS_CFG_LIMITS),
+        XR(limits.safe_wheel_fraction, 0.0, ADCS_CFG_LIMITS),
+        XR(limits.safe_wheel_fraction, 1.01, ADCS_CFG_LIMITS),
+        XR(limits.max_slew_rate_radps, 0.0, ADCS_CFG_LIMITS),
+        XR(limits.max_target_tilt_rad, 0.0, ADCS_CFG_LIMITS),
+        XU(limits.safe_after_invalid_steps, 0.0, ADCS_CFG_LIMITS),
+        XU(limits.safe_after_invalid_estimates, 0.0, ADCS_CFG_LIMITS),
+        XR(limits.max_sample_age_s, 0.0, ADCS_CFG_LIMITS),
+        XR(limits.max_sample_lead_s, -0.01, ADCS_CFG_LIMITS),
+        XU(limits.stamp_resync_samples, 1.0, ADCS_CFG_LIMITS),
+        XR(limits.safe_recover_s, -1.0, ADCS_CFG_LIMITS),
+        XR(limits.safe_after_no_tach_s, 0.0, ADCS_CFG_LIMITS),
+        XR(slew_rate_radps, 0.0, ADCS_CFG_SLEW_RATE),
+        XR(slew_rate_radps, 0.1, ADCS_CFG_SLEW_RATE), /* beyond limits.max_slew_rate_radps */
+        XR(gyro_cal.duration_s, -1.0, ADCS_CFG_GYRO_CAL),
+        XR(gyro_cal.duration_s, 86401.0, ADCS_CFG_GYRO_CAL),
+        XR(gyro_cal.rest_tol_rad, 3.2, ADCS_CFG_GYRO_CAL),
+        XR(balance.tilt_rad, 0.0, ADCS_CFG_BALANCE),
+        XR(balance.tilt_rad, 0.8, ADCS_CFG_BALANCE), /* beyond max_target_tilt_rad */
+        XR(balance.hold_s, 0.0, ADCS_CFG_BALANCE),
+        XR(balance.hold_s, 3601.0, ADCS_CFG_BALANCE),
+        XR(balance.roll_hold_s, 0.0, ADCS_CFG_BALANCE),
+        XR(balance.roll_hold_s, 3601.0, ADCS_CFG_BALANCE),
+        XR(balance.tol_m, 0.0, ADCS_CFG_BALANCE),
+        XR(balance.tol_m, 2e-3, ADCS_CFG_BALANCE),
+        XR(balance.masses_speed_mmps, 0.0, ADCS_CFG_BALANCE),
+        XR(balance.masses_speed_mmps, 1001.0, ADCS_CFG_BALANCE),
+        XR(balance.settle_s, -1.0, ADCS_CFG_BALANCE),
+        XR(balance.settle_s, 3601.0, ADCS_CFG_BALANCE),
+        XR(balance.max_torque_fraction, 0.0, ADCS_CFG_BALANCE),
+        XR(balance.max_torque_fraction, 1.01, ADCS_CFG_BALANCE),
+        XR(balance.max_error_rad, 0.0, ADCS_CFG_BALANCE),
+        XR(balance.max_error_rad, 3.2, ADCS_CFG_BALANCE),
+        XU(balance.max_moves, 0.0, ADCS_CFG_BALANCE),
+        XR(earth_rate_radps, -1e-6, ADCS_CFG_EARTH_RATE),
+        XR(earth_rate_radps, 1e-3, ADCS_CFG_EARTH_RATE),
+        XD(earth_rate_radps, NAN, ADCS_ERR_NANINF, ADCS_CFG_EARTH_RATE),
+    };
+    static const test_bound_t INSIDE[] = {
+        {"estimator", offsetof(adcs_config_t, estimator), true, (double)ADCS_EST_CONV_EKF, ADCS_OK},
+        {"estimator", offsetof(adcs_config_t, estimator), true, (double)ADCS_EST_MEKF, ADCS_OK},
+        {"limits.masses_travel_mm", offsetof(adcs_config_t, limits.masses_travel_mm), false, 1000.0, ADCS_OK},
+        {"limits.safe_wheel_fraction", offsetof(adcs_config_t, limits.safe_wheel_fraction), false, 1.0, ADCS_OK},
+        {"earth_rate_radps", offsetof(adcs_config_t, earth_rate_radps), false, 0.0, ADCS_OK},
+        {"gyro_cal.duration_s", offsetof(adcs_config_t, gyro_cal.duration_s), false, 0.0, ADCS_OK},
+        {"balance.max_error_rad", offsetof(adcs_config_t, balance.max_error_rad), false, ADCS_PI, ADCS_OK},
+    };
+    static adcs_t a;
+    static adcs_t before;
+    adcs_config_t c;
+    adcs_config_field_t bad = ADCS_CFG_OK;
+    size_t i;
+    (void)state;
+
+    assert_status(adcs_init(&a, NULL, &bad), ADCS_OK);
+    before = a;
+    for (i = 0U; i < (sizeof(CASES) / sizeof(CASES[0])); i++) {
+        adcs_config_defaults(&c);
+        test_bound_apply(&c, &CASES[i].b);
+        bad = ADCS_CFG_OK;
+        if ((adcs_init(&a, &c, &bad) != CASES[i].b.want) || (bad != CASES[i].field)) {
+            fail_msg("%s = %g: not refused as %s", CASES[i].b.name, CASES[i].b.value,
+                     adcs_config_field_name(CASES[i].field));
+        }
+        assert_memory_equal(&a, &before, sizeof(a));
+    }
+    for (i = 0U; i < (sizeof(INSIDE) / sizeof(INSIDE[0])); i++) {
+        adcs_config_defaults(&c);
+        test_bound_apply(&c, &INSIDE[i]);
+        if (adcs_init(&a, &c, &bad) != ADCS_OK) {
+            fail_msg("%s = %g: refused at %s", INSIDE[i].name, INSIDE[i].value, adcs_config_field_name(bad));
+        }
+    }
+}
+
 static void test_config_validation(void **state)
 {
     static adcs_t a;
@@ -1243,6 +1357,7 @@ int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_config_validation),
+        cmocka_unit_test(test_every_bound_of_the_configuration_refused),
         cmocka_unit_test(test_time_rules),
         cmocka_unit_test(test_input_validation),
         cmocka_unit_test(test_command_gate),

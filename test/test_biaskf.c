@@ -261,9 +261,39 @@ static void test_attitude_free_updates_statuses(void **state)
     assert_close(kf.bias_B_nT.v[0], 0.0, 0.0);
 }
 
+/* every bound of the configuration, one case each from the defaults (each term of each check made
+ * true alone): refused with its status */
+static void test_every_config_bound_refused(void **state)
+{
+    static const test_bound_t CASES[] = {
+        {"sigma_meas_nT = NaN", offsetof(adcs_biaskf_config_t, sigma_meas_nT), false, NAN, ADCS_ERR_NANINF},
+        {"sigma_meas_nT = -1", offsetof(adcs_biaskf_config_t, sigma_meas_nT), false, -1.0, ADCS_ERR_RANGE},
+        {"q_ub_nT2_per_s2 = NaN", offsetof(adcs_biaskf_config_t, q_ub_nT2_per_s2), false, NAN, ADCS_ERR_NANINF},
+        {"q_ub_nT2_per_s2 = -1", offsetof(adcs_biaskf_config_t, q_ub_nT2_per_s2), false, -1.0, ADCS_ERR_RANGE},
+        {"p0_nT2 = NaN", offsetof(adcs_biaskf_config_t, p0_nT2), false, NAN, ADCS_ERR_NANINF},
+        {"p0_nT2 = -1", offsetof(adcs_biaskf_config_t, p0_nT2), false, -1.0, ADCS_ERR_RANGE},
+        {"max_dt_s = NaN", offsetof(adcs_biaskf_config_t, max_dt_s), false, NAN, ADCS_ERR_NANINF},
+        {"max_dt_s = -1", offsetof(adcs_biaskf_config_t, max_dt_s), false, -1.0, ADCS_ERR_RANGE},
+        {"bias0_B_nT.v[0] = NaN", offsetof(adcs_biaskf_config_t, bias0_B_nT.v[0]), false, NAN, ADCS_ERR_NANINF},
+    };
+    static adcs_biaskf_t self;
+    adcs_biaskf_config_t c;
+    size_t i;
+    (void)state;
+
+    for (i = 0U; i < (sizeof(CASES) / sizeof(CASES[0])); i++) {
+        c = adcs_biaskf_config_default;
+        test_bound_apply(&c, &CASES[i]);
+        if (adcs_biaskf_init(&self, &c) != CASES[i].want) {
+            fail_msg("%s: not refused as it must be", CASES[i].name);
+        }
+    }
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_every_config_bound_refused),
         cmocka_unit_test(test_table1_reproduced_with_the_papers_ratios),
         cmocka_unit_test(test_defaults_at_or_below_table1),
         cmocka_unit_test(test_noise_floor_and_honest_sigma),

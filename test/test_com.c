@@ -238,9 +238,46 @@ static void test_skip_drops_the_interval(void **state)
     adcs_com_skip(NULL);
 }
 
+/* every bound of the configuration, one case each from the defaults (each term of each check made
+ * true alone): refused with its status */
+static void test_every_config_bound_refused(void **state)
+{
+    static const test_bound_t CASES[] = {
+        {"mass_kg = NaN", offsetof(adcs_com_config_t, mass_kg), false, NAN, ADCS_ERR_NANINF},
+        {"mass_kg = -1", offsetof(adcs_com_config_t, mass_kg), false, -1.0, ADCS_ERR_RANGE},
+        {"g_mps2 = NaN", offsetof(adcs_com_config_t, g_mps2), false, NAN, ADCS_ERR_NANINF},
+        {"g_mps2 = -1", offsetof(adcs_com_config_t, g_mps2), false, -1.0, ADCS_ERR_RANGE},
+        {"sigma_torque_Nm = NaN", offsetof(adcs_com_config_t, sigma_torque_Nm), false, NAN, ADCS_ERR_NANINF},
+        {"sigma_torque_Nm = -1", offsetof(adcs_com_config_t, sigma_torque_Nm), false, -1.0, ADCS_ERR_RANGE},
+        {"q_m2_per_s = NaN", offsetof(adcs_com_config_t, q_m2_per_s), false, NAN, ADCS_ERR_NANINF},
+        {"q_m2_per_s = -1", offsetof(adcs_com_config_t, q_m2_per_s), false, -1.0, ADCS_ERR_RANGE},
+        {"sigma_r0_m = NaN", offsetof(adcs_com_config_t, sigma_r0_m), false, NAN, ADCS_ERR_NANINF},
+        {"sigma_r0_m = -1", offsetof(adcs_com_config_t, sigma_r0_m), false, -1.0, ADCS_ERR_RANGE},
+        {"balance_mass_kg = NaN", offsetof(adcs_com_config_t, balance_mass_kg), false, NAN, ADCS_ERR_NANINF},
+        {"balance_mass_kg = -1", offsetof(adcs_com_config_t, balance_mass_kg), false, -1.0, ADCS_ERR_RANGE},
+        {"max_dt_s = NaN", offsetof(adcs_com_config_t, max_dt_s), false, NAN, ADCS_ERR_NANINF},
+        {"max_dt_s = -1", offsetof(adcs_com_config_t, max_dt_s), false, -1.0, ADCS_ERR_RANGE},
+        {"move_sigma_frac = NaN", offsetof(adcs_com_config_t, move_sigma_frac), false, NAN, ADCS_ERR_NANINF},
+        {"move_sigma_frac = -1", offsetof(adcs_com_config_t, move_sigma_frac), false, -1.0, ADCS_ERR_RANGE},
+    };
+    static adcs_com_t self;
+    adcs_com_config_t c;
+    size_t i;
+    (void)state;
+
+    for (i = 0U; i < (sizeof(CASES) / sizeof(CASES[0])); i++) {
+        c = adcs_com_config_default;
+        test_bound_apply(&c, &CASES[i]);
+        if (adcs_com_init(&self, &c) != CASES[i].want) {
+            fail_msg("%s: not refused as it must be", CASES[i].name);
+        }
+    }
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_every_config_bound_refused),
         cmocka_unit_test(test_skip_drops_the_interval),
         cmocka_unit_test(test_paper_offset_estimated_while_tilting),
         cmocka_unit_test(test_torque_known_weights_by_sigma),

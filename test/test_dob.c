@@ -183,9 +183,37 @@ static void test_stuck_axis_holds(void **state)
     assert_true(fabs(dob.d_B_Nm.v[0] - held.v[0]) > 0.0);
 }
 
+/* every bound of the configuration, one case each from the defaults (each term of each check made
+ * true alone): refused with its status */
+static void test_every_config_bound_refused(void **state)
+{
+    static const test_bound_t CASES[] = {
+        {"time_constant_s = NaN", offsetof(adcs_dob_config_t, time_constant_s), false, NAN, ADCS_ERR_NANINF},
+        {"time_constant_s = -1", offsetof(adcs_dob_config_t, time_constant_s), false, -1.0, ADCS_ERR_RANGE},
+        {"max_torque_Nm = NaN", offsetof(adcs_dob_config_t, max_torque_Nm), false, NAN, ADCS_ERR_NANINF},
+        {"max_torque_Nm = -1", offsetof(adcs_dob_config_t, max_torque_Nm), false, -1.0, ADCS_ERR_RANGE},
+        {"max_dt_s = NaN", offsetof(adcs_dob_config_t, max_dt_s), false, NAN, ADCS_ERR_NANINF},
+        {"max_dt_s = -1", offsetof(adcs_dob_config_t, max_dt_s), false, -1.0, ADCS_ERR_RANGE},
+        {"stuck_samples = 1.0", offsetof(adcs_dob_config_t, stuck_samples), true, 1.0, ADCS_ERR_RANGE},
+    };
+    static adcs_dob_t self;
+    adcs_dob_config_t c;
+    size_t i;
+    (void)state;
+
+    for (i = 0U; i < (sizeof(CASES) / sizeof(CASES[0])); i++) {
+        c = adcs_dob_config_default;
+        test_bound_apply(&c, &CASES[i]);
+        if (adcs_dob_init(&self, &c) != CASES[i].want) {
+            fail_msg("%s: not refused as it must be", CASES[i].name);
+        }
+    }
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_every_config_bound_refused),
         cmocka_unit_test(test_constant_disturbance_found),
         cmocka_unit_test(test_noise_left_by_the_gyro),
         cmocka_unit_test(test_lowpass_by_hand_and_limits),

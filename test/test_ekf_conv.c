@@ -295,9 +295,38 @@ static void test_conv_statuses(void **state)
     assert_status(adcs_ekf_conv_predict(NULL, zero, zero, 1.0), ADCS_ERR_NULL);
 }
 
+/* every bound of the configuration, one case each from the defaults (each term of each check made
+ * true alone): refused with its status */
+static void test_every_config_bound_refused(void **state)
+{
+    static const test_bound_t CASES[] = {
+        {"sigma_gyro_radps = NaN", offsetof(adcs_ekf_conv_config_t, sigma_gyro_radps), false, NAN, ADCS_ERR_NANINF},
+        {"sigma_gyro_radps = -1", offsetof(adcs_ekf_conv_config_t, sigma_gyro_radps), false, -1.0, ADCS_ERR_RANGE},
+        {"sigma_accel_mps2 = NaN", offsetof(adcs_ekf_conv_config_t, sigma_accel_mps2), false, NAN, ADCS_ERR_NANINF},
+        {"sigma_accel_mps2 = -1", offsetof(adcs_ekf_conv_config_t, sigma_accel_mps2), false, -1.0, ADCS_ERR_RANGE},
+        {"sigma_yaw0_rad = NaN", offsetof(adcs_ekf_conv_config_t, sigma_yaw0_rad), false, NAN, ADCS_ERR_NANINF},
+        {"sigma_yaw0_rad = -1", offsetof(adcs_ekf_conv_config_t, sigma_yaw0_rad), false, -1.0, ADCS_ERR_RANGE},
+        {"r_acc_B_m.v[0] = NaN", offsetof(adcs_ekf_conv_config_t, r_acc_B_m.v[0]), false, NAN, ADCS_ERR_NANINF},
+        {"yaw0_rad = NaN", offsetof(adcs_ekf_conv_config_t, yaw0_rad), false, NAN, ADCS_ERR_NANINF},
+    };
+    static adcs_ekf_conv_t self;
+    adcs_ekf_conv_config_t c;
+    size_t i;
+    (void)state;
+
+    for (i = 0U; i < (sizeof(CASES) / sizeof(CASES[0])); i++) {
+        c = adcs_ekf_conv_config_default;
+        test_bound_apply(&c, &CASES[i]);
+        if (adcs_ekf_conv_init(&self, &c) != CASES[i].want) {
+            fail_msg("%s: not refused as it must be", CASES[i].name);
+        }
+    }
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_every_config_bound_refused),
         cmocka_unit_test(test_accel_model_by_hand),
         cmocka_unit_test(test_accel_jacobian_matches_finite_differences),
         cmocka_unit_test(test_nees_and_the_unobservable_yaw),

@@ -211,9 +211,47 @@ static void test_start_update_and_statuses(void **state)
     assert_false(f.ready);
 }
 
+/* every bound of the configuration, one case each from the defaults (each term of each check made
+ * true alone): refused with its status */
+static void test_every_config_bound_refused(void **state)
+{
+    static const test_bound_t CASES[] = {
+        {"mass_kg = NaN", offsetof(adcs_ekf_euler_config_t, mass_kg), false, NAN, ADCS_ERR_NANINF},
+        {"mass_kg = -1", offsetof(adcs_ekf_euler_config_t, mass_kg), false, -1.0, ADCS_ERR_RANGE},
+        {"g_mps2 = NaN", offsetof(adcs_ekf_euler_config_t, g_mps2), false, NAN, ADCS_ERR_NANINF},
+        {"g_mps2 = -1", offsetof(adcs_ekf_euler_config_t, g_mps2), false, -1.0, ADCS_ERR_RANGE},
+        {"p0 = NaN", offsetof(adcs_ekf_euler_config_t, p0), false, NAN, ADCS_ERR_NANINF},
+        {"p0 = -1", offsetof(adcs_ekf_euler_config_t, p0), false, -1.0, ADCS_ERR_RANGE},
+        {"q_per_s = NaN", offsetof(adcs_ekf_euler_config_t, q_per_s), false, NAN, ADCS_ERR_NANINF},
+        {"q_per_s = -1", offsetof(adcs_ekf_euler_config_t, q_per_s), false, -1.0, ADCS_ERR_RANGE},
+        {"max_pitch_rad = NaN", offsetof(adcs_ekf_euler_config_t, max_pitch_rad), false, NAN, ADCS_ERR_NANINF},
+        {"max_pitch_rad = -1", offsetof(adcs_ekf_euler_config_t, max_pitch_rad), false, -1.0, ADCS_ERR_RANGE},
+        {"max_dt_s = NaN", offsetof(adcs_ekf_euler_config_t, max_dt_s), false, NAN, ADCS_ERR_NANINF},
+        {"max_dt_s = -1", offsetof(adcs_ekf_euler_config_t, max_dt_s), false, -1.0, ADCS_ERR_RANGE},
+        {"J_B_kgm2.m[0][0] = NaN", offsetof(adcs_ekf_euler_config_t, J_B_kgm2.m[0][0]), false, NAN, ADCS_ERR_NANINF},
+        {"r_cm_B_m.v[0] = NaN", offsetof(adcs_ekf_euler_config_t, r_cm_B_m.v[0]), false, NAN, ADCS_ERR_NANINF},
+        {"max_pitch_rad = 1.5707963267948966", offsetof(adcs_ekf_euler_config_t, max_pitch_rad), false, 1.5707963267948966, ADCS_ERR_RANGE},
+        {"substeps = 0.0", offsetof(adcs_ekf_euler_config_t, substeps), true, 0.0, ADCS_ERR_RANGE},
+        {"substeps = 101.0", offsetof(adcs_ekf_euler_config_t, substeps), true, 101.0, ADCS_ERR_RANGE},
+    };
+    static adcs_ekf_euler_t self;
+    adcs_ekf_euler_config_t c;
+    size_t i;
+    (void)state;
+
+    for (i = 0U; i < (sizeof(CASES) / sizeof(CASES[0])); i++) {
+        c = adcs_ekf_euler_config_default;
+        test_bound_apply(&c, &CASES[i]);
+        if (adcs_ekf_euler_init(&self, &c) != CASES[i].want) {
+            fail_msg("%s: not refused as it must be", CASES[i].name);
+        }
+    }
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_every_config_bound_refused),
         cmocka_unit_test(test_jacobian_matches_finite_differences),
         cmocka_unit_test(test_euler_rate_matrix),
         cmocka_unit_test(test_gravity_torque_pendulum),

@@ -491,9 +491,48 @@ static void test_mekf_statuses(void **state)
     assert_status(adcs_mekf_init(NULL, NULL), ADCS_ERR_NULL);
 }
 
+/* every bound of the configuration, one case each from the defaults (each term of each check made
+ * true alone): refused with its status */
+static void test_every_config_bound_refused(void **state)
+{
+    static const test_bound_t CASES[] = {
+        {"sigma_mag_nT = NaN", offsetof(adcs_mekf_config_t, sigma_mag_nT), false, NAN, ADCS_ERR_NANINF},
+        {"sigma_mag_nT = -1", offsetof(adcs_mekf_config_t, sigma_mag_nT), false, -1.0, ADCS_ERR_RANGE},
+        {"sigma_sun_rad = NaN", offsetof(adcs_mekf_config_t, sigma_sun_rad), false, NAN, ADCS_ERR_NANINF},
+        {"sigma_sun_rad = -1", offsetof(adcs_mekf_config_t, sigma_sun_rad), false, -1.0, ADCS_ERR_RANGE},
+        {"sigma_v_rad_per_rts = NaN", offsetof(adcs_mekf_config_t, sigma_v_rad_per_rts), false, NAN, ADCS_ERR_NANINF},
+        {"sigma_v_rad_per_rts = -1", offsetof(adcs_mekf_config_t, sigma_v_rad_per_rts), false, -1.0, ADCS_ERR_RANGE},
+        {"sigma_u_radps_per_rts = NaN", offsetof(adcs_mekf_config_t, sigma_u_radps_per_rts), false, NAN, ADCS_ERR_NANINF},
+        {"sigma_u_radps_per_rts = -1", offsetof(adcs_mekf_config_t, sigma_u_radps_per_rts), false, -1.0, ADCS_ERR_RANGE},
+        {"sigma_b_nT_per_rts = NaN", offsetof(adcs_mekf_config_t, sigma_b_nT_per_rts), false, NAN, ADCS_ERR_NANINF},
+        {"sigma_b_nT_per_rts = -1", offsetof(adcs_mekf_config_t, sigma_b_nT_per_rts), false, -1.0, ADCS_ERR_RANGE},
+        {"sigma_gyro_bias0_radps = NaN", offsetof(adcs_mekf_config_t, sigma_gyro_bias0_radps), false, NAN, ADCS_ERR_NANINF},
+        {"sigma_gyro_bias0_radps = -1", offsetof(adcs_mekf_config_t, sigma_gyro_bias0_radps), false, -1.0, ADCS_ERR_RANGE},
+        {"sigma_mag_bias0_nT = NaN", offsetof(adcs_mekf_config_t, sigma_mag_bias0_nT), false, NAN, ADCS_ERR_NANINF},
+        {"sigma_mag_bias0_nT = -1", offsetof(adcs_mekf_config_t, sigma_mag_bias0_nT), false, -1.0, ADCS_ERR_RANGE},
+        {"gate_chi2 = NaN", offsetof(adcs_mekf_config_t, gate_chi2), false, NAN, ADCS_ERR_NANINF},
+        {"gate_chi2 = -1", offsetof(adcs_mekf_config_t, gate_chi2), false, -1.0, ADCS_ERR_RANGE},
+        {"max_dt_s = NaN", offsetof(adcs_mekf_config_t, max_dt_s), false, NAN, ADCS_ERR_NANINF},
+        {"max_dt_s = -1", offsetof(adcs_mekf_config_t, max_dt_s), false, -1.0, ADCS_ERR_RANGE},
+    };
+    static adcs_mekf_t self;
+    adcs_mekf_config_t c;
+    size_t i;
+    (void)state;
+
+    for (i = 0U; i < (sizeof(CASES) / sizeof(CASES[0])); i++) {
+        c = adcs_mekf_config_default;
+        test_bound_apply(&c, &CASES[i]);
+        if (adcs_mekf_init(&self, &c) != CASES[i].want) {
+            fail_msg("%s: not refused as it must be", CASES[i].name);
+        }
+    }
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_every_config_bound_refused),
         cmocka_unit_test(test_single_vector_corrects_two_axes),
         cmocka_unit_test(test_covariance_whole_and_symmetric),
         cmocka_unit_test(test_gate_rejects_an_outlier),

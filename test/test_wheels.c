@@ -288,9 +288,46 @@ static void test_wheels_statuses(void **state)
     assert_vec3_close(adcs_wheels_momentum(NULL, speed), adcs_vec3(0.0, 0.0, 0.0), 0.0);
 }
 
+/* every bound of the configuration, one case each from the defaults (each term of each check made
+ * true alone): refused with its status */
+static void test_every_config_bound_refused(void **state)
+{
+    static const test_bound_t CASES[] = {
+        {"inertia_kgm2 = NaN", offsetof(adcs_wheels_config_t, inertia_kgm2), false, NAN, ADCS_ERR_NANINF},
+        {"inertia_kgm2 = -1", offsetof(adcs_wheels_config_t, inertia_kgm2), false, -1.0, ADCS_ERR_RANGE},
+        {"max_torque_Nm = NaN", offsetof(adcs_wheels_config_t, max_torque_Nm), false, NAN, ADCS_ERR_NANINF},
+        {"max_torque_Nm = -1", offsetof(adcs_wheels_config_t, max_torque_Nm), false, -1.0, ADCS_ERR_RANGE},
+        {"max_speed_radps = NaN", offsetof(adcs_wheels_config_t, max_speed_radps), false, NAN, ADCS_ERR_NANINF},
+        {"max_speed_radps = -1", offsetof(adcs_wheels_config_t, max_speed_radps), false, -1.0, ADCS_ERR_RANGE},
+        {"friction_coulomb_Nm = NaN", offsetof(adcs_wheels_config_t, friction_coulomb_Nm), false, NAN, ADCS_ERR_NANINF},
+        {"friction_coulomb_Nm = -1", offsetof(adcs_wheels_config_t, friction_coulomb_Nm), false, -1.0, ADCS_ERR_RANGE},
+        {"friction_viscous_Nms_per_rad = NaN", offsetof(adcs_wheels_config_t, friction_viscous_Nms_per_rad), false, NAN, ADCS_ERR_NANINF},
+        {"friction_viscous_Nms_per_rad = -1", offsetof(adcs_wheels_config_t, friction_viscous_Nms_per_rad), false, -1.0, ADCS_ERR_RANGE},
+        {"friction_time_constant_s = NaN", offsetof(adcs_wheels_config_t, friction_time_constant_s), false, NAN, ADCS_ERR_NANINF},
+        {"friction_time_constant_s = -1", offsetof(adcs_wheels_config_t, friction_time_constant_s), false, -1.0, ADCS_ERR_RANGE},
+        {"fail_residual_Nm = NaN", offsetof(adcs_wheels_config_t, fail_residual_Nm), false, NAN, ADCS_ERR_NANINF},
+        {"fail_residual_Nm = -1", offsetof(adcs_wheels_config_t, fail_residual_Nm), false, -1.0, ADCS_ERR_RANGE},
+        {"n = 2.0", offsetof(adcs_wheels_config_t, n), true, 2.0, ADCS_ERR_RANGE},
+        {"n = 5.0", offsetof(adcs_wheels_config_t, n), true, 5.0, ADCS_ERR_RANGE},
+    };
+    static adcs_wheels_t self;
+    adcs_wheels_config_t c;
+    size_t i;
+    (void)state;
+
+    for (i = 0U; i < (sizeof(CASES) / sizeof(CASES[0])); i++) {
+        c = adcs_wheels_config_default;
+        test_bound_apply(&c, &CASES[i]);
+        if (adcs_wheels_init(&self, &c) != CASES[i].want) {
+            fail_msg("%s: not refused as it must be", CASES[i].name);
+        }
+    }
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_every_config_bound_refused),
         cmocka_unit_test(test_three_wheels),
         cmocka_unit_test(test_torque_limit_keeps_the_direction),
         cmocka_unit_test(test_speed_limit),

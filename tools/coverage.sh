@@ -11,8 +11,8 @@
 set -u
 build=$1
 shift
-LINE_FLOOR=${LINE_FLOOR:-98.1}
-BRANCH_FLOOR=${BRANCH_FLOOR:-84.8}
+LINE_FLOOR=${LINE_FLOOR:-98.3}
+BRANCH_FLOOR=${BRANCH_FLOOR:-89.1}
 find "$build/cov" -name '*.gcda' -delete
 status=0
 for t in "$@"; do

@@ -5,6 +5,7 @@
 #include "test_util.h"
 
 #include <math.h>
+#include <string.h>
 
 void test_assert_close(double actual, double expected, double tol, const char *expr,
                        const char *file, int line)
@@ -67,6 +68,18 @@ void test_assert_status(adcs_status_t actual, adcs_status_t expected, const char
     if (actual != expected) {
         print_error("%s returned status %d, expected %d\n", expr, (int)actual, (int)expected);
         _fail(file, line);
+    }
+}
+
+void test_bound_apply(void *cfg, const test_bound_t *b)
+{
+    uint8_t *p = (uint8_t *)cfg + b->off;
+
+    if (b->is_u32) {
+        uint32_t u = (uint32_t)b->value;
+        (void)memcpy(p, &u, sizeof(u));
+    } else {
+        (void)memcpy(p, &b->value, sizeof(b->value));
     }
 }
 

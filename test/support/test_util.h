@@ -11,6 +11,7 @@
 
 #include <setjmp.h>
 #include <stdarg.h>
+#include <stdbool.h>
 #include <stddef.h>
 #include <stdint.h>
 
@@ -51,5 +52,21 @@ void test_assert_status(adcs_status_t actual, adcs_status_t expected, const char
 
 /** Largest element-wise |a - b|. */
 double test_mat3_maxdiff(adcs_mat3_t a, adcs_mat3_t b);
+
+/**
+ * One bound of a configuration, for the tables that try each one: the field (its offset in the
+ * configuration struct, a double or a uint32_t), the value written into it, and the status the
+ * module's initialisation must answer with.
+ */
+typedef struct {
+    const char *name;      /**< the field, for the failure message */
+    size_t off;            /**< offsetof(config type, field) */
+    bool is_u32;           /**< the field is a uint32_t (else a double) */
+    double value;          /**< written into it */
+    adcs_status_t want;    /**< what the initialisation answers */
+} test_bound_t;
+
+/** Write the case's value into cfg at the case's offset. */
+void test_bound_apply(void *cfg, const test_bound_t *b);
 
 #endif /* TEST_UTIL_H */
