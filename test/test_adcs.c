@@ -537,6 +537,92 @@ static void test_command_gate(void **state)
     assert_close(a.masses_B_mm.v[1], -300.0, 0.0);
 }
 
+/* a command for the table of gate cases */
+static adcs_command_t gate_case(adcs_cmd_kind_t kind, double x, double y, double z, double w)
+{
+    adcs_command_t c;
+
+    (void)memset(&c, 0, sizeof(c));
+    c.kind = kind;
+    c.euler_target = (adcs_euler321_t){x, y, z};
+    c.q_target_RN = adcs_quat(x, y, z, w);
+    c.slew_rate_radps = x;
+    c.masses_moved_mm = adcs_vec3(x, y, z);
+    return c;
+}
+
+/*
+ * Each term of each check of the command gate made true alone, and the bounds themselves: a NaN
+ * or an infinity in each component, each angle just beyond its range, a target quaternion just off
+ * unit (and just within 1e-6), a slew rate of zero, negative, or just beyond the limit (and the
+ * limit itself), an unknown estimator and each known one, a mass move beyond the travel on each
+ * axis alone. Each answered with its reason; a refused one changes nothing.
+ */
+static void test_command_gate_each_term(void **state)
+{
+    static adcs_t a;
+    static adcs_t before;
+    const double max_rate = 5.0 * DEG;
+    const struct {
+        adcs_command_t c;
+        adcs_cmd_result_t want;
+    } CASES[] = {
+        {gate_case(ADCS_CMD_TARGET_EULER, INFINITY, 0.0, 0.0, 0.0), ADCS_CMD_REJ_NANINF},
+        {gate_case(ADCS_CMD_TARGET_EULER, 0.0, NAN, 0.0, 0.0), ADCS_CMD_REJ_NANINF},
+        {gate_case(ADCS_CMD_TARGET_EULER, 0.0, 0.0, -INFINITY, 0.0), ADCS_CMD_REJ_NANINF},
+        {gate_case(ADCS_CMD_TARGET_EULER, ADCS_PI + 1e-9, 0.0, 0.0, 0.0), ADCS_CMD_REJ_EULER_RANGE},
+        {gate_case(ADCS_CMD_TARGET_EULER, 0.0, (0.5 * ADCS_PI) + 1e-9, 0.0, 0.0), ADCS_CMD_REJ_EULER_RANGE},
+        {gate_case(ADCS_CMD_TARGET_EULER, 0.0, 0.0, -ADCS_PI - 1e-9, 0.0), ADCS_CMD_REJ_EULER_RANGE},
+        {gate_case(ADCS_CMD_TARGET_EULER, 0.0, 0.0, ADCS_PI, 0.0), ADCS_CMD_ACCEPTED}, /* yaw at its bound */
+        {gate_case(ADCS_CMD_TARGET_EULER, 0.0, 42.1 * DEG, 0.0, 0.0), ADCS_CMD_REJ_TILT},
+        {gate_case(ADCS_CMD_TARGET_EULER, 0.0, 41.9 * DEG, 0.0, 0.0), ADCS_CMD_ACCEPTED},
+        {gate_case(ADCS_CMD_TARGET_EULER, 42.1 * DEG, 0.0, 0.0, 0.0), ADCS_CMD_REJ_TILT},
+        {gate_case(ADCS_CMD_TARGET_QUAT, 0.0, 0.0, NAN, 1.0), ADCS_CMD_REJ_NANINF},
+        {gate_case(ADCS_CMD_TARGET_QUAT, 0.0, 0.0, 0.0, 1.0 + 2e-6), ADCS_CMD_REJ_QUAT_NORM},
+        {gate_case(ADCS_CMD_TARGET_QUAT, 0.0, 0.0, 0.0, 1.0 - 2e-6), ADCS_CMD_REJ_QUAT_NORM},
+        {gate_case(ADCS_CMD_TARGET_QUAT, 0.0, 0.0, 0.0, 1.0 + 5e-7), ADCS_CMD_ACCEPTED},
+        {gate_case(ADCS_CMD_SLEW_RATE, NAN, 0.0, 0.0, 0.0), ADCS_CMD_REJ_NANINF},
+        {gate_case(ADCS_CMD_SLEW_RATE, 0.0, 0.0, 0.0, 0.0), ADCS_CMD_REJ_SLEW_RANGE},
+        {gate_case(ADCS_CMD_SLEW_RATE, -1e-3, 0.0, 0.0, 0.0), ADCS_CMD_REJ_SLEW_RANGE},
+        {gate_case(ADCS_CMD_SLEW_RATE, max_rate * (1.0 + 1e-12), 0.0, 0.0, 0.0), ADCS_CMD_REJ_SLEW_RANGE},
+        {gate_case(ADCS_CMD_SLEW_RATE, max_rate, 0.0, 0.0, 0.0), ADCS_CMD_ACCEPTED},
+        {gate_case(ADCS_CMD_MASSES_MOVED, 1000.5, 0.0, 0.0, 0.0), ADCS_CMD_REJ_MASSES_RANGE},
+        {gate_case(ADCS_CMD_MASSES_MOVED, 0.0, -1000.5, 0.0, 0.0), ADCS_CMD_REJ_MASSES_RANGE},
+        {gate_case(ADCS_CMD_MASSES_MOVED, 0.0, 0.0, 1000.5, 0.0), ADCS_CMD_REJ_MASSES_RANGE},
+        {gate_case(ADCS_CMD_MASSES_MOVED, 0.0, 0.0, INFINITY, 0.0), ADCS_CMD_REJ_NANINF},
+    };
+    world_t w;
+    adcs_output_t out;
+    size_t i;
+    (void)state;
+
+    world_init(&w, adcs_vec3(0.0, 0.0, 0.0), 5U);
+    assert_status(adcs_init(&a, NULL, NULL), ADCS_OK);
+    (void)loop_step(&w, &a, NULL);
+    for (i = 0U; i < (sizeof(CASES) / sizeof(CASES[0])); i++) {
+        adcs_command_t c = CASES[i].c;
+        c.id = (uint32_t)(100U + i);
+        before = a;
+        out = loop_step(&w, &a, &c);
+        if (out.last_cmd_result != CASES[i].want) {
+            fail_msg("gate case %zu: result %d, not %d", i, (int)out.last_cmd_result, (int)CASES[i].want);
+        }
+        if (CASES[i].want != ADCS_CMD_ACCEPTED) {
+            assert_memory_equal(&a.q_target_RN, &before.q_target_RN, sizeof(a.q_target_RN));
+            assert_memory_equal(&a.masses_B_mm, &before.masses_B_mm, sizeof(a.masses_B_mm));
+            assert_true(a.slew_rate_radps == before.slew_rate_radps);
+        }
+    }
+    /* each estimator is accepted (and an unknown one is not: test_command_gate) */
+    for (i = 0U; i < 3U; i++) {
+        adcs_command_t c = gate_case(ADCS_CMD_ESTIMATOR, 0.0, 0.0, 0.0, 0.0);
+        c.estimator = (adcs_estimator_t)i;
+        out = loop_step(&w, &a, &c);
+        assert_int_equal(out.last_cmd_result, ADCS_CMD_ACCEPTED);
+        assert_int_equal(out.estimator, (int)i);
+    }
+}
+
 /* ---- modes ------------------------------------------------------------------------------ */
 
 static void test_modes_and_transitions(void **state)
@@ -1361,6 +1447,7 @@ int main(void)
         cmocka_unit_test(test_time_rules),
         cmocka_unit_test(test_input_validation),
         cmocka_unit_test(test_command_gate),
+        cmocka_unit_test(test_command_gate_each_term),
         cmocka_unit_test(test_modes_and_transitions),
         cmocka_unit_test(test_every_transition),
         cmocka_unit_test(test_paper_maneuver_with_every_estimator),

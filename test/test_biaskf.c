@@ -290,9 +290,67 @@ static void test_every_config_bound_refused(void **state)
     }
 }
 
+/* each function's arguments, each bad one alone: a NULL, a filter not initialised, each number
+ * non-finite, each out of range; refused with its status and the state untouched */
+static void test_each_bad_argument_refused(void **state)
+{
+    static adcs_biaskf_t kf;
+    static adcs_biaskf_t before;
+    static const adcs_biaskf_t none;
+    const adcs_vec3_t m = adcs_vec3(20000.0, 3000.0, -40000.0);
+    const adcs_vec3_t u = adcs_vec3(0.0, 0.0, 1.0);
+    const adcs_vec3_t bad = adcs_vec3(0.0, INFINITY, 0.0);
+    const double dt = 1.0;
+    adcs_vec3_t out = adcs_vec3(1.0, 2.0, 3.0);
+    adcs_biaskf_t cold = none;
+    (void)state;
+
+    assert_status(adcs_biaskf_init(&kf, NULL), ADCS_OK);
+    assert_status(adcs_biaskf_init(NULL, NULL), ADCS_ERR_NULL);
+    before = kf;
+    /* update */
+    assert_status(adcs_biaskf_update(NULL, m, m, dt), ADCS_ERR_NULL);
+    assert_status(adcs_biaskf_update(&cold, m, m, dt), ADCS_ERR_NOT_INIT);
+    assert_status(adcs_biaskf_update(&kf, bad, m, dt), ADCS_ERR_NANINF);
+    assert_status(adcs_biaskf_update(&kf, m, bad, dt), ADCS_ERR_NANINF);
+    assert_status(adcs_biaskf_update(&kf, m, m, NAN), ADCS_ERR_NANINF);
+    assert_status(adcs_biaskf_update(&kf, m, m, -1.0), ADCS_ERR_RANGE);
+    assert_status(adcs_biaskf_update(&kf, m, m, kf.config.max_dt_s * 2.0), ADCS_ERR_RANGE);
+    /* the magnitude update */
+    assert_status(adcs_biaskf_update_magnitude(NULL, m, 45000.0, dt), ADCS_ERR_NULL);
+    assert_status(adcs_biaskf_update_magnitude(&cold, m, 45000.0, dt), ADCS_ERR_NOT_INIT);
+    assert_status(adcs_biaskf_update_magnitude(&kf, bad, 45000.0, dt), ADCS_ERR_NANINF);
+    assert_status(adcs_biaskf_update_magnitude(&kf, m, NAN, dt), ADCS_ERR_NANINF);
+    assert_status(adcs_biaskf_update_magnitude(&kf, m, 45000.0, INFINITY), ADCS_ERR_NANINF);
+    assert_status(adcs_biaskf_update_magnitude(&kf, m, 45000.0, -1.0), ADCS_ERR_RANGE);
+    assert_status(adcs_biaskf_update_magnitude(&kf, m, 45000.0, kf.config.max_dt_s * 2.0), ADCS_ERR_RANGE);
+    assert_status(adcs_biaskf_update_magnitude(&kf, m, 0.0, dt), ADCS_ERR_RANGE);
+    assert_status(adcs_biaskf_update_magnitude(&kf, kf.bias_B_nT, 45000.0, dt), ADCS_ERR_SINGULAR); /* no field left */
+    /* the update along one direction */
+    assert_status(adcs_biaskf_update_along(NULL, m, u, 1.0, 10.0, dt), ADCS_ERR_NULL);
+    assert_status(adcs_biaskf_update_along(&cold, m, u, 1.0, 10.0, dt), ADCS_ERR_NOT_INIT);
+    assert_status(adcs_biaskf_update_along(&kf, bad, u, 1.0, 10.0, dt), ADCS_ERR_NANINF);
+    assert_status(adcs_biaskf_update_along(&kf, m, bad, 1.0, 10.0, dt), ADCS_ERR_NANINF);
+    assert_status(adcs_biaskf_update_along(&kf, m, u, NAN, 10.0, dt), ADCS_ERR_NANINF);
+    assert_status(adcs_biaskf_update_along(&kf, m, u, 1.0, INFINITY, dt), ADCS_ERR_NANINF);
+    assert_status(adcs_biaskf_update_along(&kf, m, u, 1.0, 10.0, NAN), ADCS_ERR_NANINF);
+    assert_status(adcs_biaskf_update_along(&kf, m, u, 1.0, 10.0, -1.0), ADCS_ERR_RANGE);
+    assert_status(adcs_biaskf_update_along(&kf, m, u, 1.0, 10.0, kf.config.max_dt_s * 2.0), ADCS_ERR_RANGE);
+    assert_status(adcs_biaskf_update_along(&kf, m, u, 1.0, -1.0, dt), ADCS_ERR_RANGE);
+    assert_status(adcs_biaskf_update_along(&kf, m, adcs_vec3(0.0, 0.0, 1.1), 1.0, 10.0, dt), ADCS_ERR_RANGE);
+    /* the correction */
+    assert_status(adcs_biaskf_correct(NULL, m, &out), ADCS_ERR_NULL);
+    assert_status(adcs_biaskf_correct(&kf, m, NULL), ADCS_ERR_NULL);
+    assert_status(adcs_biaskf_correct(&cold, m, &out), ADCS_ERR_NOT_INIT);
+    assert_status(adcs_biaskf_correct(&kf, bad, &out), ADCS_ERR_NANINF);
+    assert_true((out.v[0] == 1.0) && (out.v[1] == 2.0) && (out.v[2] == 3.0));
+    assert_memory_equal(&kf, &before, sizeof(kf));
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_each_bad_argument_refused),
         cmocka_unit_test(test_every_config_bound_refused),
         cmocka_unit_test(test_table1_reproduced_with_the_papers_ratios),
         cmocka_unit_test(test_defaults_at_or_below_table1),

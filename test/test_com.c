@@ -274,9 +274,73 @@ static void test_every_config_bound_refused(void **state)
     }
 }
 
+/* each function's arguments, each bad one alone: a NULL, an estimator not initialised, each
+ * number non-finite, each out of range; refused with its status and the state untouched; the
+ * accessors of one not initialised give zero */
+static void test_each_bad_argument_refused(void **state)
+{
+    static adcs_com_t c;
+    static adcs_com_t before;
+    static const adcs_com_t none;
+    const adcs_vec3_t w = adcs_vec3(0.0, 0.0, 0.01);
+    const adcs_vec3_t h = adcs_vec3(0.0, 0.0, 0.0);
+    const adcs_vec3_t down = adcs_vec3(0.0, 0.0, 1.0);
+    const adcs_vec3_t bad = adcs_vec3(NAN, 0.0, 0.0);
+    const adcs_mat3_t J = adcs_mat3_identity();
+    adcs_mat3_t bad_J = J;
+    adcs_com_t cold = none;
+    adcs_vec3_t z;
+    (void)state;
+
+    bad_J.m[1][2] = INFINITY;
+    assert_status(adcs_com_init(NULL, NULL), ADCS_ERR_NULL);
+    assert_status(adcs_com_init(&c, NULL), ADCS_OK);
+    assert_status(adcs_com_update(&c, w, h, J, down, 0.1), ADCS_OK); /* it has a previous sample now */
+    before = c;
+    assert_status(adcs_com_update(NULL, w, h, J, down, 0.1), ADCS_ERR_NULL);
+    assert_status(adcs_com_update(&cold, w, h, J, down, 0.1), ADCS_ERR_NOT_INIT);
+    assert_status(adcs_com_update(&c, bad, h, J, down, 0.1), ADCS_ERR_NANINF);
+    assert_status(adcs_com_update(&c, w, bad, J, down, 0.1), ADCS_ERR_NANINF);
+    assert_status(adcs_com_update(&c, w, h, bad_J, down, 0.1), ADCS_ERR_NANINF);
+    assert_status(adcs_com_update(&c, w, h, J, bad, 0.1), ADCS_ERR_NANINF);
+    assert_status(adcs_com_update(&c, w, h, J, down, NAN), ADCS_ERR_NANINF);
+    assert_status(adcs_com_update(&c, w, h, J, down, 0.0), ADCS_ERR_RANGE);
+    assert_status(adcs_com_update(&c, w, h, J, down, c.config.max_dt_s * 2.0), ADCS_ERR_RANGE);
+    assert_memory_equal(&c, &before, sizeof(c));
+    /* moves */
+    assert_status(adcs_com_masses_moved(NULL, h), ADCS_ERR_NULL);
+    assert_status(adcs_com_masses_moved(&cold, h), ADCS_ERR_NOT_INIT);
+    assert_status(adcs_com_masses_moved(&c, bad), ADCS_ERR_NANINF);
+    assert_status(adcs_com_masses_moved(&c, adcs_vec3(1000.5, 0.0, 0.0)), ADCS_ERR_RANGE);
+    assert_status(adcs_com_masses_moved(&c, adcs_vec3(0.0, -1000.5, 0.0)), ADCS_ERR_RANGE);
+    assert_status(adcs_com_masses_moved(&c, adcs_vec3(0.0, 0.0, 1000.5)), ADCS_ERR_RANGE);
+    assert_status(adcs_com_move_started(&c, bad), ADCS_ERR_NANINF);
+    assert_status(adcs_com_masses_stepped(&c, bad), ADCS_ERR_NANINF);
+    assert_memory_equal(&c, &before, sizeof(c));
+    /* accessors: zero without an estimator */
+    z = adcs_com_torque(NULL, down);
+    assert_true((z.v[0] == 0.0) && (z.v[1] == 0.0) && (z.v[2] == 0.0));
+    z = adcs_com_torque(&cold, down);
+    assert_true(z.v[0] == 0.0);
+    z = adcs_com_offset_known(&cold);
+    assert_true(z.v[0] == 0.0);
+    z = adcs_com_offset_known(NULL);
+    assert_true(z.v[0] == 0.0);
+    z = adcs_com_torque_known(&cold, down);
+    assert_true(z.v[0] == 0.0);
+    z = adcs_com_torque_known(NULL, down);
+    assert_true(z.v[0] == 0.0);
+    z = adcs_com_balance_mm(&cold);
+    assert_true(z.v[0] == 0.0);
+    z = adcs_com_balance_mm(NULL);
+    assert_true(z.v[0] == 0.0);
+    adcs_com_skip(NULL); /* nothing to do, and no crash */
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_each_bad_argument_refused),
         cmocka_unit_test(test_every_config_bound_refused),
         cmocka_unit_test(test_skip_drops_the_interval),
         cmocka_unit_test(test_paper_offset_estimated_while_tilting),

@@ -210,9 +210,42 @@ static void test_every_config_bound_refused(void **state)
     }
 }
 
+/* each argument of the update, each bad one alone: a NULL, an observer not initialised, each number
+ * non-finite; refused with its status and the state untouched; the notifications take a NULL */
+static void test_each_bad_argument_refused(void **state)
+{
+    static adcs_dob_t d;
+    static adcs_dob_t before;
+    static adcs_dob_t cold;
+    const adcs_vec3_t w = adcs_vec3(0.0, 0.0, 0.01);
+    const adcs_vec3_t bad = adcs_vec3(0.0, NAN, 0.0);
+    const adcs_mat3_t J1 = adcs_mat3_identity();
+    adcs_mat3_t bad_J = J1;
+    (void)state;
+
+    bad_J.m[2][2] = INFINITY;
+    (void)memset(&cold, 0, sizeof(cold));
+    assert_status(adcs_dob_init(NULL, NULL), ADCS_ERR_NULL);
+    assert_status(adcs_dob_init(&d, NULL), ADCS_OK);
+    before = d;
+    assert_status(adcs_dob_update(NULL, w, w, w, J1, 0.1), ADCS_ERR_NULL);
+    assert_status(adcs_dob_update(&cold, w, w, w, J1, 0.1), ADCS_ERR_NOT_INIT);
+    assert_status(adcs_dob_update(&d, bad, w, w, J1, 0.1), ADCS_ERR_NANINF);
+    assert_status(adcs_dob_update(&d, w, bad, w, J1, 0.1), ADCS_ERR_NANINF);
+    assert_status(adcs_dob_update(&d, w, w, bad, J1, 0.1), ADCS_ERR_NANINF);
+    assert_status(adcs_dob_update(&d, w, w, w, bad_J, 0.1), ADCS_ERR_NANINF);
+    assert_status(adcs_dob_update(&d, w, w, w, J1, NAN), ADCS_ERR_NANINF);
+    assert_memory_equal(&d, &before, sizeof(d));
+    adcs_dob_commanded(NULL, w);
+    adcs_dob_gap(NULL);
+    adcs_dob_commanded(&d, bad); /* a torque it cannot use: the next interval is a gap */
+    assert_false(d.have_prev);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_each_bad_argument_refused),
         cmocka_unit_test(test_every_config_bound_refused),
         cmocka_unit_test(test_constant_disturbance_found),
         cmocka_unit_test(test_noise_left_by_the_gyro),

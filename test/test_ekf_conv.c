@@ -323,9 +323,44 @@ static void test_every_config_bound_refused(void **state)
     }
 }
 
+/* each argument, each bad one alone: a NULL, a filter not initialised, each number non-finite;
+ * refused with its status and the state untouched */
+static void test_each_bad_argument_refused(void **state)
+{
+    static adcs_ekf_conv_t f;
+    static adcs_ekf_conv_t before;
+    static adcs_ekf_conv_t cold;
+    const adcs_vec3_t z = adcs_vec3(0.0, 0.0, 0.0);
+    const adcs_vec3_t g = adcs_vec3(0.0, 0.0, -9.81);
+    const adcs_vec3_t bad = adcs_vec3(NAN, 0.0, 0.0);
+    const double x[6] = {0.0, 0.0, 0.0, 0.0, 0.0, 0.0};
+    adcs_vec3_t fb;
+    adcs_ekf_used_t used;
+    (void)state;
+
+    (void)memset(&cold, 0, sizeof(cold));
+    assert_status(adcs_ekf_conv_init(NULL, NULL), ADCS_ERR_NULL);
+    assert_status(adcs_ekf_conv_init(&f, NULL), ADCS_OK);
+    before = f;
+    assert_status(adcs_ekf_conv_accel_model(NULL, x, z, z, &fb, NULL), ADCS_ERR_NULL);
+    assert_status(adcs_ekf_conv_accel_model(&f, NULL, z, z, &fb, NULL), ADCS_ERR_NULL);
+    assert_status(adcs_ekf_conv_accel_model(&f, x, z, z, NULL, NULL), ADCS_ERR_NULL);
+    assert_status(adcs_ekf_conv_accel_model(&cold, x, z, z, &fb, NULL), ADCS_ERR_NOT_INIT);
+    assert_status(adcs_ekf_conv_update(NULL, &g, &z, z, z, &used), ADCS_ERR_NULL);
+    assert_status(adcs_ekf_conv_update(&cold, &g, &z, z, z, &used), ADCS_ERR_NOT_INIT);
+    assert_status(adcs_ekf_conv_update(&f, &bad, &z, z, z, &used), ADCS_ERR_NANINF);
+    assert_status(adcs_ekf_conv_update(&f, &g, &bad, z, z, &used), ADCS_ERR_NANINF);
+    assert_status(adcs_ekf_conv_update(&f, &g, &z, bad, z, &used), ADCS_ERR_NANINF);
+    assert_status(adcs_ekf_conv_update(&f, &g, &z, z, bad, &used), ADCS_ERR_NANINF);
+    assert_status(adcs_ekf_conv_update(&f, NULL, &z, z, z, &used), ADCS_ERR_NOT_INIT); /* starts from an accel sample */
+    assert_memory_equal(&f, &before, sizeof(f));
+    assert_status(adcs_ekf_conv_update(&f, &g, NULL, z, z, NULL), ADCS_OK); /* starts; no gyro, nothing reported */
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_each_bad_argument_refused),
         cmocka_unit_test(test_every_config_bound_refused),
         cmocka_unit_test(test_accel_model_by_hand),
         cmocka_unit_test(test_accel_jacobian_matches_finite_differences),

@@ -248,9 +248,72 @@ static void test_every_config_bound_refused(void **state)
     }
 }
 
+/* each function's arguments, each bad one alone: a NULL, a filter not initialised or not started,
+ * each number non-finite; refused with its status and the state untouched */
+static void test_each_bad_argument_refused(void **state)
+{
+    static adcs_ekf_euler_t f;
+    static adcs_ekf_euler_t before;
+    static adcs_ekf_euler_t cold;
+    static adcs_ekf_euler_t unstarted;
+    const adcs_euler321_t e = {0.1, 0.05, 0.2};
+    const adcs_vec3_t z = adcs_vec3(0.0, 0.0, 0.0);
+    const adcs_vec3_t bad = adcs_vec3(0.0, 0.0, NAN);
+    double p[6] = {1e-3, 1e-3, 1e-3, 1e-6, 1e-6, 1e-6};
+    double x[6] = {0.0, 0.0, 0.0, 0.0, 0.0, 0.0};
+    double fx[6];
+    double nu[1] = {0.0};
+    double r[1] = {1e-4};
+    double h[6] = {1.0, 0.0, 0.0, 0.0, 0.0, 0.0};
+    adcs_mat3_t m;
+    (void)state;
+
+    (void)memset(&cold, 0, sizeof(cold));
+    assert_status(adcs_ekf_euler_init(NULL, NULL), ADCS_ERR_NULL);
+    assert_status(adcs_ekf_euler_init(&unstarted, NULL), ADCS_OK);
+    assert_status(adcs_ekf_euler_init(&f, NULL), ADCS_OK);
+    assert_status(adcs_ekf_euler_start(NULL, e, z, p), ADCS_ERR_NULL);
+    assert_status(adcs_ekf_euler_start(&f, (adcs_euler321_t){NAN, 0.0, 0.0}, z, p), ADCS_ERR_NANINF);
+    assert_status(adcs_ekf_euler_start(&f, (adcs_euler321_t){0.0, NAN, 0.0}, z, p), ADCS_ERR_NANINF);
+    assert_status(adcs_ekf_euler_start(&f, (adcs_euler321_t){0.0, 0.0, NAN}, z, p), ADCS_ERR_NANINF);
+    assert_status(adcs_ekf_euler_start(&f, e, bad, p), ADCS_ERR_NANINF);
+    p[4] = INFINITY;
+    assert_status(adcs_ekf_euler_start(&f, e, z, p), ADCS_ERR_NANINF);
+    p[4] = 1e-6;
+    assert_status(adcs_ekf_euler_start(&f, e, z, p), ADCS_OK);
+    before = f;
+    assert_status(adcs_ekf_euler_predict(NULL, z, z, 0.1), ADCS_ERR_NULL);
+    assert_status(adcs_ekf_euler_predict(&unstarted, z, z, 0.1), ADCS_ERR_NOT_INIT);
+    assert_status(adcs_ekf_euler_predict(&cold, z, z, 0.1), ADCS_ERR_NOT_INIT);
+    assert_status(adcs_ekf_euler_predict(&f, bad, z, 0.1), ADCS_ERR_NANINF);
+    assert_status(adcs_ekf_euler_predict(&f, z, bad, 0.1), ADCS_ERR_NANINF);
+    assert_status(adcs_ekf_euler_predict(&f, z, z, NAN), ADCS_ERR_NANINF);
+    assert_status(adcs_ekf_euler_update(NULL, nu, r, h, 1U), ADCS_ERR_NULL);
+    assert_status(adcs_ekf_euler_update(&f, NULL, r, h, 1U), ADCS_ERR_NULL);
+    assert_status(adcs_ekf_euler_update(&f, nu, NULL, h, 1U), ADCS_ERR_NULL);
+    assert_status(adcs_ekf_euler_update(&f, nu, r, NULL, 1U), ADCS_ERR_NULL);
+    assert_status(adcs_ekf_euler_update(&unstarted, nu, r, h, 1U), ADCS_ERR_NOT_INIT);
+    assert_status(adcs_ekf_euler_update(&cold, nu, r, h, 1U), ADCS_ERR_NOT_INIT);
+    nu[0] = NAN;
+    assert_status(adcs_ekf_euler_update(&f, nu, r, h, 1U), ADCS_ERR_NANINF);
+    nu[0] = 0.0;
+    r[0] = INFINITY;
+    assert_status(adcs_ekf_euler_update(&f, nu, r, h, 1U), ADCS_ERR_NANINF);
+    r[0] = 1e-4;
+    h[3] = NAN;
+    assert_status(adcs_ekf_euler_update(&f, nu, r, h, 1U), ADCS_ERR_NANINF);
+    assert_status(adcs_ekf_euler_model(NULL, x, z, z, fx, NULL), ADCS_ERR_NULL);
+    assert_status(adcs_ekf_euler_model(&f, NULL, z, z, fx, NULL), ADCS_ERR_NULL);
+    assert_status(adcs_ekf_euler_model(&cold, x, z, z, fx, NULL), ADCS_ERR_NOT_INIT);
+    assert_status(adcs_ekf_euler_rate_matrix((adcs_euler321_t){NAN, 0.0, 0.0}, 1.4, &m), ADCS_ERR_NANINF);
+    assert_status(adcs_ekf_euler_rate_matrix((adcs_euler321_t){0.0, NAN, 0.0}, 1.4, &m), ADCS_ERR_NANINF);
+    assert_memory_equal(&f, &before, sizeof(f));
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_each_bad_argument_refused),
         cmocka_unit_test(test_every_config_bound_refused),
         cmocka_unit_test(test_jacobian_matches_finite_differences),
         cmocka_unit_test(test_euler_rate_matrix),

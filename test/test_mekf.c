@@ -529,9 +529,79 @@ static void test_every_config_bound_refused(void **state)
     }
 }
 
+/* each function's arguments, each bad one alone: a NULL, a filter not initialised or not started,
+ * each number non-finite, each out of range; refused with its status and the state untouched */
+static void test_each_bad_argument_refused(void **state)
+{
+    static adcs_mekf_t f;
+    static adcs_mekf_t before;
+    static adcs_mekf_t cold;
+    static adcs_mekf_t unstarted;
+    const adcs_quat_t q = adcs_quat_identity();
+    const adcs_mat3_t P = adcs_mat3_scale(adcs_mat3_identity(), 1e-4);
+    const adcs_vec3_t v = adcs_vec3(0.0, 0.0, 1.0);
+    const adcs_vec3_t bad = adcs_vec3(0.0, NAN, 0.0);
+    adcs_mat3_t bad_P = P;
+    adcs_quat_t bad_q = q;
+    bool acc = true;
+    double cov[81];
+    (void)state;
+
+    bad_P.m[0][2] = INFINITY;
+    bad_q.q[0] = NAN;
+    (void)memset(&cold, 0, sizeof(cold));
+    assert_status(adcs_mekf_init(&unstarted, NULL), ADCS_OK);
+    assert_status(adcs_mekf_init(&f, NULL), ADCS_OK);
+    /* start */
+    assert_status(adcs_mekf_start(NULL, q, P), ADCS_ERR_NULL);
+    assert_status(adcs_mekf_start(&cold, q, P), ADCS_ERR_NOT_INIT);
+    assert_status(adcs_mekf_start(&f, q, bad_P), ADCS_ERR_NANINF);
+    assert_status(adcs_mekf_start(&f, adcs_quat(0.0, 0.0, 0.0, 0.0), P), ADCS_ERR_DEGENERATE);
+    assert_status(adcs_mekf_start(&f, q, adcs_mat3_scale(P, -1.0)), ADCS_ERR_SINGULAR); /* not SPD */
+    assert_status(adcs_mekf_start(&f, q, P), ADCS_OK);
+    before = f;
+    /* the magnetometer bias handed over */
+    assert_status(adcs_mekf_set_mag_bias(NULL, v, P), ADCS_ERR_NULL);
+    assert_status(adcs_mekf_set_mag_bias(&unstarted, v, P), ADCS_ERR_NOT_INIT);
+    assert_status(adcs_mekf_set_mag_bias(&cold, v, P), ADCS_ERR_NOT_INIT);
+    assert_status(adcs_mekf_set_mag_bias(&f, bad, P), ADCS_ERR_NANINF);
+    assert_status(adcs_mekf_set_mag_bias(&f, v, bad_P), ADCS_ERR_NANINF);
+    assert_status(adcs_mekf_set_mag_bias(&f, v, adcs_mat3_scale(P, -1.0)), ADCS_ERR_SINGULAR);
+    /* the attitude restarted */
+    assert_status(adcs_mekf_restart_attitude(NULL, q, P), ADCS_ERR_NULL);
+    assert_status(adcs_mekf_restart_attitude(&unstarted, q, P), ADCS_ERR_NOT_INIT);
+    assert_status(adcs_mekf_restart_attitude(&f, q, bad_P), ADCS_ERR_NANINF);
+    /* predict */
+    assert_status(adcs_mekf_predict(NULL, v, 0.1), ADCS_ERR_NULL);
+    assert_status(adcs_mekf_predict(&unstarted, v, 0.1), ADCS_ERR_NOT_INIT);
+    assert_status(adcs_mekf_predict(&f, bad, 0.1), ADCS_ERR_NANINF);
+    assert_status(adcs_mekf_predict(&f, v, NAN), ADCS_ERR_NANINF);
+    assert_status(adcs_mekf_predict(&f, v, 0.0), ADCS_ERR_RANGE);
+    assert_status(adcs_mekf_predict(&f, v, f.config.max_dt_s * 2.0), ADCS_ERR_RANGE);
+    /* the updates */
+    assert_status(adcs_mekf_update_mag(NULL, v, v, &acc), ADCS_ERR_NULL);
+    assert_status(adcs_mekf_update_mag(&unstarted, v, v, &acc), ADCS_ERR_NOT_INIT);
+    assert_status(adcs_mekf_update_mag(&f, bad, v, &acc), ADCS_ERR_NANINF);
+    assert_status(adcs_mekf_update_mag(&f, v, bad, &acc), ADCS_ERR_NANINF);
+    assert_status(adcs_mekf_update_sun(NULL, v, v, &acc), ADCS_ERR_NULL);
+    assert_status(adcs_mekf_update_sun(&f, bad, v, &acc), ADCS_ERR_NANINF);
+    assert_status(adcs_mekf_update_gravity(NULL, v, 0.01, &acc), ADCS_ERR_NULL);
+    assert_status(adcs_mekf_update_gravity(&unstarted, v, 0.01, &acc), ADCS_ERR_NOT_INIT);
+    assert_status(adcs_mekf_update_gravity(&f, bad, 0.01, &acc), ADCS_ERR_NANINF);
+    assert_status(adcs_mekf_update_attitude(NULL, q, P, &acc), ADCS_ERR_NULL);
+    assert_status(adcs_mekf_update_attitude(&unstarted, q, P, &acc), ADCS_ERR_NOT_INIT);
+    assert_status(adcs_mekf_update_attitude(&f, bad_q, P, &acc), ADCS_ERR_NANINF);
+    assert_status(adcs_mekf_update_attitude(&f, q, bad_P, &acc), ADCS_ERR_NANINF);
+    assert_status(adcs_mekf_update_attitude(&f, adcs_quat(0.0, 0.0, 0.0, 0.0), P, &acc), ADCS_ERR_DEGENERATE);
+    assert_status(adcs_mekf_covariance(NULL, cov), ADCS_ERR_NULL);
+    assert_status(adcs_mekf_covariance(&f, NULL), ADCS_ERR_NULL);
+    assert_memory_equal(&f, &before, sizeof(f));
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_each_bad_argument_refused),
         cmocka_unit_test(test_every_config_bound_refused),
         cmocka_unit_test(test_single_vector_corrects_two_axes),
         cmocka_unit_test(test_covariance_whole_and_symmetric),

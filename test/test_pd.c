@@ -9,6 +9,7 @@
 #include <math.h>
 #include <string.h>
 
+#include "adcs/adcs_ekf_euler.h"
 #include "adcs/adcs_pd.h"
 #include "adcs/adcs_wheels.h"
 #include "sim_plant.h"
@@ -150,12 +151,56 @@ static void test_paper_maneuver_closed_loop(void **state)
     assert_true(err <= 0.5);
 }
 
+/* each argument of the gains and of the law non-finite, or out of range, alone: refused with its
+ * status, nothing written */
+static void test_each_bad_argument_refused(void **state)
+{
+    const adcs_mat3_t J = adcs_ekf_euler_config_default.J_B_kgm2;
+    const adcs_quat_t q = adcs_quat_identity();
+    const adcs_vec3_t z = adcs_vec3(0.0, 0.0, 0.0);
+    adcs_pd_config_t g;
+    adcs_vec3_t t = adcs_vec3(7.0, 7.0, 7.0);
+    adcs_mat3_t bad_J;
+    adcs_quat_t bad_q = q;
+    adcs_vec3_t bad_v = adcs_vec3(0.0, NAN, 0.0);
+    size_t i;
+    (void)state;
+
+    assert_status(adcs_pd_gains(J, 0.1, 0.9, true, NULL), ADCS_ERR_NULL);
+    bad_J = J;
+    bad_J.m[2][1] = NAN;
+    assert_status(adcs_pd_gains(bad_J, 0.1, 0.9, true, &g), ADCS_ERR_NANINF);
+    assert_status(adcs_pd_gains(J, INFINITY, 0.9, true, &g), ADCS_ERR_NANINF);
+    assert_status(adcs_pd_gains(J, 0.1, NAN, true, &g), ADCS_ERR_NANINF);
+    assert_status(adcs_pd_gains(J, 0.0, 0.9, true, &g), ADCS_ERR_RANGE);
+    assert_status(adcs_pd_gains(J, 0.1, 0.0, true, &g), ADCS_ERR_RANGE);
+    for (i = 0U; i < 3U; i++) {
+        bad_J = J;
+        bad_J.m[i][i] = 0.0;
+        assert_status(adcs_pd_gains(bad_J, 0.1, 0.9, true, &g), ADCS_ERR_RANGE);
+    }
+    bad_q.q[2] = NAN;
+    bad_J = J;
+    bad_J.m[0][0] = INFINITY;
+    assert_status(adcs_pd_torque(&adcs_pd_config_default, q, q, z, z, J, z, z, NULL), ADCS_ERR_NULL);
+    assert_status(adcs_pd_torque(NULL, q, q, z, z, J, z, z, &t), ADCS_ERR_NULL);
+    assert_status(adcs_pd_torque(&adcs_pd_config_default, bad_q, q, z, z, J, z, z, &t), ADCS_ERR_NANINF);
+    assert_status(adcs_pd_torque(&adcs_pd_config_default, q, bad_q, z, z, J, z, z, &t), ADCS_ERR_NANINF);
+    assert_status(adcs_pd_torque(&adcs_pd_config_default, q, q, bad_v, z, J, z, z, &t), ADCS_ERR_NANINF);
+    assert_status(adcs_pd_torque(&adcs_pd_config_default, q, q, z, bad_v, J, z, z, &t), ADCS_ERR_NANINF);
+    assert_status(adcs_pd_torque(&adcs_pd_config_default, q, q, z, z, bad_J, z, z, &t), ADCS_ERR_NANINF);
+    assert_status(adcs_pd_torque(&adcs_pd_config_default, q, q, z, z, J, bad_v, z, &t), ADCS_ERR_NANINF);
+    assert_status(adcs_pd_torque(&adcs_pd_config_default, q, q, z, z, J, z, bad_v, &t), ADCS_ERR_NANINF);
+    assert_true((t.v[0] == 7.0) && (t.v[1] == 7.0) && (t.v[2] == 7.0));
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_law_by_hand),
         cmocka_unit_test(test_gains_and_attitude_error),
         cmocka_unit_test(test_paper_maneuver_closed_loop),
+        cmocka_unit_test(test_each_bad_argument_refused),
     };
 
     return cmocka_run_group_tests_name("pd", tests, NULL, NULL);

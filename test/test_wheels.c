@@ -324,9 +324,61 @@ static void test_every_config_bound_refused(void **state)
     }
 }
 
+/* each function's arguments, each bad one alone: a NULL, wheels not initialised, each number
+ * non-finite or out of range; refused with its status, nothing written; the momentum of wheels
+ * not initialised is zero */
+static void test_each_bad_argument_refused(void **state)
+{
+    static adcs_wheels_t w;
+    static adcs_wheels_t before;
+    static adcs_wheels_t cold;
+    const double speed[ADCS_WHEELS_MAX] = {10.0, -5.0, 2.0, 0.0};
+    double bad_speed[ADCS_WHEELS_MAX] = {10.0, NAN, 2.0, 0.0};
+    const adcs_vec3_t t = adcs_vec3(1e-3, 0.0, 0.0);
+    const adcs_vec3_t bad = adcs_vec3(INFINITY, 0.0, 0.0);
+    adcs_wheels_cmd_t cmd;
+    adcs_wheels_config_t c = adcs_wheels_config_default;
+    adcs_vec3_t h;
+    (void)state;
+
+    (void)memset(&cold, 0, sizeof(cold));
+    assert_status(adcs_wheels_init(NULL, NULL), ADCS_ERR_NULL);
+    c.axis_B[1] = adcs_vec3(0.0, 0.0, 0.0); /* no direction */
+    assert_true(adcs_wheels_init(&w, &c) != ADCS_OK);
+    assert_status(adcs_wheels_init(&w, NULL), ADCS_OK);
+    before = w;
+    assert_status(adcs_wheels_allocate(NULL, t, speed, 0.1, &cmd), ADCS_ERR_NULL);
+    assert_status(adcs_wheels_allocate(&w, t, NULL, 0.1, &cmd), ADCS_ERR_NULL);
+    assert_status(adcs_wheels_allocate(&w, t, speed, 0.1, NULL), ADCS_ERR_NULL);
+    assert_status(adcs_wheels_allocate(&cold, t, speed, 0.1, &cmd), ADCS_ERR_NOT_INIT);
+    assert_status(adcs_wheels_allocate(&w, bad, speed, 0.1, &cmd), ADCS_ERR_NANINF);
+    assert_status(adcs_wheels_allocate(&w, t, bad_speed, 0.1, &cmd), ADCS_ERR_NANINF);
+    assert_status(adcs_wheels_allocate(&w, t, speed, NAN, &cmd), ADCS_ERR_NANINF);
+    assert_status(adcs_wheels_allocate(&w, t, speed, 0.0, &cmd), ADCS_ERR_RANGE);
+    assert_status(adcs_wheels_observe(NULL, speed, t, 0.1), ADCS_ERR_NULL);
+    assert_status(adcs_wheels_observe(&w, NULL, t, 0.1), ADCS_ERR_NULL);
+    assert_status(adcs_wheels_observe(&cold, speed, t, 0.1), ADCS_ERR_NOT_INIT);
+    assert_status(adcs_wheels_observe(&w, bad_speed, t, 0.1), ADCS_ERR_NANINF);
+    assert_status(adcs_wheels_observe(&w, speed, bad, 0.1), ADCS_ERR_NANINF);
+    assert_status(adcs_wheels_observe(&w, speed, t, INFINITY), ADCS_ERR_NANINF);
+    assert_status(adcs_wheels_observe(&w, speed, t, 0.0), ADCS_ERR_RANGE);
+    assert_status(adcs_wheels_observe(&w, speed, t, 1.5), ADCS_ERR_RANGE);
+    assert_memory_equal(&w, &before, sizeof(w));
+    adcs_wheels_commanded(NULL, &cmd); /* nothing, no crash */
+    h = adcs_wheels_momentum(NULL, speed);
+    assert_true(h.v[0] == 0.0);
+    h = adcs_wheels_momentum(&w, NULL);
+    assert_true(h.v[0] == 0.0);
+    h = adcs_wheels_momentum(&cold, speed);
+    assert_true((h.v[0] == 0.0) && (h.v[1] == 0.0) && (h.v[2] == 0.0));
+    bad_speed[1] = -5.0;
+    assert_true(bad_speed[1] == speed[1]);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_each_bad_argument_refused),
         cmocka_unit_test(test_every_config_bound_refused),
         cmocka_unit_test(test_three_wheels),
         cmocka_unit_test(test_torque_limit_keeps_the_direction),

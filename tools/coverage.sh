@@ -11,8 +11,8 @@
 set -u
 build=$1
 shift
-LINE_FLOOR=${LINE_FLOOR:-98.3}
-BRANCH_FLOOR=${BRANCH_FLOOR:-89.1}
+LINE_FLOOR=${LINE_FLOOR:-99.0}
+BRANCH_FLOOR=${BRANCH_FLOOR:-93.4}
 find "$build/cov" -name '*.gcda' -delete
 status=0
 for t in "$@"; do
