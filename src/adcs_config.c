@@ -242,8 +242,10 @@ static adcs_status_t init_modules(adcs_t *next, adcs_config_field_t *bad)
     adcs_status_t st = ADCS_OK;
     double l[9];
 
-    if (!adcs_mat3_isfinite(next->config.J_B_kgm2) ||
-        (adcs_matn_cholesky(&next->config.J_B_kgm2.m[0][0], 3U, l) != ADCS_OK)) {
+    if (!adcs_mat3_isfinite(next->config.J_B_kgm2)) {
+        st = ADCS_ERR_NANINF;
+        *bad = ADCS_CFG_INERTIA;
+    } else if (adcs_matn_cholesky(&next->config.J_B_kgm2.m[0][0], 3U, l) != ADCS_OK) {
         st = ADCS_ERR_SINGULAR;
         *bad = ADCS_CFG_INERTIA;
     } else if (!symmetric(next->config.J_B_kgm2)) {

@@ -261,7 +261,8 @@ static adcs_status_t propagate(const adcs_ekf_euler_t *self, adcs_vec3_t torque,
         st = adcs_matn_symmetrise(p_out, NX);
     }
     if ((st == ADCS_OK) && !adcs_array_isfinite(x_out, NX)) {
-        st = ADCS_ERR_NANINF;
+        st = ADCS_ERR_NANINF; /* GCOVR_EXCL_LINE defensive: the state overflows only for inputs near 1e308,
+                                 which the model's own checks refuse first (test_prediction_overflow_refused) */
     }
     return st;
 }

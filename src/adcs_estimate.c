@@ -445,7 +445,7 @@ adcs_vec3_t adcs_estimate_integrate_gyro(adcs_t *s, const adcs_input_t *in, cons
         if (adcs_quat_propagate(s->dq_gyro, rate, dt, &dq) == ADCS_OK) {
             s->dq_gyro = dq;
         } else {
-            s->dq_gyro_ok = false;
+            s->dq_gyro_ok = false; /* GCOVR_EXCL_LINE defensive: a gated rate over a gated dt cannot fail */
         }
         s->gyro_prev_B_radps = in->gyro_B_radps;
     } else {
@@ -494,7 +494,7 @@ void adcs_estimate_propagate(adcs_t *s, const adcs_input_t *in, const bool *vali
         if (adcs_quat_propagate(s->q_est_BN, w, dt, &q) == ADCS_OK) {
             s->q_est_BN = q;
         } else {
-            s->estimate_ok = false;
+            s->estimate_ok = false; /* GCOVR_EXCL_LINE defensive: a gated rate over a gated dt cannot fail */
         }
     }
 }

@@ -15,7 +15,7 @@ static adcs_vec3_t slew_axis(adcs_quat_t q_target_RN, adcs_quat_t q_cmd_RN)
     double angle = 0.0;
 
     if (adcs_quat_to_axis_angle(adcs_quat_error(q_target_RN, q_cmd_RN), &axis, &angle) != ADCS_OK) {
-        axis = adcs_vec3(0.0, 0.0, 0.0);
+        axis = adcs_vec3(0.0, 0.0, 0.0); /* GCOVR_EXCL_LINE defensive: set points are unit (the gate) */
     }
     return axis;
 }
@@ -58,7 +58,7 @@ bool adcs_guidance_slew(adcs_t *s, double dt, adcs_vec3_t *omega_RN_R, adcs_vec3
     bool feed = false;
 
     if (adcs_quat_to_axis_angle(dq, &axis, &angle) != ADCS_OK) {
-        angle = 0.0;
+        angle = 0.0; /* GCOVR_EXCL_LINE defensive: set points are unit (the gate) */
     }
     if (a > 0.0) {
         w = fmin(fmin(w_prev + (a * dt), s->slew_rate_radps), sqrt(2.0 * a * angle));

@@ -262,7 +262,7 @@ adcs_status_t adcs_mat3_inverse(adcs_mat3_t a, adcs_mat3_t *inv)
             if (adcs_mat3_isfinite(adj)) {
                 *inv = adj;
             } else {
-                st = ADCS_ERR_NANINF;
+                st = ADCS_ERR_NANINF; /* GCOVR_EXCL_LINE defensive: |det| > 1e-14 max|a|^3 keeps adj/det finite */
             }
         }
     }

@@ -140,7 +140,7 @@ double adcs_time_gmst_rad(double jd_utc)
         deg += 360.0;
     }
     if (deg >= 360.0) {
-        deg = 0.0; /* -1e-14 + 360 rounds to 360 */
+        deg = 0.0; /* GCOVR_EXCL_LINE -1e-14 + 360 rounds to 360: no Julian date found that gives it */
     }
     return deg * (ADCS_PI / 180.0);
 }

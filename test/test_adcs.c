@@ -216,6 +216,19 @@ static void test_every_bound_of_the_configuration_refused(void **state)
         XR(earth_rate_radps, -1e-6, ADCS_CFG_EARTH_RATE),
         XR(earth_rate_radps, 1e-3, ADCS_CFG_EARTH_RATE),
         XD(earth_rate_radps, NAN, ADCS_ERR_NANINF, ADCS_CFG_EARTH_RATE),
+        /* a module's configuration refused by its initialisation, named by its field */
+        XR(wahba.min_ratio, -1.0, ADCS_CFG_WAHBA),
+        XD(biaskf.sigma_meas_nT, NAN, ADCS_ERR_NANINF, ADCS_CFG_BIASKF),
+        XR(ekf_svd.core.mass_kg, -1.0, ADCS_CFG_EKF_SVD),
+        XR(ekf_conv.sigma_gyro_radps, -1.0, ADCS_CFG_EKF_CONV),
+        XR(com.mass_kg, -1.0, ADCS_CFG_COM),
+        XR(dob.time_constant_s, -1.0, ADCS_CFG_DOB),
+        XR(pd.kp_Nm_per_rad.v[1], -1.0, ADCS_CFG_PD),
+        XR(pd.kd_Nms_per_rad.v[2], -1.0, ADCS_CFG_PD),
+        XR(pd.kd_Nms_per_rad.v[0], INFINITY, ADCS_CFG_PD),
+        XR(J_B_kgm2.m[0][2], 0.05, ADCS_CFG_INERTIA), /* each pair of the triangles unequal alone */
+        XR(J_B_kgm2.m[2][1], 0.05, ADCS_CFG_INERTIA),
+        XD(J_B_kgm2.m[1][1], NAN, ADCS_ERR_NANINF, ADCS_CFG_INERTIA),
     };
     static const test_bound_t INSIDE[] = {
         {"estimator", offsetof(adcs_config_t, estimator), true, (double)ADCS_EST_CONV_EKF, ADCS_OK},
@@ -252,6 +265,27 @@ static void test_every_bound_of_the_configuration_refused(void **state)
             fail_msg("%s = %g: refused at %s", INSIDE[i].name, INSIDE[i].value, adcs_config_field_name(bad));
         }
     }
+    adcs_config_defaults(NULL); /* nothing to fill, and no crash */
+}
+
+/* every field has a name of its own, and a value that is none has "unknown" */
+static void test_config_field_names(void **state)
+{
+    const char *names[ADCS_CFG_BALANCE + 1];
+    int i;
+    int j;
+    (void)state;
+
+    for (i = 0; i <= (int)ADCS_CFG_BALANCE; i++) {
+        names[i] = adcs_config_field_name((adcs_config_field_t)i);
+        assert_true(strlen(names[i]) > 1U);
+        assert_string_not_equal(names[i], "unknown");
+        for (j = 0; j < i; j++) {
+            assert_string_not_equal(names[i], names[j]);
+        }
+    }
+    assert_string_equal(adcs_config_field_name(ADCS_CFG_ESTIMATOR), "estimator");
+    assert_string_equal(adcs_config_field_name((adcs_config_field_t)99), "unknown");
 }
 
 static void test_config_validation(void **state)
@@ -415,8 +449,14 @@ static void test_input_validation(void **state)
     adcs_output_t out;
     (void)state;
     world_init(&w, adcs_vec3(0.0, 0.0, 0.0), 2U);
+    assert_status(adcs_init(NULL, NULL, NULL), ADCS_ERR_NULL);
     assert_status(adcs_init(&a, NULL, NULL), ADCS_OK);
     (void)loop_step(&w, &a, NULL);
+    /* a NULL for each pointer */
+    sense(&w, &in);
+    assert_status(adcs_step(NULL, &in, &out), ADCS_ERR_NULL);
+    assert_status(adcs_step(&a, NULL, &out), ADCS_ERR_NULL);
+    assert_status(adcs_step(&a, &in, NULL), ADCS_ERR_NULL);
     /* NaN gyro, a magnetometer beyond its range, a stale Sun sample, an unnormalised Sun vector */
     sense(&w, &in);
     in.gyro_B_radps.v[1] = NAN;
@@ -1059,6 +1099,79 @@ static void test_balance_mode(void **state)
     assert_true(acos(fmin(1.0, adcs_quat_to_dcm(out.q_target_RN).m[2][2])) < 1e-7); /* level (acos near 1: 1e-8 of rounding) */
 }
 
+/* BALANCE whose move would pass the masses' travel (1 mm here) fails, says so in health, and moves
+ * nothing: the masses stay where they were */
+static void test_balance_fails_beyond_the_travel(void **state)
+{
+    static adcs_t a;
+    adcs_config_t cfg;
+    adcs_command_t c;
+    adcs_output_t out;
+    world_t w;
+    int k;
+    (void)state;
+    world_init(&w, adcs_vec3(20e-6, -10e-6, 30e-6), 43U);
+    adcs_config_defaults(&cfg);
+    cfg.limits.masses_travel_mm = 1.0;
+    assert_status(adcs_init(&a, &cfg, NULL), ADCS_OK);
+    (void)loop_step(&w, &a, NULL);
+    c = mode_cmd(ADCS_MODE_BALANCE, 1U);
+    out = loop_step(&w, &a, &c);
+    assert_int_equal(out.mode, ADCS_MODE_BALANCE);
+    for (k = 0; (k < 9000) && ((out.health & ADCS_HEALTH_BALANCE_FAILED) == 0U); k++) {
+        out = loop_step(&w, &a, NULL);
+    }
+    assert_true((out.health & ADCS_HEALTH_BALANCE_FAILED) != 0U);
+    assert_true((out.health & ADCS_HEALTH_BALANCED) == 0U);
+    assert_int_equal(out.balance_moves, 0U);
+    assert_vec3_close(a.masses_B_mm, adcs_vec3(0.0, 0.0, 0.0), 0.0);
+}
+
+/* one step of the loop with some sensors withheld */
+static adcs_output_t loop_step_without(world_t *w, adcs_t *adcs, bool gyro, bool mag, bool sun)
+{
+    adcs_input_t in;
+    adcs_output_t out;
+
+    sense(w, &in);
+    in.gyro_valid = in.gyro_valid && gyro;
+    in.mag_valid = in.mag_valid && mag;
+    in.sun_valid = in.sun_valid && sun;
+    assert_status(adcs_step(adcs, &in, &out), ADCS_OK);
+    sim_plant_advance(&w->plant, out.wheel_torque_Nm, 0.1);
+    w->t_s += 0.1;
+    return out;
+}
+
+/* the MEKF with nothing to start from has no estimate (and says so); started, it carries the
+ * attitude through a gyro outage on its own rate estimate and keeps the estimate */
+static void test_mekf_without_references_and_through_a_gyro_outage(void **state)
+{
+    static adcs_t a;
+    adcs_config_t cfg;
+    adcs_output_t out;
+    world_t w;
+    int k;
+    (void)state;
+    world_init(&w, adcs_vec3(0.0, 0.0, 0.0), 47U);
+    adcs_config_defaults(&cfg);
+    cfg.estimator = ADCS_EST_MEKF;
+    assert_status(adcs_init(&a, &cfg, NULL), ADCS_OK);
+    for (k = 0; k < 30; k++) {
+        out = loop_step_without(&w, &a, true, false, false);
+    }
+    assert_true((out.health & ADCS_HEALTH_ESTIMATE_OK) == 0U);
+    for (k = 0; k < 300; k++) {
+        out = loop_step_without(&w, &a, true, true, true);
+    }
+    assert_true((out.health & ADCS_HEALTH_ESTIMATE_OK) != 0U);
+    for (k = 0; k < 15; k++) { /* 1.5 s: not long enough for SAFE */
+        out = loop_step_without(&w, &a, false, true, true);
+    }
+    assert_true((out.health & ADCS_HEALTH_ESTIMATE_OK) != 0U);
+    assert_true(adcs_quat_angle_between(w.plant.q_BN, out.q_BN) < 1.0 * DEG);
+}
+
 /*
  * The bias is the gyro's: a new time base (adcs_resync_time) or a switch between the
  * Euler-angle EKFs re-initialises the attitude filters but keeps it; the MEKF, switched to
@@ -1444,6 +1557,7 @@ int main(void)
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_config_validation),
         cmocka_unit_test(test_every_bound_of_the_configuration_refused),
+        cmocka_unit_test(test_config_field_names),
         cmocka_unit_test(test_time_rules),
         cmocka_unit_test(test_input_validation),
         cmocka_unit_test(test_command_gate),
@@ -1455,6 +1569,8 @@ int main(void)
         cmocka_unit_test(test_gyro_bias_learnt_in_the_loop),
         cmocka_unit_test(test_gyro_turn_on_calibration),
         cmocka_unit_test(test_balance_mode),
+        cmocka_unit_test(test_balance_fails_beyond_the_travel),
+        cmocka_unit_test(test_mekf_without_references_and_through_a_gyro_outage),
         cmocka_unit_test(test_gyro_bias_kept_across_resets),
         cmocka_unit_test(test_night_magnetometer_and_gravity),
         cmocka_unit_test(test_slew_profile),

@@ -347,9 +347,25 @@ static void test_each_bad_argument_refused(void **state)
     assert_memory_equal(&kf, &before, sizeof(kf));
 }
 
+/* finite inputs whose innovation overflows (a field of 1e300 nT against its opposite): the
+ * update's result is not finite, refused as NANINF, the state untouched */
+static void test_overflow_refused(void **state)
+{
+    static adcs_biaskf_t kf;
+    static adcs_biaskf_t before;
+    (void)state;
+
+    assert_status(adcs_biaskf_init(&kf, NULL), ADCS_OK);
+    before = kf;
+    assert_status(adcs_biaskf_update(&kf, adcs_vec3(1.7e308, 0.0, 0.0), adcs_vec3(-1.7e308, 0.0, 0.0), 1.0),
+                  ADCS_ERR_NANINF);
+    assert_memory_equal(&kf, &before, sizeof(kf));
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_overflow_refused),
         cmocka_unit_test(test_each_bad_argument_refused),
         cmocka_unit_test(test_every_config_bound_refused),
         cmocka_unit_test(test_table1_reproduced_with_the_papers_ratios),

@@ -240,6 +240,12 @@ static void test_each_bad_argument_refused(void **state)
     adcs_dob_gap(NULL);
     adcs_dob_commanded(&d, bad); /* a torque it cannot use: the next interval is a gap */
     assert_false(d.have_prev);
+    /* an interval out of (0, max_dt_s]: RANGE, the sample starts again, the estimate kept */
+    assert_status(adcs_dob_update(&d, w, w, w, J1, 0.1), ADCS_OK);
+    before = d;
+    assert_status(adcs_dob_update(&d, w, w, w, J1, 0.0), ADCS_ERR_RANGE);
+    assert_status(adcs_dob_update(&d, w, w, w, J1, d.config.max_dt_s * 2.0), ADCS_ERR_RANGE);
+    assert_memory_equal(&d.d_B_Nm, &before.d_B_Nm, sizeof(d.d_B_Nm));
 }
 
 int main(void)

@@ -310,9 +310,28 @@ static void test_each_bad_argument_refused(void **state)
     assert_memory_equal(&f, &before, sizeof(f));
 }
 
+/* finite inputs that no table can give (a torque of 1.7e308 N m): the rates it drives tip the pitch
+ * past max_pitch_rad within the step (the coupled inertia carries a yaw torque into pitch), and the
+ * prediction is refused at the rate matrix as SINGULAR (gimbal lock), the filter untouched */
+static void test_prediction_overflow_refused(void **state)
+{
+    static adcs_ekf_euler_t f;
+    static adcs_ekf_euler_t before;
+    const adcs_euler321_t e = {0.0, 0.0, 0.0};
+    (void)state;
+
+    assert_status(adcs_ekf_euler_init(&f, NULL), ADCS_OK);
+    assert_status(adcs_ekf_euler_start(&f, e, adcs_vec3(0.0, 0.0, 0.0), NULL), ADCS_OK);
+    before = f;
+    assert_status(adcs_ekf_euler_predict(&f, adcs_vec3(0.0, 0.0, 1.7e308), adcs_vec3(0.0, 0.0, 0.0), 0.1),
+                  ADCS_ERR_SINGULAR);
+    assert_memory_equal(&f, &before, sizeof(f));
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_prediction_overflow_refused),
         cmocka_unit_test(test_each_bad_argument_refused),
         cmocka_unit_test(test_every_config_bound_refused),
         cmocka_unit_test(test_jacobian_matches_finite_differences),

@@ -268,9 +268,38 @@ static void test_config_errors(void **state)
     assert_status(adcs_ekf_svd_init(NULL, NULL), ADCS_ERR_NULL);
 }
 
+/* an update or a prediction of a filter not initialised is refused, and one of NULL */
+static void test_update_refuses_a_filter_not_initialised(void **state)
+{
+    static adcs_ekf_svd_t cold;
+    const adcs_vec3_t z = adcs_vec3(0.0, 0.0, 0.0);
+    adcs_ekf_used_t used;
+    (void)state;
+
+    (void)memset(&cold, 0, sizeof(cold));
+    assert_status(adcs_ekf_svd_update(NULL, NULL, &z, &used), ADCS_ERR_NULL);
+    assert_status(adcs_ekf_svd_update(&cold, NULL, &z, &used), ADCS_ERR_NOT_INIT);
+    assert_true(adcs_ekf_svd_predict(&cold, z, z, 0.1) != ADCS_OK);
+    {
+        /* a Wahba result whose attitude or covariance is not finite */
+        static adcs_ekf_svd_t f;
+        adcs_wahba_result_t r;
+        (void)memset(&r, 0, sizeof(r));
+        r.A_BN = adcs_mat3_identity();
+        r.P_B_rad2 = adcs_mat3_scale(adcs_mat3_identity(), 1e-4);
+        r.P_B_rad2.m[1][1] = NAN;
+        assert_status(adcs_ekf_svd_init(&f, NULL), ADCS_OK);
+        assert_status(adcs_ekf_svd_update(&f, &r, &z, &used), ADCS_ERR_NANINF);
+        r.P_B_rad2.m[1][1] = 1e-4;
+        r.A_BN.m[0][2] = INFINITY;
+        assert_status(adcs_ekf_svd_update(&f, &r, &z, &used), ADCS_ERR_NANINF);
+    }
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_update_refuses_a_filter_not_initialised),
         cmocka_unit_test(test_nees_static_and_slewing),
         cmocka_unit_test(test_start_partial_updates_and_statuses),
         cmocka_unit_test(test_config_errors),

@@ -489,9 +489,27 @@ static void test_igrf_errors(void **state)
     assert_true(adcs_vec3_isfinite(b));
 }
 
+/* each number of the geocentric and ECEF syntheses non-finite, or out of the model's shell
+ * (6,346,752 m to 16,378,137 m from the centre), alone: refused with its status */
+static void test_each_bad_argument_refused(void **state)
+{
+    static adcs_igrf_coeffs_t c;
+    adcs_vec3_t b;
+    (void)state;
+
+    assert_status(adcs_igrf_set_time(&c, 2025.0), ADCS_OK);
+    assert_status(adcs_igrf_geocentric(&c, NAN, 1.0, 0.5, &b), ADCS_ERR_NANINF);
+    assert_status(adcs_igrf_geocentric(&c, 6.4e6, INFINITY, 0.5, &b), ADCS_ERR_NANINF);
+    assert_status(adcs_igrf_geocentric(&c, 6.4e6, 1.0, NAN, &b), ADCS_ERR_NANINF);
+    assert_status(adcs_igrf_ecef(&c, adcs_vec3(6.0e6, 0.0, 0.0), &b), ADCS_ERR_RANGE);
+    assert_status(adcs_igrf_ecef(&c, adcs_vec3(0.0, 0.0, 1.7e7), &b), ADCS_ERR_RANGE);
+    assert_status(adcs_igrf_ecef(&c, adcs_vec3(0.0, 0.0, 6.4e6), &b), ADCS_OK); /* on the polar axis */
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_each_bad_argument_refused),
         cmocka_unit_test(test_published_geocentric_values),
         cmocka_unit_test(test_published_geodetic_values),
         cmocka_unit_test(test_field_is_minus_gradient_of_potential),

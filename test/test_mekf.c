@@ -570,6 +570,10 @@ static void test_each_bad_argument_refused(void **state)
     /* the attitude restarted */
     assert_status(adcs_mekf_restart_attitude(NULL, q, P), ADCS_ERR_NULL);
     assert_status(adcs_mekf_restart_attitude(&unstarted, q, P), ADCS_ERR_NOT_INIT);
+    assert_status(adcs_mekf_restart_attitude(&cold, q, P), ADCS_ERR_NOT_INIT);
+    assert_status(adcs_mekf_predict(&cold, v, 0.1), ADCS_ERR_NOT_INIT);
+    assert_status(adcs_mekf_update_mag(&cold, v, v, &acc), ADCS_ERR_NOT_INIT);
+    assert_status(adcs_mekf_update_attitude(&cold, q, P, &acc), ADCS_ERR_NOT_INIT);
     assert_status(adcs_mekf_restart_attitude(&f, q, bad_P), ADCS_ERR_NANINF);
     /* predict */
     assert_status(adcs_mekf_predict(NULL, v, 0.1), ADCS_ERR_NULL);

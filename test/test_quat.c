@@ -458,9 +458,28 @@ static void test_error_statuses(void **state)
     assert_close(angle, 9.0, 0.0);
 }
 
+/* the angles are in (-pi, pi]: a half turn about x whose DCM carries a negative zero (atan2 gives
+ * -pi for it) is roll +pi, as the command gate's range expects */
+static void test_euler_angles_half_open(void **state)
+{
+    adcs_mat3_t m = adcs_mat3_identity();
+    adcs_euler321_t e;
+    (void)state;
+
+    m.m[1][1] = -1.0;
+    m.m[2][2] = -1.0;
+    m.m[1][2] = -0.0;
+    m.m[2][1] = 0.0;
+    e = adcs_dcm_to_euler321(m);
+    assert_true(e.roll_rad == ADCS_PI);
+    assert_true(e.pitch_rad == 0.0);
+    assert_true(e.yaw_rad == 0.0);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_euler_angles_half_open),
         cmocka_unit_test(test_yaw_90_maps_reference_x_to_minus_body_y),
         cmocka_unit_test(test_roll_90_maps_reference_y_to_minus_body_z),
         cmocka_unit_test(test_paper_maneuver_30_30_tilts_41_4_deg),

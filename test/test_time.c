@@ -163,10 +163,46 @@ static void test_time_errors(void **state)
     assert_close(y, -1.0, 0.0);
 }
 
+/* each field of a calendar date just outside its range, alone: refused, nothing written; and each
+ * bound itself accepted */
+static void test_each_date_field_out_of_range(void **state)
+{
+    const adcs_utc_t ok = {2024, 6, 20, 12, 30, 15.0};
+    adcs_utc_t u;
+    double jd = 7.0;
+    int k;
+    (void)state;
+
+    for (k = 0; k < 12; k++) {
+        u = ok;
+        switch (k) {
+        case 0: u.year = 1582; break;
+        case 1: u.year = 10000; break;
+        case 2: u.month = 0; break;
+        case 3: u.month = 13; break;
+        case 4: u.hour = -1; break;
+        case 5: u.hour = 24; break;
+        case 6: u.minute = -1; break;
+        case 7: u.minute = 60; break;
+        case 8: u.second = -0.5; break;
+        case 9: u.second = 60.0; break;
+        case 10: u.day = 0; break;
+        default: u.day = 31; break; /* June has 30 */
+        }
+        assert_status(adcs_time_jd_from_utc(&u, &jd), ADCS_ERR_RANGE);
+        assert_true(jd == 7.0);
+    }
+    u = (adcs_utc_t){1583, 1, 1, 0, 0, 0.0};
+    assert_status(adcs_time_jd_from_utc(&u, &jd), ADCS_OK);
+    u = (adcs_utc_t){9999, 12, 31, 23, 59, 59.999};
+    assert_status(adcs_time_jd_from_utc(&u, &jd), ADCS_OK);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_jd_published_values),
+        cmocka_unit_test(test_each_date_field_out_of_range),
         cmocka_unit_test(test_jd_round_trip),
         cmocka_unit_test(test_decimal_year_counts_leap_years),
         cmocka_unit_test(test_j2000_seconds),

@@ -366,9 +366,40 @@ static void test_wahba_errors(void **state)
     assert_status(adcs_svd3(adcs_mat3_scale(adcs_mat3_identity(), 0.0), &u, &s, &v), ADCS_ERR_DEGENERATE);
 }
 
+/* each argument of the solve and of the SVD, each bad one alone: refused with its status */
+static void test_each_bad_argument_refused(void **state)
+{
+    const adcs_vec3_t b[2] = {{{1.0, 0.0, 0.0}}, {{0.0, 1.0, 0.0}}};
+    adcs_vec3_t bad[2] = {{{1.0, 0.0, 0.0}}, {{0.0, 0.0, 0.0}}};
+    double sig[2] = {0.01, 0.01};
+    adcs_wahba_config_t cfg = adcs_wahba_config_default;
+    adcs_wahba_result_t out;
+    adcs_mat3_t u;
+    adcs_mat3_t v;
+    adcs_vec3_t s;
+    adcs_mat3_t m = adcs_mat3_identity();
+    (void)state;
+
+    assert_status(adcs_wahba_solve(NULL, b, b, sig, 0U, &out), ADCS_ERR_RANGE);
+    assert_status(adcs_wahba_solve(NULL, b, b, sig, ADCS_WAHBA_MAX_VECTORS + 1U, &out), ADCS_ERR_RANGE);
+    cfg.min_ratio = NAN;
+    assert_status(adcs_wahba_solve(&cfg, b, b, sig, 2U, &out), ADCS_ERR_RANGE);
+    assert_status(adcs_wahba_solve(NULL, bad, b, sig, 2U, &out), ADCS_ERR_RANGE); /* a zero vector */
+    assert_status(adcs_wahba_solve(NULL, b, bad, sig, 2U, &out), ADCS_ERR_RANGE);
+    sig[1] = 0.0;
+    assert_status(adcs_wahba_solve(NULL, b, b, sig, 2U, &out), ADCS_ERR_RANGE);
+    sig[1] = 0.01;
+    assert_status(adcs_svd3(m, NULL, &s, &v), ADCS_ERR_NULL);
+    assert_status(adcs_svd3(m, &u, NULL, &v), ADCS_ERR_NULL);
+    assert_status(adcs_svd3(m, &u, &s, NULL), ADCS_ERR_NULL);
+    m.m[1][0] = NAN;
+    assert_status(adcs_svd3(m, &u, &s, &v), ADCS_ERR_NANINF);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_each_bad_argument_refused),
         cmocka_unit_test(test_svd_examples_and_random),
         cmocka_unit_test(test_noise_free_recovery),
         cmocka_unit_test(test_two_vectors_exact_and_covariance_by_hand),

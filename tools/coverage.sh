@@ -11,8 +11,8 @@
 set -u
 build=$1
 shift
-LINE_FLOOR=${LINE_FLOOR:-99.0}
-BRANCH_FLOOR=${BRANCH_FLOOR:-93.4}
+LINE_FLOOR=${LINE_FLOOR:-100.0}
+BRANCH_FLOOR=${BRANCH_FLOOR:-95.9}
 find "$build/cov" -name '*.gcda' -delete
 status=0
 for t in "$@"; do
