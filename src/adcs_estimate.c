@@ -479,18 +479,23 @@ void adcs_estimate_accumulate(adcs_t *s, const adcs_input_t *in, const bool *val
     }
 }
 
-/** Between estimator steps: the attitude carried forward with the step's mean rate, bias removed. */
+/**
+ * Between estimator steps: the rate from the gyro, bias removed, and the attitude carried forward
+ * with the step's mean rate. The rate is taken with or without an attitude estimate: the damping of
+ * RATE_DAMP, SAFE and POINT without an estimate uses it (it was held at its last value while there was
+ * no estimate, so a table that lost its estimate while turning was pushed by a constant torque).
+ */
 void adcs_estimate_propagate(adcs_t *s, const adcs_input_t *in, const bool *valid, adcs_vec3_t rate, double dt)
 {
+    adcs_vec3_t bias = adcs_estimate_gyro_bias(s);
+
+    if (valid[S_GYRO]) {
+        s->omega_est_B = adcs_vec3_sub(in->gyro_B_radps, bias);
+    }
     if (s->estimate_ok) {
         adcs_quat_t q;
-        adcs_vec3_t bias = adcs_estimate_gyro_bias(s);
         adcs_vec3_t w;
-        w = s->omega_est_B;
-        if (valid[S_GYRO]) {
-            s->omega_est_B = adcs_vec3_sub(in->gyro_B_radps, bias);
-            w = adcs_vec3_sub(rate, bias);
-        }
+        w = valid[S_GYRO] ? adcs_vec3_sub(rate, bias) : s->omega_est_B;
         if (adcs_quat_propagate(s->q_est_BN, w, dt, &q) == ADCS_OK) {
             s->q_est_BN = q;
         } else {

@@ -1173,6 +1173,109 @@ static void test_mekf_without_references_and_through_a_gyro_outage(void **state)
 }
 
 /*
+ * Corners of the executive in the closed loop, each a branch no other test takes: POINT with the
+ * CoM feed-forward off still points; SAFE with safe_recover_s = 0 ends only by command; POINT
+ * without an estimate damps the rates instead, on the gyro (it damped the estimator's rate, held at
+ * its last value while there was no estimate: nothing, or a constant push); the conventional EKF
+ * through a gyro outage at its estimator steps; the SVD-aided EKF with the magnetometer out at its
+ * steps.
+ */
+static void test_executive_corners(void **state)
+{
+    static adcs_t a;
+    adcs_config_t cfg;
+    adcs_command_t c;
+    adcs_output_t out;
+    world_t w;
+    int k;
+    (void)state;
+
+    /* the feed-forward off */
+    world_init(&w, adcs_vec3(0.0, 0.0, 0.0), 51U);
+    adcs_config_defaults(&cfg);
+    cfg.com_feedforward = false;
+    assert_status(adcs_init(&a, &cfg, NULL), ADCS_OK);
+    (void)loop_step(&w, &a, NULL);
+    c = mode_cmd(ADCS_MODE_POINT, 1U);
+    (void)loop_step(&w, &a, &c);
+    c = target_cmd(10.0 * DEG, 0.0, 0.0, 2U);
+    (void)loop_step(&w, &a, &c);
+    for (k = 0; k < 600; k++) {
+        out = loop_step(&w, &a, NULL);
+    }
+    assert_true(adcs_quat_angle_between(w.plant.q_BN, out.q_target_RN) < 1.0 * DEG);
+    assert_true((out.health & ADCS_HEALTH_ESTIMATE_OK) != 0U);
+
+    /* SAFE that ends only by command */
+    world_init(&w, adcs_vec3(0.0, 0.0, 0.0), 52U);
+    adcs_config_defaults(&cfg);
+    cfg.limits.safe_recover_s = 0.0;
+    assert_status(adcs_init(&a, &cfg, NULL), ADCS_OK);
+    (void)loop_step(&w, &a, NULL);
+    c = mode_cmd(ADCS_MODE_POINT, 1U);
+    (void)loop_step(&w, &a, &c);
+    for (k = 0; k < 30; k++) { /* the gyro out beyond safe_after_invalid_steps */
+        out = loop_step_without(&w, &a, false, true, true);
+    }
+    assert_int_equal(out.mode, ADCS_MODE_SAFE);
+    for (k = 0; k < 300; k++) { /* 30 s with every sensor back: still SAFE */
+        out = loop_step(&w, &a, NULL);
+    }
+    assert_int_equal(out.mode, ADCS_MODE_SAFE);
+    c = mode_cmd(ADCS_MODE_POINT, 2U);
+    out = loop_step(&w, &a, &c);
+    assert_int_equal(out.mode, ADCS_MODE_POINT);
+
+    /* POINT without an estimate: the rates damped */
+    world_init(&w, adcs_vec3(0.0, 0.0, 0.0), 53U);
+    w.plant.omega_BN_B_radps = adcs_vec3(0.0, 0.0, 0.02);
+    assert_status(adcs_init(&a, NULL, NULL), ADCS_OK);
+    (void)loop_step_without(&w, &a, true, false, false);
+    c = mode_cmd(ADCS_MODE_POINT, 1U);
+    {
+        adcs_input_t in;
+        sense(&w, &in);
+        in.mag_valid = false;
+        in.sun_valid = false;
+        in.has_command = true;
+        in.command = c;
+        assert_status(adcs_step(&a, &in, &out), ADCS_OK);
+        sim_plant_advance(&w.plant, out.wheel_torque_Nm, 0.1);
+        w.t_s += 0.1;
+    }
+    for (k = 0; k < 200; k++) {
+        out = loop_step_without(&w, &a, true, false, false);
+    }
+    print_message("POINT without an estimate: |w| %.5f rad/s after 20 s (from 0.02)\n",
+                  adcs_vec3_norm(w.plant.omega_BN_B_radps));
+    assert_int_equal(out.mode, ADCS_MODE_POINT);
+    assert_true((out.health & ADCS_HEALTH_ESTIMATE_OK) == 0U);
+    assert_true(adcs_vec3_norm(w.plant.omega_BN_B_radps) < 0.004); /* damped (it was not: 0.026 after 30 s) */
+    for (k = 0; k < 150; k++) { /* 30 estimator steps without a measurement: SAFE, still damping */
+        out = loop_step_without(&w, &a, true, false, false);
+    }
+    assert_int_equal(out.mode, ADCS_MODE_SAFE);
+    assert_true(adcs_vec3_norm(w.plant.omega_BN_B_radps) < 0.001);
+
+    /* the conventional EKF through a 1.5-s gyro outage, the SVD-aided EKF through a magnetometer one */
+    for (k = 0; k < 2; k++) {
+        int j;
+        world_init(&w, adcs_vec3(0.0, 0.0, 0.0), 55U + (unsigned)k);
+        adcs_config_defaults(&cfg);
+        cfg.estimator = (k == 0) ? ADCS_EST_CONV_EKF : ADCS_EST_SVD_EKF;
+        assert_status(adcs_init(&a, &cfg, NULL), ADCS_OK);
+        for (j = 0; j < 200; j++) {
+            out = loop_step(&w, &a, NULL);
+        }
+        for (j = 0; j < 15; j++) {
+            out = loop_step_without(&w, &a, k != 0, k == 0, true);
+        }
+        assert_true((out.health & ADCS_HEALTH_ESTIMATE_OK) != 0U);
+        assert_true(adcs_quat_angle_between(w.plant.q_BN, out.q_BN) < 1.0 * DEG);
+    }
+}
+
+/*
  * The bias is the gyro's: a new time base (adcs_resync_time) or a switch between the
  * Euler-angle EKFs re-initialises the attitude filters but keeps it; the MEKF, switched to
  * as the estimator, starts afresh.
@@ -1571,6 +1674,7 @@ int main(void)
         cmocka_unit_test(test_balance_mode),
         cmocka_unit_test(test_balance_fails_beyond_the_travel),
         cmocka_unit_test(test_mekf_without_references_and_through_a_gyro_outage),
+        cmocka_unit_test(test_executive_corners),
         cmocka_unit_test(test_gyro_bias_kept_across_resets),
         cmocka_unit_test(test_night_magnetometer_and_gravity),
         cmocka_unit_test(test_slew_profile),

@@ -328,9 +328,32 @@ static void test_prediction_overflow_refused(void **state)
     assert_memory_equal(&f, &before, sizeof(f));
 }
 
+/* an update that would carry the pitch past max_pitch_rad (near gimbal lock) is refused as SINGULAR
+ * and leaves the filter as it was */
+static void test_update_past_the_pitch_limit_refused(void **state)
+{
+    static adcs_ekf_euler_t f;
+    static adcs_ekf_euler_t before;
+    double p[6] = {1.0, 1.0, 1.0, 1e-6, 1e-6, 1e-6};
+    double nu[1];
+    double r[1] = {1e-6};
+    double h[6] = {0.0, 1.0, 0.0, 0.0, 0.0, 0.0};
+    (void)state;
+
+    assert_status(adcs_ekf_euler_init(&f, NULL), ADCS_OK);
+    assert_status(adcs_ekf_euler_start(&f, (adcs_euler321_t){0.0, f.config.max_pitch_rad - 0.01, 0.0},
+                                       adcs_vec3(0.0, 0.0, 0.0), p),
+                  ADCS_OK);
+    before = f;
+    nu[0] = 0.2; /* a measured pitch 0.2 rad above: the update lands beyond the limit */
+    assert_status(adcs_ekf_euler_update(&f, nu, r, h, 1U), ADCS_ERR_SINGULAR);
+    assert_memory_equal(&f, &before, sizeof(f));
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_update_past_the_pitch_limit_refused),
         cmocka_unit_test(test_prediction_overflow_refused),
         cmocka_unit_test(test_each_bad_argument_refused),
         cmocka_unit_test(test_every_config_bound_refused),
