@@ -1125,6 +1125,20 @@ static void test_balance_fails_beyond_the_travel(void **state)
     assert_true((out.health & ADCS_HEALTH_BALANCED) == 0U);
     assert_int_equal(out.balance_moves, 0U);
     assert_vec3_close(a.masses_B_mm, adcs_vec3(0.0, 0.0, 0.0), 0.0);
+    /* and one allowed move where the offset needs more (test_balance_mode takes at least 2): failed
+     * after it */
+    world_init(&w, adcs_vec3(20e-6, -10e-6, 30e-6), 41U);
+    adcs_config_defaults(&cfg);
+    cfg.balance.max_moves = 1U;
+    assert_status(adcs_init(&a, &cfg, NULL), ADCS_OK);
+    (void)loop_step(&w, &a, NULL);
+    c = mode_cmd(ADCS_MODE_BALANCE, 1U);
+    out = loop_step(&w, &a, &c);
+    for (k = 0; (k < 9000) && ((out.health & (ADCS_HEALTH_BALANCE_FAILED | ADCS_HEALTH_BALANCED)) == 0U); k++) {
+        out = loop_step(&w, &a, NULL);
+    }
+    assert_true((out.health & ADCS_HEALTH_BALANCE_FAILED) != 0U);
+    assert_int_equal(out.balance_moves, 1U);
 }
 
 /* one step of the loop with some sensors withheld */
@@ -1269,6 +1283,98 @@ static void test_executive_corners(void **state)
         }
         for (j = 0; j < 15; j++) {
             out = loop_step_without(&w, &a, k != 0, k == 0, true);
+        }
+        assert_true((out.health & ADCS_HEALTH_ESTIMATE_OK) != 0U);
+        assert_true(adcs_quat_angle_between(w.plant.q_BN, out.q_BN) < 1.0 * DEG);
+    }
+}
+
+/* one step of the loop with the accelerometer's and the gyro's validity given */
+static adcs_output_t loop_step_imu(world_t *w, adcs_t *adcs, bool gyro, bool accel)
+{
+    adcs_input_t in;
+    adcs_output_t out;
+
+    sense(w, &in);
+    in.gyro_valid = in.gyro_valid && gyro;
+    in.accel_valid = in.accel_valid && accel;
+    assert_status(adcs_step(adcs, &in, &out), ADCS_OK);
+    sim_plant_advance(&w->plant, out.wheel_torque_Nm, 0.1);
+    w->t_s += 0.1;
+    return out;
+}
+
+/*
+ * The estimator's corners in the closed loop: a date beyond the field model's years (2040: the IGRF
+ * refuses it) gives no reference, so no estimate and SAFE after safe_after_invalid_estimates; an
+ * estimator switch before the gyro-bias tracker has started; the conventional EKF with the
+ * accelerometer out at its steps; the MEKF through a gyro gap inside an estimator interval, with the
+ * magnetometer out, and with the accelerometer out, each keeping its estimate.
+ */
+static void test_estimator_corners(void **state)
+{
+    static adcs_t a;
+    adcs_config_t cfg;
+    adcs_command_t c;
+    adcs_output_t out;
+    world_t w;
+    int k;
+    int j;
+    (void)state;
+
+    /* 2040: no field model */
+    world_init(&w, adcs_vec3(0.0, 0.0, 0.0), 61U);
+    w.t_s += 16.0 * 365.25 * 86400.0;
+    assert_status(adcs_init(&a, NULL, NULL), ADCS_OK);
+    c = mode_cmd(ADCS_MODE_POINT, 1U);
+    (void)loop_step(&w, &a, &c);
+    for (k = 0; k < 200; k++) {
+        out = loop_step(&w, &a, NULL);
+    }
+    assert_true((out.health & ADCS_HEALTH_ESTIMATE_OK) == 0U);
+    for (k = 0; k < 150; k++) {
+        out = loop_step(&w, &a, NULL);
+    }
+    assert_int_equal(out.mode, ADCS_MODE_SAFE);
+
+    /* an estimator switch at the very start, before the tracker has anything */
+    world_init(&w, adcs_vec3(0.0, 0.0, 0.0), 62U);
+    assert_status(adcs_init(&a, NULL, NULL), ADCS_OK);
+    (void)memset(&c, 0, sizeof(c));
+    c.kind = ADCS_CMD_ESTIMATOR;
+    c.estimator = ADCS_EST_CONV_EKF;
+    out = loop_step(&w, &a, &c);
+    assert_int_equal(out.last_cmd_result, ADCS_CMD_ACCEPTED);
+    for (k = 0; k < 100; k++) {
+        out = loop_step(&w, &a, NULL);
+    }
+    assert_true((out.health & ADCS_HEALTH_ESTIMATE_OK) != 0U);
+
+    /* the conventional EKF (running from above) with the accelerometer out for 2.5 s */
+    for (k = 0; k < 25; k++) {
+        out = loop_step_imu(&w, &a, true, false);
+    }
+    assert_true((out.health & ADCS_HEALTH_ESTIMATE_OK) != 0U);
+    assert_true(adcs_quat_angle_between(w.plant.q_BN, out.q_BN) < 1.0 * DEG);
+
+    /* the MEKF: a gyro gap of 3 steps inside an interval, the magnetometer out, the accelerometer out */
+    for (j = 0; j < 3; j++) {
+        world_init(&w, adcs_vec3(0.0, 0.0, 0.0), 63U + (unsigned)j);
+        adcs_config_defaults(&cfg);
+        cfg.estimator = ADCS_EST_MEKF;
+        assert_status(adcs_init(&a, &cfg, NULL), ADCS_OK);
+        for (k = 0; k < 300; k++) {
+            out = loop_step(&w, &a, NULL);
+        }
+        assert_true((out.health & ADCS_HEALTH_ESTIMATE_OK) != 0U);
+        for (k = 0; k < 25; k++) {
+            if (j == 0) {
+                out = loop_step_imu(&w, &a, (k % 10) < 7, true); /* out for 3 of each 10 steps */
+            } else if (j == 1) {
+                out = loop_step_without(&w, &a, true, false, true);
+            } else {
+                out = loop_step_imu(&w, &a, true, false);
+            }
         }
         assert_true((out.health & ADCS_HEALTH_ESTIMATE_OK) != 0U);
         assert_true(adcs_quat_angle_between(w.plant.q_BN, out.q_BN) < 1.0 * DEG);
@@ -1675,6 +1781,7 @@ int main(void)
         cmocka_unit_test(test_balance_fails_beyond_the_travel),
         cmocka_unit_test(test_mekf_without_references_and_through_a_gyro_outage),
         cmocka_unit_test(test_executive_corners),
+        cmocka_unit_test(test_estimator_corners),
         cmocka_unit_test(test_gyro_bias_kept_across_resets),
         cmocka_unit_test(test_night_magnetometer_and_gravity),
         cmocka_unit_test(test_slew_profile),

@@ -280,6 +280,7 @@ static void test_update_refuses_a_filter_not_initialised(void **state)
     assert_status(adcs_ekf_svd_update(NULL, NULL, &z, &used), ADCS_ERR_NULL);
     assert_status(adcs_ekf_svd_update(&cold, NULL, &z, &used), ADCS_ERR_NOT_INIT);
     assert_true(adcs_ekf_svd_predict(&cold, z, z, 0.1) != ADCS_OK);
+    assert_status(adcs_ekf_svd_predict(NULL, z, z, 0.1), ADCS_ERR_NULL);
     {
         /* a Wahba result whose attitude or covariance is not finite */
         static adcs_ekf_svd_t f;
