@@ -1337,6 +1337,25 @@ static void test_estimator_corners(void **state)
     }
     assert_int_equal(out.mode, ADCS_MODE_SAFE);
 
+    /* at night, a Sun sensor that says valid (a lamp, a reflection): the model's Sun is below the
+     * horizon, the sample is not used, and the estimate is the field's and gravity's */
+    world_init(&w, adcs_vec3(0.0, 0.0, 0.0), 66U);
+    w.t_s += 12.0 * 3600.0;
+    assert_status(adcs_init(&a, NULL, NULL), ADCS_OK);
+    for (k = 0; k < 300; k++) {
+        adcs_input_t in;
+        sense(&w, &in);
+        in.sun_valid = true;
+        in.sun_B = adcs_vec3(0.0, 0.6, -0.8);
+        in.sun_t_s = in.t_s;
+        assert_status(adcs_step(&a, &in, &out), ADCS_OK);
+        sim_plant_advance(&w.plant, out.wheel_torque_Nm, 0.1);
+        w.t_s += 0.1;
+    }
+    assert_true((out.health & ADCS_HEALTH_ESTIMATE_OK) != 0U);
+    assert_true((out.health & ADCS_HEALTH_SUN_OK) != 0U); /* the sample is valid; the Sun is not up */
+    assert_true(adcs_quat_angle_between(w.plant.q_BN, out.q_BN) < 1.0 * DEG); /* a bogus Sun used would not be */
+
     /* an estimator switch at the very start, before the tracker has anything */
     world_init(&w, adcs_vec3(0.0, 0.0, 0.0), 62U);
     assert_status(adcs_init(&a, NULL, NULL), ADCS_OK);
@@ -1378,6 +1397,46 @@ static void test_estimator_corners(void **state)
         }
         assert_true((out.health & ADCS_HEALTH_ESTIMATE_OK) != 0U);
         assert_true(adcs_quat_angle_between(w.plant.q_BN, out.q_BN) < 1.0 * DEG);
+    }
+}
+
+/* STANDBY with the magnetometer's reading made to turn, or zero, through the calibration window:
+ * the rest test refuses it and the bias is not taken (the accelerometer alone at rest does not
+ * pass it) */
+static void test_gyro_calibration_refused_when_the_field_moves(void **state)
+{
+    static adcs_t a;
+    adcs_config_t cfg;
+    adcs_input_t in;
+    adcs_output_t out;
+    world_t w;
+    int k;
+    int j;
+    (void)state;
+
+    for (j = 0; j < 4; j++) {
+        world_init(&w, adcs_vec3(0.0, 0.0, 0.0), 71U + (unsigned)j);
+        w.plant.p.rest_s = 1e12;
+        adcs_config_defaults(&cfg);
+        assert_status(adcs_init(&a, &cfg, NULL), ADCS_OK);
+        for (k = 0; k < 120; k++) {
+            sense(&w, &in);
+            if (j == 0) { /* turned 0.1 rad about z over the window */
+                adcs_quat_t turn = adcs_quat_from_rotvec(adcs_vec3(0.0, 0.0, 1e-3 * (double)k));
+                in.mag_B_nT = adcs_mat3_mul_vec(adcs_quat_to_dcm(turn), in.mag_B_nT);
+            } else if ((j == 1) && (k < 5)) { /* zero at the window's start */
+                in.mag_B_nT = adcs_vec3(0.0, 0.0, 0.0);
+            } else if ((j == 2) && (k >= 95)) { /* zero at its end */
+                in.accel_B_mps2 = adcs_vec3(0.0, 0.0, 0.0);
+            } else {
+                /* as sensed */
+            }
+            assert_status(adcs_step(&a, &in, &out), ADCS_OK);
+            sim_plant_advance(&w.plant, out.wheel_torque_Nm, 0.1);
+            w.t_s += 0.1;
+        }
+        /* the control case (j = 3, the readings as sensed) is calibrated */
+        assert_int_equal((out.health & ADCS_HEALTH_GYRO_CALIBRATED) != 0U, j == 3);
     }
 }
 
@@ -1782,6 +1841,7 @@ int main(void)
         cmocka_unit_test(test_mekf_without_references_and_through_a_gyro_outage),
         cmocka_unit_test(test_executive_corners),
         cmocka_unit_test(test_estimator_corners),
+        cmocka_unit_test(test_gyro_calibration_refused_when_the_field_moves),
         cmocka_unit_test(test_gyro_bias_kept_across_resets),
         cmocka_unit_test(test_night_magnetometer_and_gravity),
         cmocka_unit_test(test_slew_profile),
