@@ -288,8 +288,7 @@ typedef struct {
 #define ADCS_HEALTH_GYRO_OK 0x01U        /**< gyro valid this step */
 #define ADCS_HEALTH_ACCEL_OK 0x02U       /**< accelerometer valid this step */
 #define ADCS_HEALTH_MAG_OK 0x04U         /**< magnetometer valid this step */
-#define ADCS_HEALTH_SUN_OK 0x08U         /**< Sun sensor sample valid this step (the estimator uses it only
-                                              while the model's Sun is above the horizon) */
+#define ADCS_HEALTH_SUN_OK 0x08U         /**< Sun sensor sample valid this step (used while the Sun is up) */
 #define ADCS_HEALTH_WHEELS_OK 0x10U      /**< tachometers valid this step */
 #define ADCS_HEALTH_ESTIMATE_OK 0x20U    /**< the estimator is started and finite */
 #define ADCS_HEALTH_SVD_DEGENERATE 0x40U /**< the last Wahba solution was refused by its gate */
