@@ -1337,6 +1337,31 @@ static void test_estimator_corners(void **state)
     }
     assert_int_equal(out.mode, ADCS_MODE_SAFE);
 
+    /* the clock re-based a day on (adcs_resync_time): the field is refreshed for the new day; and a
+     * day on again past the model's last year (2030.0): the refresh fails, no reference, no estimate */
+    world_init(&w, adcs_vec3(0.0, 0.0, 0.0), 67U);
+    w.t_s = (2462501.0 - ADCS_JD_J2000) * 86400.0; /* 2029-12-30 12:00 UTC; the model ends at 2030.0 */
+    assert_status(adcs_init(&a, NULL, NULL), ADCS_OK);
+    for (k = 0; k < 100; k++) {
+        out = loop_step(&w, &a, NULL);
+    }
+    assert_true((out.health & ADCS_HEALTH_ESTIMATE_OK) != 0U);
+    for (j = 0; j < 2; j++) {
+        double year_before = a.igrf_year;
+        w.t_s += 86400.0;
+        assert_status(adcs_resync_time(&a), ADCS_OK);
+        for (k = 0; k < 100; k++) {
+            out = loop_step(&w, &a, NULL);
+        }
+        if (j == 0) {
+            assert_true(a.igrf_year > year_before); /* refreshed for 2029-12-31 */
+            assert_true((out.health & ADCS_HEALTH_ESTIMATE_OK) != 0U);
+        } else {
+            assert_true(a.igrf_year < 0.0); /* 2030-01-01 12:00: beyond the model */
+            assert_true((out.health & ADCS_HEALTH_ESTIMATE_OK) == 0U);
+        }
+    }
+
     /* at night, a Sun sensor that says valid (a lamp, a reflection): the model's Sun is below the
      * horizon, the sample is not used, and the estimate is the field's and gravity's */
     world_init(&w, adcs_vec3(0.0, 0.0, 0.0), 66U);
