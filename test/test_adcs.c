@@ -96,24 +96,31 @@ static void sense(world_t *w, adcs_input_t *in)
     in->wheel_valid = true;
 }
 
-/** One 0.1 s step of the closed loop; returns the output. */
-static adcs_output_t loop_step(world_t *w, adcs_t *adcs, const adcs_command_t *cmd)
+/** One 0.1 s step of the closed loop on the input in (sensed, then changed by the caller). */
+static adcs_output_t step_on(world_t *w, adcs_t *adcs, const adcs_input_t *in)
 {
-    adcs_input_t in;
     adcs_output_t out;
 
-    sense(w, &in);
-    if (cmd != NULL) {
-        in.has_command = true;
-        in.command = *cmd;
-    }
-    assert_status(adcs_step(adcs, &in, &out), ADCS_OK);
+    assert_status(adcs_step(adcs, in, &out), ADCS_OK);
     if (out.masses_drive) {
         sim_plant_drive_masses(&w->plant, out.masses_target_B_mm); /* the motorised masses */
     }
     sim_plant_advance(&w->plant, out.wheel_torque_Nm, 0.1);
     w->t_s += 0.1;
     return out;
+}
+
+/** One 0.1 s step of the closed loop; returns the output. */
+static adcs_output_t loop_step(world_t *w, adcs_t *adcs, const adcs_command_t *cmd)
+{
+    adcs_input_t in;
+
+    sense(w, &in);
+    if (cmd != NULL) {
+        in.has_command = true;
+        in.command = *cmd;
+    }
+    return step_on(w, adcs, &in);
 }
 
 static adcs_command_t mode_cmd(adcs_mode_t m, uint32_t id)
@@ -1141,20 +1148,17 @@ static void test_balance_fails_beyond_the_travel(void **state)
     assert_int_equal(out.balance_moves, 1U);
 }
 
-/* one step of the loop with some sensors withheld */
-static adcs_output_t loop_step_without(world_t *w, adcs_t *adcs, bool gyro, bool mag, bool sun)
+/* one step of the loop with some sensors withheld (false: that sensor's sample invalid) */
+static adcs_output_t loop_step_with(world_t *w, adcs_t *adcs, bool gyro, bool accel, bool mag, bool sun)
 {
     adcs_input_t in;
-    adcs_output_t out;
 
     sense(w, &in);
     in.gyro_valid = in.gyro_valid && gyro;
+    in.accel_valid = in.accel_valid && accel;
     in.mag_valid = in.mag_valid && mag;
     in.sun_valid = in.sun_valid && sun;
-    assert_status(adcs_step(adcs, &in, &out), ADCS_OK);
-    sim_plant_advance(&w->plant, out.wheel_torque_Nm, 0.1);
-    w->t_s += 0.1;
-    return out;
+    return step_on(w, adcs, &in);
 }
 
 /* the MEKF with nothing to start from has no estimate (and says so); started, it carries the
@@ -1172,15 +1176,15 @@ static void test_mekf_without_references_and_through_a_gyro_outage(void **state)
     cfg.estimator = ADCS_EST_MEKF;
     assert_status(adcs_init(&a, &cfg, NULL), ADCS_OK);
     for (k = 0; k < 30; k++) {
-        out = loop_step_without(&w, &a, true, false, false);
+        out = loop_step_with(&w, &a, true, true, false, false);
     }
     assert_true((out.health & ADCS_HEALTH_ESTIMATE_OK) == 0U);
     for (k = 0; k < 300; k++) {
-        out = loop_step_without(&w, &a, true, true, true);
+        out = loop_step_with(&w, &a, true, true, true, true);
     }
     assert_true((out.health & ADCS_HEALTH_ESTIMATE_OK) != 0U);
     for (k = 0; k < 15; k++) { /* 1.5 s: not long enough for SAFE */
-        out = loop_step_without(&w, &a, false, true, true);
+        out = loop_step_with(&w, &a, false, true, true, true);
     }
     assert_true((out.health & ADCS_HEALTH_ESTIMATE_OK) != 0U);
     assert_true(adcs_quat_angle_between(w.plant.q_BN, out.q_BN) < 1.0 * DEG);
@@ -1229,7 +1233,7 @@ static void test_executive_corners(void **state)
     c = mode_cmd(ADCS_MODE_POINT, 1U);
     (void)loop_step(&w, &a, &c);
     for (k = 0; k < 30; k++) { /* the gyro out beyond safe_after_invalid_steps */
-        out = loop_step_without(&w, &a, false, true, true);
+        out = loop_step_with(&w, &a, false, true, true, true);
     }
     assert_int_equal(out.mode, ADCS_MODE_SAFE);
     for (k = 0; k < 300; k++) { /* 30 s with every sensor back: still SAFE */
@@ -1244,7 +1248,7 @@ static void test_executive_corners(void **state)
     world_init(&w, adcs_vec3(0.0, 0.0, 0.0), 53U);
     w.plant.omega_BN_B_radps = adcs_vec3(0.0, 0.0, 0.02);
     assert_status(adcs_init(&a, NULL, NULL), ADCS_OK);
-    (void)loop_step_without(&w, &a, true, false, false);
+    (void)loop_step_with(&w, &a, true, true, false, false);
     c = mode_cmd(ADCS_MODE_POINT, 1U);
     {
         adcs_input_t in;
@@ -1253,12 +1257,10 @@ static void test_executive_corners(void **state)
         in.sun_valid = false;
         in.has_command = true;
         in.command = c;
-        assert_status(adcs_step(&a, &in, &out), ADCS_OK);
-        sim_plant_advance(&w.plant, out.wheel_torque_Nm, 0.1);
-        w.t_s += 0.1;
+        out = step_on(&w, &a, &in);
     }
     for (k = 0; k < 200; k++) {
-        out = loop_step_without(&w, &a, true, false, false);
+        out = loop_step_with(&w, &a, true, true, false, false);
     }
     print_message("POINT without an estimate: |w| %.5f rad/s after 20 s (from 0.02)\n",
                   adcs_vec3_norm(w.plant.omega_BN_B_radps));
@@ -1266,7 +1268,7 @@ static void test_executive_corners(void **state)
     assert_true((out.health & ADCS_HEALTH_ESTIMATE_OK) == 0U);
     assert_true(adcs_vec3_norm(w.plant.omega_BN_B_radps) < 0.004); /* damped (it was not: 0.026 after 30 s) */
     for (k = 0; k < 150; k++) { /* 30 estimator steps without a measurement: SAFE, still damping */
-        out = loop_step_without(&w, &a, true, false, false);
+        out = loop_step_with(&w, &a, true, true, false, false);
     }
     assert_int_equal(out.mode, ADCS_MODE_SAFE);
     assert_true(adcs_vec3_norm(w.plant.omega_BN_B_radps) < 0.001);
@@ -1282,26 +1284,11 @@ static void test_executive_corners(void **state)
             out = loop_step(&w, &a, NULL);
         }
         for (j = 0; j < 15; j++) {
-            out = loop_step_without(&w, &a, k != 0, k == 0, true);
+            out = loop_step_with(&w, &a, k != 0, true, k == 0, true);
         }
         assert_true((out.health & ADCS_HEALTH_ESTIMATE_OK) != 0U);
         assert_true(adcs_quat_angle_between(w.plant.q_BN, out.q_BN) < 1.0 * DEG);
     }
-}
-
-/* one step of the loop with the accelerometer's and the gyro's validity given */
-static adcs_output_t loop_step_imu(world_t *w, adcs_t *adcs, bool gyro, bool accel)
-{
-    adcs_input_t in;
-    adcs_output_t out;
-
-    sense(w, &in);
-    in.gyro_valid = in.gyro_valid && gyro;
-    in.accel_valid = in.accel_valid && accel;
-    assert_status(adcs_step(adcs, &in, &out), ADCS_OK);
-    sim_plant_advance(&w->plant, out.wheel_torque_Nm, 0.1);
-    w->t_s += 0.1;
-    return out;
 }
 
 /*
@@ -1373,9 +1360,7 @@ static void test_estimator_corners(void **state)
         in.sun_valid = true;
         in.sun_B = adcs_vec3(0.0, 0.6, -0.8);
         in.sun_t_s = in.t_s;
-        assert_status(adcs_step(&a, &in, &out), ADCS_OK);
-        sim_plant_advance(&w.plant, out.wheel_torque_Nm, 0.1);
-        w.t_s += 0.1;
+        out = step_on(&w, &a, &in);
     }
     assert_true((out.health & ADCS_HEALTH_ESTIMATE_OK) != 0U);
     assert_true((out.health & ADCS_HEALTH_SUN_OK) != 0U); /* the sample is valid; the Sun is not up */
@@ -1396,7 +1381,7 @@ static void test_estimator_corners(void **state)
 
     /* the conventional EKF (running from above) with the accelerometer out for 2.5 s */
     for (k = 0; k < 25; k++) {
-        out = loop_step_imu(&w, &a, true, false);
+        out = loop_step_with(&w, &a, true, false, true, true);
     }
     assert_true((out.health & ADCS_HEALTH_ESTIMATE_OK) != 0U);
     assert_true(adcs_quat_angle_between(w.plant.q_BN, out.q_BN) < 1.0 * DEG);
@@ -1413,11 +1398,11 @@ static void test_estimator_corners(void **state)
         assert_true((out.health & ADCS_HEALTH_ESTIMATE_OK) != 0U);
         for (k = 0; k < 25; k++) {
             if (j == 0) {
-                out = loop_step_imu(&w, &a, (k % 10) < 7, true); /* out for 3 of each 10 steps */
+                out = loop_step_with(&w, &a, (k % 10) < 7, true, true, true); /* out for 3 of each 10 steps */
             } else if (j == 1) {
-                out = loop_step_without(&w, &a, true, false, true);
+                out = loop_step_with(&w, &a, true, true, false, true);
             } else {
-                out = loop_step_imu(&w, &a, true, false);
+                out = loop_step_with(&w, &a, true, false, true, true);
             }
         }
         assert_true((out.health & ADCS_HEALTH_ESTIMATE_OK) != 0U);
@@ -1456,9 +1441,7 @@ static void test_gyro_calibration_refused_when_the_field_moves(void **state)
             } else {
                 /* as sensed */
             }
-            assert_status(adcs_step(&a, &in, &out), ADCS_OK);
-            sim_plant_advance(&w.plant, out.wheel_torque_Nm, 0.1);
-            w.t_s += 0.1;
+            out = step_on(&w, &a, &in);
         }
         /* the control case (j = 3, the readings as sensed) is calibrated */
         assert_int_equal((out.health & ADCS_HEALTH_GYRO_CALIBRATED) != 0U, j == 3);
