@@ -1146,6 +1146,31 @@ static void test_balance_fails_beyond_the_travel(void **state)
     }
     assert_true((out.health & ADCS_HEALTH_BALANCE_FAILED) != 0U);
     assert_int_equal(out.balance_moves, 1U);
+    /* a held attitude error beyond max_error_rad (1e-5 rad here) once level: failed, nothing moved */
+    world_init(&w, adcs_vec3(20e-6, -10e-6, 30e-6), 42U);
+    adcs_config_defaults(&cfg);
+    cfg.balance.max_error_rad = 1e-5;
+    assert_status(adcs_init(&a, &cfg, NULL), ADCS_OK);
+    (void)loop_step(&w, &a, NULL);
+    c = mode_cmd(ADCS_MODE_BALANCE, 1U);
+    out = loop_step(&w, &a, &c);
+    for (k = 0; (k < 3000) && ((out.health & ADCS_HEALTH_BALANCE_FAILED) == 0U); k++) {
+        out = loop_step(&w, &a, NULL);
+    }
+    assert_true((out.health & ADCS_HEALTH_BALANCE_FAILED) != 0U);
+    assert_int_equal(out.balance_moves, 0U);
+    /* BALANCE with no estimate (no field model in 2040): it waits, nothing moved, no failure */
+    world_init(&w, adcs_vec3(20e-6, -10e-6, 30e-6), 44U);
+    w.t_s += 16.0 * 365.25 * 86400.0;
+    assert_status(adcs_init(&a, NULL, NULL), ADCS_OK);
+    c = mode_cmd(ADCS_MODE_BALANCE, 1U);
+    out = loop_step(&w, &a, &c);
+    for (k = 0; k < 100; k++) {
+        out = loop_step(&w, &a, NULL);
+    }
+    assert_int_equal(out.mode, ADCS_MODE_BALANCE);
+    assert_true((out.health & (ADCS_HEALTH_BALANCE_FAILED | ADCS_HEALTH_ESTIMATE_OK)) == 0U);
+    assert_int_equal(out.balance_moves, 0U);
 }
 
 /* one step of the loop with some sensors withheld (false: that sensor's sample invalid) */
