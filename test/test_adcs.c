@@ -1391,6 +1391,69 @@ static void test_estimator_corners(void **state)
     assert_true((out.health & ADCS_HEALTH_SUN_OK) != 0U); /* the sample is valid; the Sun is not up */
     assert_true(adcs_quat_angle_between(w.plant.q_BN, out.q_BN) < 1.0 * DEG); /* a bogus Sun used would not be */
 
+    /* no field model (2040), so the gyro-bias tracker never starts: an estimator switch then resets
+     * without a tracker to keep, and the executive goes on without an estimate */
+    world_init(&w, adcs_vec3(0.0, 0.0, 0.0), 68U);
+    w.t_s += 16.0 * 365.25 * 86400.0;
+    assert_status(adcs_init(&a, NULL, NULL), ADCS_OK);
+    for (k = 0; k < 30; k++) {
+        out = loop_step(&w, &a, NULL);
+    }
+    assert_false(a.mekf.started);
+    (void)memset(&c, 0, sizeof(c));
+    c.kind = ADCS_CMD_ESTIMATOR;
+    c.estimator = ADCS_EST_CONV_EKF;
+    out = loop_step(&w, &a, &c);
+    assert_int_equal(out.last_cmd_result, ADCS_CMD_ACCEPTED);
+    assert_true((out.health & ADCS_HEALTH_ESTIMATE_OK) == 0U);
+
+    /* the sample stamps: a NaN stamp, a refused stamp seen again, and two refused stamps of
+     * different offsets (the resync's run starts again): each sample refused and counted, nothing
+     * learnt, and the stream goes on */
+    world_init(&w, adcs_vec3(0.0, 0.0, 0.0), 69U);
+    assert_status(adcs_init(&a, NULL, NULL), ADCS_OK);
+    for (k = 0; k < 50; k++) {
+        out = loop_step(&w, &a, NULL);
+    }
+    {
+        const double offsets[4] = {NAN, 3600.0, 3600.0, 7200.0};
+        uint32_t refused = out.counters.mag;
+        for (k = 0; k < 4; k++) {
+            adcs_input_t in;
+            sense(&w, &in);
+            in.mag_t_s = (k == 2) ? in.mag_t_s : (in.t_s + offsets[k]);
+            if (k == 2) {
+                in.mag_t_s = w.t_s - 0.1 + 3600.0; /* the same stamp as the one before */
+            }
+            out = step_on(&w, &a, &in);
+        }
+        assert_int_equal(out.counters.mag, refused + 4U);
+        assert_int_equal(out.counters.stamp_resyncs, 0U);
+        out = loop_step(&w, &a, NULL);
+        assert_true((out.health & ADCS_HEALTH_MAG_OK) != 0U);
+    }
+
+    /* the MEKF at night with gravity gone and every magnetometer sample refused by its gate (20,000 nT
+     * added): no Wahba solution to restart from, and the count of refused samples saturates at 255
+     * (it does not wrap to 0, which would read as "accepted again") */
+    world_init(&w, adcs_vec3(0.0, 0.0, 0.0), 70U);
+    w.t_s += 12.0 * 3600.0;
+    adcs_config_defaults(&cfg);
+    cfg.estimator = ADCS_EST_MEKF;
+    assert_status(adcs_init(&a, &cfg, NULL), ADCS_OK);
+    for (k = 0; k < 600; k++) {
+        out = loop_step(&w, &a, NULL);
+    }
+    assert_true(a.mekf.started);
+    for (k = 0; k < 2700; k++) {
+        adcs_input_t in;
+        sense(&w, &in);
+        in.accel_valid = false;
+        in.mag_B_nT.v[0] += 20000.0;
+        out = step_on(&w, &a, &in);
+    }
+    assert_int_equal(a.mag_refused_run, 255U);
+
     /* an estimator switch at the very start, before the tracker has anything */
     world_init(&w, adcs_vec3(0.0, 0.0, 0.0), 62U);
     assert_status(adcs_init(&a, NULL, NULL), ADCS_OK);
