@@ -118,8 +118,8 @@ static void on_telemetry(const lcm_recv_buf_t *rbuf, const char *channel, void *
     adcs_telemetry_t m;
 
     (void)channel;
-    if ((adcs_telemetry_t_decode(rbuf->data, 0, (int)rbuf->data_size, &m) != (int)rbuf->data_size) ||
-        !sim_link_opens(rbuf->data, rbuf->data_size, w->key)) {
+    if (!sim_link_whole_and_signed(adcs_telemetry_t_decode(rbuf->data, 0, (int)rbuf->data_size, &m), rbuf->data,
+                                   rbuf->data_size, w->key)) {
         w->unverified++;
         return;
     }

@@ -155,6 +155,21 @@ bool sim_link_opens(const uint8_t *buf, size_t len, const uint8_t key[SIM_LINK_K
     return crypto_verify_32(tag, &buf[len - SIM_LINK_TAG_BYTES]) == 0;
 }
 
+bool sim_link_whole_and_signed(int decoded, const void *buf, size_t len, const uint8_t key[SIM_LINK_KEY_BYTES])
+{
+    return (decoded >= 0) && ((size_t)decoded == len) && sim_link_opens(buf, len, key);
+}
+
+/* seal an encoding of len bytes (< 0: it did not encode) and copy its tag into tag_out; 0, or -1 */
+static int seal_into(uint8_t *buf, int len, const uint8_t key[SIM_LINK_KEY_BYTES], uint8_t *tag_out)
+{
+    if ((len < 0) || (sim_link_seal(buf, (size_t)len, key) != 0)) {
+        return -1;
+    }
+    (void)memcpy(tag_out, &buf[(size_t)len - SIM_LINK_TAG_BYTES], SIM_LINK_TAG_BYTES);
+    return 0;
+}
+
 int64_t sim_link_new_session(void)
 {
     uint64_t r = 0U;
@@ -179,13 +194,8 @@ static int cmd_encoding(const adcs_ground_cmd_t *msg, uint8_t *buf)
 int sim_link_sign(adcs_ground_cmd_t *msg, const uint8_t key[SIM_LINK_KEY_BYTES])
 {
     uint8_t buf[SIM_LINK_MSG_MAX];
-    int len = cmd_encoding(msg, buf);
 
-    if ((len < 0) || (sim_link_seal(buf, (size_t)len, key) != 0)) {
-        return -1;
-    }
-    (void)memcpy(msg->tag, &buf[(size_t)len - SIM_LINK_TAG_BYTES], SIM_LINK_TAG_BYTES);
-    return 0;
+    return seal_into(buf, cmd_encoding(msg, buf), key, msg->tag);
 }
 
 void sim_link_init(sim_link_t *gate, const uint8_t key[SIM_LINK_KEY_BYTES])
@@ -293,13 +303,8 @@ static int ack_encoding(const adcs_cmd_ack_t *msg, uint8_t *buf)
 int sim_link_sign_ack(adcs_cmd_ack_t *msg, const uint8_t key[SIM_LINK_KEY_BYTES])
 {
     uint8_t buf[SIM_LINK_MSG_MAX];
-    int len = ack_encoding(msg, buf);
 
-    if ((len < 0) || (sim_link_seal(buf, (size_t)len, key) != 0)) {
-        return -1;
-    }
-    (void)memcpy(msg->tag, &buf[(size_t)len - SIM_LINK_TAG_BYTES], SIM_LINK_TAG_BYTES);
-    return 0;
+    return seal_into(buf, ack_encoding(msg, buf), key, msg->tag);
 }
 
 bool sim_link_ack_verifies(const adcs_cmd_ack_t *msg, const uint8_t key[SIM_LINK_KEY_BYTES])

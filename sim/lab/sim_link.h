@@ -105,6 +105,12 @@ int sim_link_seal(uint8_t *buf, size_t len, const uint8_t key[SIM_LINK_KEY_BYTES
 /** @return whether the tag that ends the encoding buf[0, len) verifies under key (buf untouched) */
 bool sim_link_opens(const uint8_t *buf, size_t len, const uint8_t key[SIM_LINK_KEY_BYTES]);
 
+/**
+ * @brief What a node takes from the wire: a message its decoder read whole (decoded, the decoder's
+ *        result, equal to len: no trailing bytes after the tag) whose tag verifies under key.
+ */
+bool sim_link_whole_and_signed(int decoded, const void *buf, size_t len, const uint8_t key[SIM_LINK_KEY_BYTES]);
+
 /** @return a fresh session number, uniformly random in [1, INT64_MAX] (libsodium's generator) */
 int64_t sim_link_new_session(void);
 

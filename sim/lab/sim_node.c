@@ -194,6 +194,18 @@ static void obc_admit(sim_obc_node_t *n, int64_t table_session)
     n->last_sample_wall_s = sim_node_now_s(); /* the idle clock starts (a command may admit the run) */
 }
 
+/* a signed message that presents the session announced now (and a table run's own, > 0) admits that
+ * run, as a sample or a command; whether it did */
+static bool obc_admits(sim_obc_node_t *n, int64_t table_session, int64_t obc_session)
+{
+    bool admits = (table_session > 0) && (obc_session == n->obc_session);
+
+    if (admits) {
+        obc_admit(n, table_session);
+    }
+    return admits;
+}
+
 /* no table: serve no run until a new one is admitted */
 static void obc_idle(sim_obc_node_t *n)
 {
@@ -220,13 +232,11 @@ static void on_sample(const lcm_recv_buf_t *rbuf, const char *channel, void *use
         sim_link_add(&n->link.samples_bad_tag, 1);
         return;
     }
-    if ((n->run_table_session == 0) || (msg.table_session != n->run_table_session) ||
-        (msg.obc_session != n->run_obc_session)) {
-        if ((msg.obc_session != n->obc_session) || (msg.table_session <= 0)) {
-            sim_link_add(&n->link.samples_session, 1); /* recorded in another run or boot, or not admitted */
-            return;
-        }
-        obc_admit(n, msg.table_session);
+    if (((n->run_table_session == 0) || (msg.table_session != n->run_table_session) ||
+         (msg.obc_session != n->run_obc_session)) &&
+        !obc_admits(n, msg.table_session, msg.obc_session)) {
+        sim_link_add(&n->link.samples_session, 1); /* recorded in another run or boot, or not admitted */
+        return;
     }
     n->last_sample_wall_s = sim_node_now_s();
     if ((msg.seq < 0) || (n->started && (msg.seq <= n->last_seq))) {
@@ -262,10 +272,8 @@ static void on_command(const lcm_recv_buf_t *rbuf, const char *channel, void *us
         return;
     }
     r = sim_link_check(&n->gate, &msg);
-    if ((r == SIM_LINK_SESSION) && (msg.session > 0) && (msg.obc_session == n->obc_session)) {
-        /* signed, and presenting the session announced now: a new run's first command (the table
-         * sends a step's command before its sample) admits the run as its first sample would */
-        obc_admit(n, msg.session);
+    if ((r == SIM_LINK_SESSION) && obc_admits(n, msg.session, msg.obc_session)) {
+        /* a new run's first command (the table sends a step's command before its sample) */
         r = sim_link_check(&n->gate, &msg);
     }
     if ((r == SIM_LINK_PASSED) && n->pending) {
@@ -416,7 +424,7 @@ static bool table_takes(table_node_t *t, const lcm_recv_buf_t *rbuf, int n, int6
 {
     bool ok = false;
 
-    if ((n != (int)rbuf->data_size) || !sim_link_opens(rbuf->data, rbuf->data_size, t->key)) {
+    if (!sim_link_whole_and_signed(n, rbuf->data, rbuf->data_size, t->key)) {
         t->stats->refused_unverified++;
     } else if (table_session != t->session) {
         t->stats->refused_session++;
@@ -457,8 +465,7 @@ static void on_telemetry(const lcm_recv_buf_t *rbuf, const char *channel, void *
     (void)channel;
     if (!t->sampling) {
         /* before the first sample: any signed announcement gives the OBC's session */
-        if ((n == (int)rbuf->data_size) && sim_link_opens(rbuf->data, rbuf->data_size, t->key) &&
-            (m.obc_session > 0)) {
+        if (sim_link_whole_and_signed(n, rbuf->data, rbuf->data_size, t->key) && (m.obc_session > 0)) {
             t->obc_session = m.obc_session;
             t->obc_seen = true;
         }
