@@ -1106,6 +1106,98 @@ static void test_balance_mode(void **state)
     assert_true(acos(fmin(1.0, adcs_quat_to_dcm(out.q_target_RN).m[2][2])) < 1e-7); /* level (acos near 1: 1e-8 of rounding) */
 }
 
+/*
+ * BALANCE on a table balanced about its vertical whose masses the ground has lowered by hand by 22.6 mm
+ * (told with MASSES_MOVED): the CoM is 100 um above the rotation centre, an inverted pendulum 3.6
+ * times stiffer than the PD's K_p, and the executive knows it from the move. The level hold's decision
+ * moves the vertical offset first (rolled, the table would not hold), with nothing horizontal to
+ * move, and balancing goes on to BALANCED within 1 um.
+ */
+static void test_balance_top_heavy_moves_the_vertical_first(void **state)
+{
+    static adcs_t a;
+    const adcs_vec3_t lowered_mm = {{0.0, 0.0, -22.61}}; /* -100 um x 22.61 kg / 0.1 kg */
+    adcs_command_t c;
+    adcs_output_t out;
+    world_t w;
+    int k;
+    bool first_seen = false;
+    adcs_vec3_t first_mm = adcs_vec3(0.0, 0.0, 0.0);
+    (void)state;
+    world_init(&w, adcs_vec3(0.0, 0.0, 0.0), 45U);
+    w.plant.p.gravity_torque = true; /* (the ideal table has none at a zero offset) */
+    assert_status(adcs_init(&a, NULL, NULL), ADCS_OK);
+    (void)loop_step(&w, &a, NULL);
+    sim_plant_move_balance(&w.plant, lowered_mm);
+    (void)memset(&c, 0, sizeof(c));
+    c.kind = ADCS_CMD_MASSES_MOVED;
+    c.masses_moved_mm = lowered_mm;
+    c.id = 1U;
+    out = loop_step(&w, &a, &c);
+    assert_int_equal(out.last_cmd_result, ADCS_CMD_ACCEPTED);
+    assert_true(fabs((sim_plant_r_cm_B_m(&w.plant).v[2] * 1e6) + 100.0) < 0.01);
+    c = mode_cmd(ADCS_MODE_BALANCE, 2U);
+    out = loop_step(&w, &a, &c);
+    assert_int_equal(out.mode, ADCS_MODE_BALANCE);
+    for (k = 0; (k < 9000) && ((out.health & (ADCS_HEALTH_BALANCED | ADCS_HEALTH_BALANCE_FAILED)) == 0U); k++) {
+        out = loop_step(&w, &a, NULL);
+        if (!first_seen && (out.balance_moves == 1U)) {
+            first_seen = true;
+            first_mm = adcs_vec3_sub(out.masses_target_B_mm, lowered_mm);
+        }
+    }
+    print_message("BALANCE from (0, 0, -100) um: first move (%.4f, %.4f, %.4f) mm, balanced after %.1f s, %u moves, "
+                  "residual %.3f um\n",
+                  first_mm.v[0], first_mm.v[1], first_mm.v[2], 0.1 * k, out.balance_moves,
+                  adcs_vec3_norm(sim_plant_r_cm_B_m(&w.plant)) * 1e6);
+    assert_true(first_seen);
+    assert_true(first_mm.v[2] > 10.0); /* up, most of the way */
+    assert_true(fabs(first_mm.v[2]) > (100.0 * fmax(fabs(first_mm.v[0]), fabs(first_mm.v[1]))));
+    assert_true((out.health & ADCS_HEALTH_BALANCED) != 0U);
+    assert_true((adcs_vec3_norm(sim_plant_r_cm_B_m(&w.plant)) * 1e6) <= 1.0);
+}
+
+/*
+ * A target commanded during BALANCE's level hold (3 deg of roll): the set point turns toward it from
+ * rest (the hold waits while it slews, and holds there), and balancing still ends BALANCED within 1 um,
+ * level again.
+ */
+static void test_balance_through_a_commanded_target(void **state)
+{
+    static adcs_t a;
+    adcs_command_t c;
+    adcs_output_t out;
+    world_t w;
+    adcs_quat_t q_ground;
+    int k;
+    (void)state;
+    world_init(&w, adcs_vec3(20e-6, -10e-6, 30e-6), 41U);
+    assert_status(adcs_init(&a, NULL, NULL), ADCS_OK);
+    (void)loop_step(&w, &a, NULL);
+    c = mode_cmd(ADCS_MODE_BALANCE, 1U);
+    out = loop_step(&w, &a, &c);
+    for (k = 0; k < 30; k++) {
+        out = loop_step(&w, &a, NULL);
+    }
+    c = target_cmd(3.0 * DEG, 0.0, adcs_quat_to_euler321(out.q_BN).yaw_rad, 2U);
+    out = loop_step(&w, &a, &c);
+    assert_int_equal(out.last_cmd_result, ADCS_CMD_ACCEPTED);
+    assert_int_equal(out.mode, ADCS_MODE_BALANCE);
+    q_ground = out.q_target_RN;
+    assert_true(fabs(adcs_quat_to_euler321(q_ground).roll_rad - (3.0 * DEG)) < 1e-9);
+    for (k = 0; k < 200; k++) {
+        out = loop_step(&w, &a, NULL);
+    }
+    assert_int_equal(out.mode, ADCS_MODE_BALANCE);
+    assert_true(adcs_quat_angle_between(w.plant.q_BN, q_ground) < 0.5 * DEG);
+    for (k = 0; (k < 9000) && ((out.health & (ADCS_HEALTH_BALANCED | ADCS_HEALTH_BALANCE_FAILED)) == 0U); k++) {
+        out = loop_step(&w, &a, NULL);
+    }
+    assert_true((out.health & ADCS_HEALTH_BALANCED) != 0U);
+    assert_true((adcs_vec3_norm(sim_plant_r_cm_B_m(&w.plant)) * 1e6) <= 1.0);
+    assert_true(acos(fmin(1.0, adcs_quat_to_dcm(out.q_target_RN).m[2][2])) < 1e-7);
+}
+
 /* BALANCE whose move would pass the masses' travel (1 mm here) fails, says so in health, and moves
  * nothing: the masses stay where they were */
 static void test_balance_fails_beyond_the_travel(void **state)
@@ -1344,6 +1436,16 @@ static void test_estimator_corners(void **state)
         out = loop_step(&w, &a, NULL);
     }
     assert_true((out.health & ADCS_HEALTH_ESTIMATE_OK) == 0U);
+    /* POINT without an estimate damps the rate on the gyro; with the gyro's sample invalid there is
+     * no rate to damp: no torque */
+    w.plant.omega_BN_B_radps = adcs_vec3(0.0, 0.0, 0.01);
+    out = loop_step(&w, &a, NULL);
+    assert_int_equal(out.mode, ADCS_MODE_POINT);
+    assert_true(out.torque_B_Nm.v[2] < 0.0);
+    out = loop_step_with(&w, &a, false, true, true, true);
+    assert_int_equal(out.mode, ADCS_MODE_POINT);
+    assert_true((out.health & ADCS_HEALTH_GYRO_OK) == 0U);
+    assert_vec3_close(out.torque_B_Nm, adcs_vec3(0.0, 0.0, 0.0), 0.0);
     for (k = 0; k < 150; k++) {
         out = loop_step(&w, &a, NULL);
     }
@@ -1406,6 +1508,34 @@ static void test_estimator_corners(void **state)
     out = loop_step(&w, &a, &c);
     assert_int_equal(out.last_cmd_result, ADCS_CMD_ACCEPTED);
     assert_true((out.health & ADCS_HEALTH_ESTIMATE_OK) == 0U);
+    /* a Sun sensor reporting the field's direction (a reflection, a swapped cable) with a noiseless
+     * magnetometer whose bias is known (no bias to learn): the Wahba pair is parallel, the gate refuses
+     * it and says so in health, the filter carries on by the gyro, and the next sound pair clears it */
+    world_init(&w, adcs_vec3(0.0, 0.0, 0.0), 70U);
+    adcs_config_defaults(&cfg);
+    cfg.biaskf.p0_nT2 = 1e-6;
+    cfg.biaskf.q_ub_nT2_per_s2 = 0.0;
+    assert_status(adcs_init(&a, &cfg, NULL), ADCS_OK);
+    for (k = 0; k < 50; k++) {
+        out = loop_step(&w, &a, NULL);
+    }
+    assert_true((out.health & (ADCS_HEALTH_ESTIMATE_OK | ADCS_HEALTH_SUN_OK)) ==
+                (ADCS_HEALTH_ESTIMATE_OK | ADCS_HEALTH_SUN_OK));
+    assert_true((out.health & ADCS_HEALTH_SVD_DEGENERATE) == 0U);
+    for (k = 0; k < 20; k++) { /* two estimator intervals (1 s) of them */
+        adcs_input_t in;
+        adcs_vec3_t field_B = adcs_mat3_mul_vec(adcs_quat_to_dcm(w.plant.q_BN), w.mag_N_nT);
+        sense(&w, &in);
+        in.mag_B_nT = field_B;
+        in.sun_B = adcs_vec3_scale(field_B, 1.0 / adcs_vec3_norm(field_B));
+        out = step_on(&w, &a, &in);
+    }
+    assert_true((out.health & ADCS_HEALTH_SVD_DEGENERATE) != 0U);
+    assert_true((out.health & ADCS_HEALTH_ESTIMATE_OK) != 0U);
+    for (k = 0; k < 10; k++) {
+        out = loop_step(&w, &a, NULL);
+    }
+    assert_true((out.health & ADCS_HEALTH_SVD_DEGENERATE) == 0U);
 
     /* the sample stamps: a NaN stamp, a refused stamp seen again, and two refused stamps of
      * different offsets (the resync's run starts again): each sample refused and counted, nothing
@@ -1586,6 +1716,38 @@ static void test_gyro_bias_kept_across_resets(void **state)
     out = loop_step(&w, &a, &c);
     assert_int_equal(out.counters.estimator_resets, 3U);
     assert_true(adcs_vec3_norm(out.gyro_bias_B_radps) == 0.0);
+    /* a tracker whose state is no longer finite (a memory upset: its attitude, its bias or its
+     * covariance) is not kept: at the switch it starts again from zero bias, and the estimate goes on */
+    for (int which = 0; which < 3; which++) {
+        world_init(&w, adcs_vec3(0.0, 0.0, 0.0), 11U);
+        w.gyro_bias_radps = bias;
+        assert_status(adcs_init(&a, &cfg, NULL), ADCS_OK);
+        c = mode_cmd(ADCS_MODE_POINT, 1U);
+        out = loop_step(&w, &a, &c);
+        for (k = 0; k < 900; k++) {
+            out = loop_step(&w, &a, NULL);
+        }
+        assert_true(adcs_vec3_norm(adcs_vec3_sub(out.gyro_bias_B_radps, bias)) < 5e-5);
+        if (which == 0) {
+            a.mekf.q_BN.q[1] = NAN;
+        } else if (which == 1) {
+            a.mekf.bias_gyro_radps.v[2] = INFINITY;
+        } else {
+            a.mekf.P_upper[ADCS_MEKF_NP - 1U] = NAN;
+        }
+        c.kind = ADCS_CMD_ESTIMATOR;
+        c.id = 2U;
+        c.estimator = ADCS_EST_CONV_EKF;
+        out = loop_step(&w, &a, &c);
+        assert_int_equal(out.last_cmd_result, ADCS_CMD_ACCEPTED);
+        assert_true(adcs_vec3_norm(out.gyro_bias_B_radps) == 0.0);
+        for (k = 0; k < 100; k++) {
+            out = loop_step(&w, &a, NULL);
+        }
+        assert_true(adcs_array_isfinite(a.mekf.P_upper, ADCS_MEKF_NP));
+        assert_true((out.health & ADCS_HEALTH_ESTIMATE_OK) != 0U);
+        assert_true(adcs_quat_angle_between(w.plant.q_BN, out.q_BN) < 1.0 * DEG);
+    }
 }
 
 /*
@@ -1933,6 +2095,8 @@ int main(void)
         cmocka_unit_test(test_gyro_bias_learnt_in_the_loop),
         cmocka_unit_test(test_gyro_turn_on_calibration),
         cmocka_unit_test(test_balance_mode),
+        cmocka_unit_test(test_balance_top_heavy_moves_the_vertical_first),
+        cmocka_unit_test(test_balance_through_a_commanded_target),
         cmocka_unit_test(test_balance_fails_beyond_the_travel),
         cmocka_unit_test(test_mekf_without_references_and_through_a_gyro_outage),
         cmocka_unit_test(test_executive_corners),
