@@ -240,7 +240,7 @@ fuzz: $(FUZZERS:%=$(BUILD)/fuzz/%)
 
 # ---- install, API reference ---------------------------------------------------
 
-VERSION ?= 0.1.0
+VERSION ?= $(shell sed -n 's/^\#define ADCS_VERSION "\(.*\)"/\1/p' inc/adcs/adcs.h)
 PREFIX  ?= /usr/local
 DESTDIR ?=
 INSTALL_ROOT := $(DESTDIR)$(PREFIX)
@@ -271,6 +271,11 @@ doc:
 	@mkdir -p $(BUILD)/doc
 	doxygen doc/Doxyfile
 
+# every path into the tree that the docs and the source comments name, and every relative link, exists
+.PHONY: links
+links:
+	@$(PYTHON) tools/check_links.py
+
 # ---- reports ------------------------------------------------------------------
 
 .PHONY: bench size sim
@@ -286,8 +291,10 @@ bench: $(BUILD)/bin/adcs-bench $(BUILD)/bin/adcs-sim $(LCM_PROGS:%=$(BUILD)/bin/
 	    doc/performance.md $(BUILD)/bench/lcm.log
 
 # the simulator's scenario suite: CSV logs, summaries, plots and a table under out/
-sim: $(BUILD)/bin/adcs-sim
-	@tools/deps.sh
+# (what is missing installed first; then every program the README uses after make sim, then the scenarios)
+sim:
+	@sh tools/deps.sh
+	@$(MAKE) -s $(HOST_PROGS:%=$(BUILD)/bin/%) $(LCM_PROGS:%=$(BUILD)/bin/%)
 	@tools/sim_suite.sh $(BUILD) out
 
 size: cross
@@ -365,6 +372,7 @@ help:
 	@echo "                 (/usr/local) under DESTDIR"
 	@echo "make uninstall   remove exactly what make install wrote"
 	@echo "make doc         the API reference (doxygen) in build/doc/html; warnings are errors"
+	@echo "make links       every path the docs and source comments name, and every relative link, exists"
 	@echo "make soak        the soak test for 24 simulated hours (make test runs one hour)"
 	@echo "make fuzz        each libFuzzer harness (test/fuzz) for FUZZ_SECONDS (60); fails on a finding"
 	@echo "make clean       remove build/ and out/"

@@ -21,14 +21,6 @@
 /* refused steps in a row after which the simulated OBC calls adcs_resync_time() */
 #define SIM_RESYNC_AFTER_REFUSED 10U
 
-static const char *const MODE_NAME[5] = {"standby", "rate_damp", "point", "safe", "balance"};
-
-/** A mode's name ("?" for none). */
-static const char *mode_name(int mode)
-{
-    return ((mode >= 0) && (mode < 5)) ? MODE_NAME[mode] : "?";
-}
-
 static const char CSV_HEADER[] =
     "time_s,roll_deg,pitch_deg,yaw_deg,roll_est_deg,pitch_est_deg,yaw_est_deg,roll_cmd_deg,pitch_cmd_deg,"
     "yaw_cmd_deg,wx_radps,wy_radps,wz_radps,wheel_rpm_x,wheel_rpm_y,wheel_rpm_z,wheel_torque_cmd_x_Nm,"
@@ -128,7 +120,7 @@ void sim_csv_row(FILE *f, const sim_truth_t *tr, const adcs_output_t *o)
     }
     p = put(p, att_err, 5, ',');
     p = put(p, point_err, 5, ',');
-    (void)strcpy(p, mode_name((int)o->mode));
+    (void)strcpy(p, adcs_mode_name(o->mode));
     p += strlen(p);
     *p++ = ',';
     p = put(p, tr->tilt_rad / DEG, 4, ',');
@@ -872,6 +864,8 @@ void sim_summary_print(FILE *f, const sim_scenario_t *sc, const sim_summary_t *s
     (void)fprintf(f, "scenario: %s\n", sc->name);
     (void)fprintf(f, "sensors: imu %s, magnetometer %s, sun_sensor %s, earth_rate %s\n", sc->sensors.imu_name,
                   sc->sensors.mag_name, sc->sensors.sun_name, sc->sensors.earth_rate ? "on" : "off");
+    (void)fprintf(f, "version: %s\n", adcs_version());
+    (void)fprintf(f, "seed: %llu\n", (unsigned long long)sc->seed);
     (void)fprintf(f, "simulated_s: %.2f\n", s->simulated_s);
     (void)fprintf(f, "settle_time_s: %.2f\n", s->settle_time_s);
     (void)fprintf(f, "max_wheel_rpm: %.1f\n", s->max_wheel_rpm);
@@ -886,11 +880,20 @@ void sim_summary_print(FILE *f, const sim_scenario_t *sc, const sim_summary_t *s
     (void)fprintf(f, "com_est_um: %.3f %.3f %.3f\n", s->com_est_um[0], s->com_est_um[1], s->com_est_um[2]);
     (void)fprintf(f, "touched_down: %d\n", s->touched_down);
     (void)fprintf(f, "touchdown_time_s: %.2f\n", s->touchdown_time_s);
-    (void)fprintf(f, "final_mode: %s\n", mode_name(s->final_mode));
+    (void)fprintf(f, "final_mode: %s\n", adcs_mode_name((adcs_mode_t)s->final_mode));
     (void)fprintf(f, "safe_entries: %u\n", s->safe_entries);
     (void)fprintf(f, "refused_steps: %u\n", s->refused_steps);
     (void)fprintf(f, "nees_att_mean: %.3f\n", s->nees_att_mean);
     (void)fprintf(f, "nees_att_count: %ld\n", s->nees_att_count);
+    /* what the plots mark: the wheels' limit (the campaign's pass limit, else their top speed), the events */
+    (void)fprintf(f, "wheel_limit_rpm: %.1f\n",
+                  (sc->mc_wheel_limit_rpm > 0.0) ? sc->mc_wheel_limit_rpm
+                                                 : (sc->adcs.wheels.max_speed_radps / ADCS_RADPS_PER_RPM));
+    for (uint32_t k = 0U; k < sc->n_events; k++) {
+        char label[96];
+        sim_event_label(&sc->events[k], label, sizeof(label));
+        (void)fprintf(f, "event: %.2f %s\n", sc->events[k].t_s, label);
+    }
     if (s->mc_runs > 0U) {
         unsigned k;
         (void)fprintf(f, "mc_runs: %u\nmc_pass: %u\nsuccess_rate: %.4f\n", s->mc_runs, s->mc_pass,

@@ -311,6 +311,9 @@ static int parse_word(const char *s, const char *const *words, size_t n, int *id
     return -1;
 }
 
+static const char *const FAULTS[11] = {"gyro_off",   "accel_off",    "mag_off",       "sun_off",
+                                       "tach_off",   "gyro_stuck",   "mag_bias_jump", "wheel_fail",
+                                       "clock_jump", "stamp_glitch", "stamp_offset"};
 static const char *const EST_WORDS[3] = {"svd_ekf", "conv_ekf", "mekf"};
 static const char *const MODE_WORDS[4] = {"standby", "rate_damp", "point", "balance"};
 static const adcs_mode_t MODE_OF_WORD[4] = {ADCS_MODE_STANDBY, ADCS_MODE_RATE_DAMP, ADCS_MODE_POINT, ADCS_MODE_BALANCE};
@@ -385,9 +388,6 @@ static int parse_event(sim_scenario_t *sc, const char *v, char *err, size_t n)
         e.kind = SIM_EV_MASSES;
         e.masses_mm = adcs_vec3(x[0], x[1], x[2]);
     } else if (strcmp(kind, "fault") == 0) {
-        static const char *const FAULTS[11] = {"gyro_off",   "accel_off",     "mag_off",    "sun_off",
-                                               "tach_off",   "gyro_stuck",    "mag_bias_jump", "wheel_fail",
-                                               "clock_jump", "stamp_glitch",  "stamp_offset"};
         static const char *const SENSORS[5] = {"gyro", "accel", "mag", "sun", "tach"};
         static const char *const AXES[3] = {"x", "y", "z"};
         char axis[8];
@@ -852,4 +852,27 @@ int sim_cli_parse(int argc, char **argv, const sim_cli_option_t *opts, const cha
         *first_word = i;
     }
     return rc;
+}
+
+void sim_event_label(const sim_event_t *e, char *buf, size_t n)
+{
+    const double deg = 180.0 / ADCS_PI;
+
+    switch (e->kind) {
+    case SIM_EV_TARGET:
+        (void)snprintf(buf, n, "target %g %g %g", e->target_rad.roll_rad * deg, e->target_rad.pitch_rad * deg,
+                       e->target_rad.yaw_rad * deg);
+        break;
+    case SIM_EV_MODE: (void)snprintf(buf, n, "mode %s", adcs_mode_name(e->mode)); break;
+    case SIM_EV_ESTIMATOR: (void)snprintf(buf, n, "estimator %s", adcs_estimator_name(e->estimator)); break;
+    case SIM_EV_SLEW: (void)snprintf(buf, n, "slew_rate %g", e->slew_radps * deg); break;
+    case SIM_EV_BALANCE: (void)snprintf(buf, n, "balance"); break;
+    case SIM_EV_MASSES:
+        (void)snprintf(buf, n, "masses %g %g %g", e->masses_mm.v[0], e->masses_mm.v[1], e->masses_mm.v[2]);
+        break;
+    case SIM_EV_FAULT:
+    default:
+        (void)snprintf(buf, n, "fault %s", ((unsigned)e->fault < 11U) ? FAULTS[e->fault] : "?");
+        break;
+    }
 }

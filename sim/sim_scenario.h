@@ -77,6 +77,13 @@ typedef struct {
     adcs_vec3_t vec;            /**< SIM_EV_FAULT: the jump for mag_bias_jump [nT] */
 } sim_event_t;
 
+/**
+ * @brief An event as the scenario files write it, without its time ("mode point", "target 30 30 0"
+ *        in degrees, "fault mag_off"): for the summary and the plots.
+ * @param[out] buf the label, NUL-terminated, cut to n - 1 characters
+ */
+void sim_event_label(const sim_event_t *e, char *buf, size_t n);
+
 /** Reports a scenario can ask for. */
 typedef enum {
     SIM_REPORT_NONE = 0,

@@ -124,10 +124,12 @@ static void validate_inputs(adcs_t *s, const adcs_input_t *in, bool *valid)
     for (size_t i = 0U; range[S_WHEEL] && (i < s->wheels.config.n); i++) {
         range[S_WHEEL] = fabs(in->wheel_radps[i]) <= wheel_max;
     }
+    s->stamp_refused = false;
     for (size_t k = 0U; k < N_SENSORS; k++) {
         double t_k = 0.0;
         bool timed = flags[k] && sample_time(s, k, times[k], in->t_s, &t_k);
         bool fresh = timed && (!s->have_time || (t_k > s->t_sensor_s[k]));
+        s->stamp_refused = s->stamp_refused || (flags[k] && !fresh);
         valid[k] = flags[k] && range[k] && fresh;
         if (flags[k] && !valid[k]) {
             (*count[k])++;

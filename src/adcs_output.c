@@ -67,7 +67,8 @@ void adcs_output_fill(const adcs_t *s, const adcs_wheels_cmd_t *cmd, const bool 
                (cmd->limited ? ADCS_HEALTH_TORQUE_LIMITED : 0U) |
                (s->gyro_calibrated ? ADCS_HEALTH_GYRO_CALIBRATED : 0U) |
                ((s->wheels.failed != 0U) ? ADCS_HEALTH_WHEEL_FAILED : 0U) |
-               (s->bal_done ? ADCS_HEALTH_BALANCED : 0U) | (s->bal_failed ? ADCS_HEALTH_BALANCE_FAILED : 0U);
+               (s->bal_done ? ADCS_HEALTH_BALANCED : 0U) | (s->bal_failed ? ADCS_HEALTH_BALANCE_FAILED : 0U) |
+               (s->stamp_refused ? ADCS_HEALTH_STAMP_REFUSED : 0U);
     o.counters = s->counters;
     o.last_cmd_id = s->last_cmd_id;
     o.last_cmd_result = s->last_cmd_result;

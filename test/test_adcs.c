@@ -448,6 +448,74 @@ static void test_time_rules(void **state)
 
 /* ---- input validation and the gate ---------------------------------------------- */
 
+/* the names of modes, estimators, health bits and statuses: each value its own, "?" for the rest */
+static void test_names(void **state)
+{
+    const char *modes[5] = {"standby", "rate_damp", "point", "safe", "balance"};
+    const char *estimators[3] = {"svd_ekf", "conv_ekf", "mekf"};
+    const char *bits[13] = {"gyro_ok",         "accel_ok",     "mag_ok",   "sun_ok",         "wheels_ok",
+                            "estimate_ok",     "svd_degenerate", "torque_limited", "gyro_calibrated",
+                            "wheel_failed",    "balanced",     "balance_failed", "stamp_refused"};
+    const char *statuses[7] = {"ok", "null", "naninf", "range", "singular", "degenerate", "not_init"};
+    int i;
+    (void)state;
+    for (i = 0; i < 5; i++) {
+        assert_string_equal(adcs_mode_name((adcs_mode_t)i), modes[i]);
+    }
+    assert_string_equal(adcs_mode_name((adcs_mode_t)5), "?");
+    assert_string_equal(adcs_mode_name((adcs_mode_t)-1), "?");
+    for (i = 0; i < 3; i++) {
+        assert_string_equal(adcs_estimator_name((adcs_estimator_t)i), estimators[i]);
+    }
+    assert_string_equal(adcs_estimator_name((adcs_estimator_t)3), "?");
+    for (i = 0; i < 13; i++) {
+        assert_string_equal(adcs_health_bit_name(1U << (unsigned int)i), bits[i]);
+    }
+    assert_string_equal(adcs_health_bit_name(0U), "?");
+    assert_string_equal(adcs_health_bit_name(ADCS_HEALTH_GYRO_OK | ADCS_HEALTH_MAG_OK), "?"); /* two bits */
+    assert_string_equal(adcs_health_bit_name(1U << 13), "?");
+    for (i = 0; i < 7; i++) {
+        assert_string_equal(adcs_status_name((adcs_status_t)i), statuses[i]);
+    }
+    assert_string_equal(adcs_status_name((adcs_status_t)7), "?");
+    assert_string_equal(adcs_version(), ADCS_VERSION);
+}
+
+/* an input whose per-sensor stamps are left at 0 (a common first mistake): every sample refused and
+ * counted, and health says why (STAMP_REFUSED); stamps filled in, it clears */
+static void test_stamps_left_at_zero_say_so(void **state)
+{
+    static adcs_t a;
+    world_t w;
+    adcs_input_t in;
+    adcs_output_t out;
+    int k;
+    (void)state;
+    world_init(&w, adcs_vec3(0.0, 0.0, 0.0), 2U);
+    assert_status(adcs_init(&a, NULL, NULL), ADCS_OK);
+    for (k = 0; k < 3; k++) {
+        sense(&w, &in);
+        in.gyro_t_s = 0.0;
+        in.accel_t_s = 0.0;
+        in.mag_t_s = 0.0;
+        in.sun_t_s = 0.0;
+        in.wheel_t_s = 0.0;
+        out = step_on(&w, &a, &in);
+        assert_true((out.health & ADCS_HEALTH_STAMP_REFUSED) != 0U);
+        assert_true((out.health & (ADCS_HEALTH_GYRO_OK | ADCS_HEALTH_MAG_OK | ADCS_HEALTH_WHEELS_OK)) == 0U);
+    }
+    assert_int_equal(out.counters.gyro, 3U);
+    out = loop_step(&w, &a, NULL);
+    assert_true((out.health & ADCS_HEALTH_STAMP_REFUSED) == 0U);
+    assert_true((out.health & ADCS_HEALTH_GYRO_OK) != 0U);
+    /* a sample said invalid is not looked at: its stamp refuses nothing */
+    sense(&w, &in);
+    in.sun_valid = false;
+    in.sun_t_s = 0.0;
+    out = step_on(&w, &a, &in);
+    assert_true((out.health & ADCS_HEALTH_STAMP_REFUSED) == 0U);
+}
+
 static void test_input_validation(void **state)
 {
     static adcs_t a;
@@ -1971,7 +2039,7 @@ static void test_com_estimated_in_the_loop(void **state)
     assert_close(out.com_B_m.v[0], 28e-6, 4e-6);
     assert_close(out.com_B_m.v[1], 22e-6, 4e-6);
     assert_close(out.balance_mm.v[0], -out.com_B_m.v[0] * 226.1 * 1000.0, 1e-9);
-    /* holding the uncorrected offset loads the wheels (paper.md): by now one is near its
+    /* holding the uncorrected offset loads the wheels (doc/paper.md): by now one is near its
      * limit and the executive went to SAFE, which is why the table must be balanced */
     assert_int_equal(out.mode, ADCS_MODE_SAFE);
     assert_int_equal(out.counters.safe_entries, 1U);
@@ -2085,6 +2153,8 @@ int main(void)
         cmocka_unit_test(test_every_bound_of_the_configuration_refused),
         cmocka_unit_test(test_config_field_names),
         cmocka_unit_test(test_time_rules),
+        cmocka_unit_test(test_names),
+        cmocka_unit_test(test_stamps_left_at_zero_say_so),
         cmocka_unit_test(test_input_validation),
         cmocka_unit_test(test_command_gate),
         cmocka_unit_test(test_command_gate_each_term),

@@ -181,7 +181,7 @@ static void test_nees_static_and_slewing(void **state)
     nees_case(euler(10.0 * DEG, -20.0 * DEG, 40.0 * DEG), adcs_vec3(0.01, -0.008, 0.012), 64U, false, &mean);
     print_message("NEES slewing: %.2f (95%% interval %.2f..%.2f)\n", mean, lo, hi);
     assert_true((mean > lo) && (mean < hi));
-    /* the paper's R_att = P_SVD at 30/30 deg is not consistent (paper.md) */
+    /* the paper's R_att = P_SVD at 30/30 deg is not consistent (doc/paper.md) */
     nees_case(euler(30.0 * DEG, 30.0 * DEG, -70.0 * DEG), adcs_vec3(0.0, 0.0, 0.0), 63U, true, &mean);
     print_message("NEES static with R_att = P_SVD: %.2f\n", mean);
     assert_false((mean > lo) && (mean < hi));

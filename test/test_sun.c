@@ -15,7 +15,7 @@
 
 static adcs_geodetic_t lab_site(void)
 {
-    /* Istanbul Technical University (paper.md) */
+    /* Istanbul Technical University (doc/paper.md) */
     adcs_geodetic_t s;
 
     s.lat_rad = 41.1055 * DEG;
@@ -85,7 +85,7 @@ static void test_gcrs_is_mod_at_j2000_and_drifts_after(void **state)
     (void)state;
     assert_status(adcs_sun_gcrs(ADCS_JD_J2000, &u, &d), ADCS_OK);
     assert_vec3_close(u, adcs_vec3_scale(mod_au(ADCS_JD_J2000), 1.0 / d), 1e-16);
-    /* by 2060 the mean-of-date direction is 0.8 deg from the J2000 one (paper.md) */
+    /* by 2060 the mean-of-date direction is 0.8 deg from the J2000 one (doc/paper.md) */
     assert_status(adcs_sun_gcrs(jd, &u, &d), ADCS_OK);
     m = adcs_vec3_scale(mod_au(jd), 1.0 / d);
     assert_true(acos(adcs_vec3_dot(u, m)) / DEG > 0.5);

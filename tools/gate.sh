@@ -105,10 +105,11 @@ grep '^coverage ' "$LOG/coverage.log" | sed 's/^/      /'
 # the libFuzzer harnesses, briefly (make fuzz runs them for longer)
 counted fuzz "^pass  fuzz " "^FAIL  fuzz " "$MAKE" -s fuzz FUZZ_SECONDS=6
 
-stage "static analysis (cppcheck MISRA C:2012, clang-tidy-14, the API reference with doxygen)"
+stage "static analysis (cppcheck MISRA C:2012, clang-tidy-14, the API reference with doxygen, the links)"
 check cppcheck-misra "$MAKE" -s cppcheck
 check clang-tidy "$MAKE" -s tidy
 check api-reference "$MAKE" -s doc
+check links "$MAKE" -s links
 
 stage "cross build (Cortex-M7, Cortex-M4F: library, OBC link image, stack bounds)"
 check cross-build "$MAKE" -s -j"$JOBS" cross

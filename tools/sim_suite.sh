@@ -2,7 +2,7 @@
 # `make sim`: run every scenario in sim/scenarios with build/bin/adcs-sim, write the
 # CSV logs, summaries and PNG plots under OUT (default out/), print a summary table.
 # Usage: tools/sim_suite.sh BUILD_DIR [OUT_DIR]
-# Exit status: 1 when a scenario could not run (its message is printed), else 0.
+# Exit status: 1 when a scenario could not run or a plot failed (the message is printed), else 0.
 set -u
 bin=$1/bin/adcs-sim
 out=${2:-out}
@@ -18,7 +18,12 @@ for scn in sim/scenarios/*.scn; do
         status=1
         continue
     fi
-    tools/plot_sim.sh "$out/$name.csv" "$out/${name}"_[0-9][0-9][0-9].csv 2>/dev/null | head -n 1 || true
+    # a campaign's runs overlaid and its histograms; a single run's four figures
+    if [ -f "$out/${name}_runs.csv" ]; then
+        tools/plot_sim.sh --campaign "$out/${name}_runs.csv" || status=1
+    else
+        tools/plot_sim.sh "$out/$name.csv" || status=1
+    fi
     awk -v n="$name" -F': ' '
         $1 == "settle_time_s" { s = $2 } $1 == "max_wheel_rpm" { w = $2 } $1 == "rms_att_err_est_deg" { r = $2 }
         $1 == "max_point_err_deg" { p = $2 } $1 == "com_residual_um" { c = $2 } $1 == "touched_down" { t = $2 }

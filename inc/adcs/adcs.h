@@ -68,6 +68,9 @@
 extern "C" {
 #endif
 
+/** The library's version (the Makefile's VERSION, pkg-config's and the simulator's summaries read it here). */
+#define ADCS_VERSION "0.1.0"
+
 /** Operating modes. */
 typedef enum {
     ADCS_MODE_STANDBY = 0,   /**< no torque: every motor command zero (no friction compensation either) */
@@ -298,6 +301,7 @@ typedef struct {
 #define ADCS_HEALTH_BALANCED 0x400U      /**< BALANCE ended balanced (until the next BALANCE) */
 #define ADCS_HEALTH_BALANCE_FAILED 0x800U /**< BALANCE failed: the offset too large, the masses' travel passed, or
                                                too many moves (a SAFE cause until the next mode command) */
+#define ADCS_HEALTH_STAMP_REFUSED 0x1000U /**< a sample said valid was refused for its time stamp this step (not a number, outside [t_s - max_sample_age_s, t_s + max_sample_lead_s], or not after its last: a per-sensor stamp left at 0?) */
 
 /** Counters of rejected inputs. */
 typedef struct {
@@ -331,7 +335,9 @@ typedef struct {
                                                   errors (roll, pitch, yaw: true minus estimate); for the MEKF the
                                                   body rotation vector dtheta of q_true = dq(dtheta) (x) q_BN */
     adcs_vec3_t att_sigma_rad;               /**< [rad] attitude sigma per axis: the square roots of
-                                                  att_cov_rad2's diagonal, in the same coordinates */
+                                                  att_cov_rad2's diagonal, in the same coordinates; 0 (and
+                                                  att_cov_rad2 zero) while the estimator has not started: read
+                                                  it with ADCS_HEALTH_ESTIMATE_OK */
     adcs_vec3_t rate_sigma_radps;            /**< [rad/s] rate sigma per axis (the EKFs); gyro-bias sigma (the MEKF) */
     adcs_vec3_t mag_bias_B_nT;               /**< [nT] magnetometer bias estimate */
     adcs_vec3_t mag_bias_sigma_nT;           /**< [nT] its sigma */
@@ -441,6 +447,7 @@ typedef struct {
     bool dq_gyro_ok;               /**< every step since the last estimator step had one */
     bool estimate_ok;              /**< an estimate exists and is finite */
     bool svd_degenerate;           /**< the last Wahba solution was refused */
+    bool stamp_refused;            /**< this step refused a sample said valid for its time stamp */
     bool gyro_calibrated;          /**< the turn-on gyro calibration has run */
     bool bal_done;                 /**< the last BALANCE ended balanced */
     bool bal_failed;               /**< the last BALANCE failed (a SAFE cause until the next mode command) */
@@ -491,6 +498,42 @@ adcs_status_t adcs_resync_time(adcs_t *self);
  * @return a constant string
  */
 const char *adcs_config_field_name(adcs_config_field_t field);
+
+/**
+ * @brief The name of a mode, as the scenario files and the ground station spell it.
+ * @param[in] mode the mode
+ * @return "standby", "rate_damp", "point", "safe" or "balance"; "?" for a value that is no mode
+ */
+const char *adcs_mode_name(adcs_mode_t mode);
+
+/**
+ * @brief The name of an estimator, as the scenario files spell it.
+ * @param[in] estimator the estimator
+ * @return "svd_ekf", "conv_ekf" or "mekf"; "?" for a value that is no estimator
+ */
+const char *adcs_estimator_name(adcs_estimator_t estimator);
+
+/**
+ * @brief The name of one health bit (ADCS_HEALTH_*), lower case without the prefix.
+ * @param[in] bit exactly one of the ADCS_HEALTH_* bits
+ * @return for example "gyro_ok" for ADCS_HEALTH_GYRO_OK; "?" for anything else (no bit, several
+ *         bits, a bit not defined)
+ */
+const char *adcs_health_bit_name(uint32_t bit);
+
+/**
+ * @brief The name of a status, lower case without the prefix.
+ * @param[in] status the status
+ * @return "ok", "null", "naninf", "range", "singular", "degenerate" or "not_init"; "?" for a value
+ *         that is no status
+ */
+const char *adcs_status_name(adcs_status_t status);
+
+/**
+ * @brief The library's version.
+ * @return ADCS_VERSION, "MAJOR.MINOR.PATCH"
+ */
+const char *adcs_version(void);
 
 #ifdef __cplusplus
 }

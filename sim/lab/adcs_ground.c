@@ -106,12 +106,6 @@ typedef struct {
     int64_t last_seq;   /**< the last command seq the OBC passed in that run */
 } watch_t;
 
-static const char *mode_name(int m)
-{
-    static const char *const N[5] = {"standby", "rate_damp", "point", "safe", "balance"};
-    return ((m >= 0) && (m < 5)) ? N[m] : "?";
-}
-
 static void on_telemetry(const lcm_recv_buf_t *rbuf, const char *channel, void *user)
 {
     watch_t *w = user;
@@ -137,7 +131,7 @@ static void on_telemetry(const lcm_recv_buf_t *rbuf, const char *channel, void *
                      "pitch", "yaw", "wx_dps", "wy_dps", "wz_dps", "sig_deg", "health", "cmdok", "rej", "lost");
     }
     (void)printf("%8lld %9.2f %-9s %8.3f %8.3f %8.3f %9.4f %9.4f %9.4f %8.4f %6x %5d %5lld %5d\n", (long long)m.seq,
-                 fmod(m.t_s, 1e5), mode_name(m.mode), m.euler_rad[0] / DEG, m.euler_rad[1] / DEG,
+                 fmod(m.t_s, 1e5), adcs_mode_name((adcs_mode_t)m.mode), m.euler_rad[0] / DEG, m.euler_rad[1] / DEG,
                  m.euler_rad[2] / DEG, m.omega_B_radps[0] / DEG, m.omega_B_radps[1] / DEG, m.omega_B_radps[2] / DEG,
                  fmax(fmax(m.att_sigma_rad[0], m.att_sigma_rad[1]), m.att_sigma_rad[2]) / DEG, (unsigned)m.health,
                  (int)m.counters[6],
