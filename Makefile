@@ -272,9 +272,16 @@ doc:
 	doxygen doc/Doxyfile
 
 # every path into the tree that the docs and the source comments name, and every relative link, exists
-.PHONY: links
+.PHONY: links docs docs-check
 links:
 	@$(PYTHON) tools/check_links.py
+
+# the docs' generated parts (doc/scenarios.md's key table), rewritten from the programs; docs-check fails
+# when one is stale
+docs: $(BUILD)/bin/adcs-sim
+	@sh tools/gen_docs.sh $(BUILD)
+docs-check: $(BUILD)/bin/adcs-sim
+	@sh tools/gen_docs.sh $(BUILD) --check
 
 # ---- reports ------------------------------------------------------------------
 
@@ -373,6 +380,7 @@ help:
 	@echo "make uninstall   remove exactly what make install wrote"
 	@echo "make doc         the API reference (doxygen) in build/doc/html; warnings are errors"
 	@echo "make links       every path the docs and source comments name, and every relative link, exists"
+	@echo "make docs        rewrite the docs' generated parts (doc/scenarios.md's keys); make docs-check: stale?"
 	@echo "make soak        the soak test for 24 simulated hours (make test runs one hour)"
 	@echo "make fuzz        each libFuzzer harness (test/fuzz) for FUZZ_SECONDS (60); fails on a finding"
 	@echo "make clean       remove build/ and out/"

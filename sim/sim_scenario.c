@@ -2,6 +2,8 @@
  * @file sim_scenario.c
  * @brief Scenario files (see sim_scenario.h).
  */
+#define _POSIX_C_SOURCE 200809L
+
 #include "sim_scenario.h"
 
 #include <ctype.h>
@@ -10,6 +12,8 @@
 #include <stddef.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/stat.h>
+#include <unistd.h>
 
 #define DEG (ADCS_PI / 180.0)
 #define RPM ADCS_RADPS_PER_RPM
@@ -29,6 +33,11 @@ typedef struct {
 } scn_key_t;
 
 #define OFF(f) offsetof(sim_scenario_t, f)
+
+static void key_value(const scn_key_t *k, const sim_scenario_t *sc, char *buf, size_t n);
+static void key_range(const scn_key_t *k, char *buf, size_t n);
+static void put_double(char *buf, size_t n, double x);
+static double file_value(double v, double scale);
 #define BIG 1e300
 
 static const scn_key_t KEYS[] = {
@@ -493,7 +502,21 @@ int sim_scenario_set(sim_scenario_t *sc, const char *key, const char *value, cha
         }
     }
     if (k == NULL) {
-        fail(err, err_len, key, "unknown key (adcs-sim --help lists them)");
+        const char *near = NULL;
+        size_t best = SIZE_MAX;
+        for (i = 0U; i < N_KEYS; i++) {
+            size_t d = sim_edit_distance(key, KEYS[i].key);
+            if (d < best) {
+                best = d;
+                near = KEYS[i].key;
+            }
+        }
+        if ((near != NULL) && sim_is_near(key, near, best)) {
+            (void)snprintf(why, sizeof(why), "unknown key; did you mean %s? (adcs-sim --help lists them)", near);
+            fail(err, err_len, key, why);
+        } else {
+            fail(err, err_len, key, "unknown key (adcs-sim --help lists them)");
+        }
         return -1;
     }
     (void)snprintf(why, sizeof(why), "expected %s", k->help);
@@ -730,9 +753,14 @@ void sim_scenario_help(FILE *f)
     sim_scenario_t d;
 
     sim_scenario_default(&d);
-    (void)fprintf(f, "Scenario keys (`key = value`, one per line, `#` comments):\n");
+    (void)fprintf(f, "Scenario keys (`key = value`, one per line, `#` comments), with each default and range:\n");
     for (i = 0U; i < N_KEYS; i++) {
-        (void)fprintf(f, "  %-24s %s\n", KEYS[i].key, KEYS[i].help);
+        char value[512];
+        char range[96];
+        key_value(&KEYS[i], &d, value, sizeof(value));
+        key_range(&KEYS[i], range, sizeof(range));
+        (void)fprintf(f, "  %-24s %s\n  %-24s [default %s%s%s]\n", KEYS[i].key, KEYS[i].help, "",
+                      (value[0] != '\0') ? value : "none", (range[0] != '\0') ? "; range " : "", range);
     }
     (void)fprintf(f, "  %-24s %s\n", "event",
                   "T_s KIND ARGS, in time order: target ROLL PITCH YAW [deg] | mode standby|rate_damp|point|balance |\n"
@@ -761,8 +789,8 @@ int sim_scenario_option(sim_scenario_t *sc, const char *opt, const char *value, 
             (void)snprintf(err, err_len, "expected key=value");
             rc = -1;
         } else {
-            *eq = '\0';
-            rc = (sim_scenario_set(sc, kv, eq + 1, err, err_len) == 0) ? 1 : -1;
+            *eq = '\0'; /* `key=value` or, as the files write it, `key = value` */
+            rc = (sim_scenario_set(sc, trim(kv), trim(eq + 1), err, err_len) == 0) ? 1 : -1;
         }
     } else {
         for (i = 0U; i < 4U; i++) {
@@ -796,9 +824,13 @@ int sim_scenario_args(sim_scenario_t *sc, int argc, char **argv, const sim_cli_o
         if (is_flag(argv[i], opts)) {
             continue;
         }
-        if ((strcmp(argv[i], "--scenario") == 0) && (sim_scenario_load(sc, argv[i + 1], e, sizeof(e)) != 0)) {
-            (void)snprintf(err, err_len, "%s: %s", prog, e);
-            rc = -1;
+        if (strcmp(argv[i], "--scenario") == 0) {
+            char path[1024];
+            const char *p = (sim_find_scenario(argv[i + 1], path, sizeof(path)) == 0) ? path : argv[i + 1];
+            if (sim_scenario_load(sc, p, e, sizeof(e)) != 0) {
+                (void)snprintf(err, err_len, "%s: %s", prog, e);
+                rc = -1;
+            }
         }
         i++;
     }
@@ -834,7 +866,20 @@ int sim_cli_parse(int argc, char **argv, const sim_cli_option_t *opts, const cha
             o++;
         }
         if (o->name == NULL) {
-            (void)fprintf(stderr, "%s: unknown option %s (--help)\n", prog, a);
+            const char *near = NULL;
+            size_t best = SIZE_MAX;
+            for (const sim_cli_option_t *c = opts; c->name != NULL; c++) {
+                size_t d = sim_edit_distance(a, c->name);
+                if (d < best) {
+                    best = d;
+                    near = c->name;
+                }
+            }
+            if ((near != NULL) && sim_is_near(a, near, best)) {
+                (void)fprintf(stderr, "%s: unknown option %s; did you mean %s? (--help)\n", prog, a, near);
+            } else {
+                (void)fprintf(stderr, "%s: unknown option %s (--help)\n", prog, a);
+            }
             rc = 2;
         } else if (o->flag != NULL) {
             *o->flag = true;
@@ -856,23 +901,340 @@ int sim_cli_parse(int argc, char **argv, const sim_cli_option_t *opts, const cha
 
 void sim_event_label(const sim_event_t *e, char *buf, size_t n)
 {
-    const double deg = 180.0 / ADCS_PI;
+    static const char *const SENSOR_WORDS[5] = {"gyro", "accel", "mag", "sun", "tach"};
+    static const char *const AXIS_WORDS[3] = {"x", "y", "z"};
+    const char *axis = (e->axis < 3U) ? AXIS_WORDS[e->axis] : "?";
+    char a[3][32];
 
+    /* the numbers as the parser reads them back to the same doubles (put_double, file_value) */
     switch (e->kind) {
     case SIM_EV_TARGET:
-        (void)snprintf(buf, n, "target %g %g %g", e->target_rad.roll_rad * deg, e->target_rad.pitch_rad * deg,
-                       e->target_rad.yaw_rad * deg);
+        put_double(a[0], sizeof(a[0]), file_value(e->target_rad.roll_rad, DEG));
+        put_double(a[1], sizeof(a[1]), file_value(e->target_rad.pitch_rad, DEG));
+        put_double(a[2], sizeof(a[2]), file_value(e->target_rad.yaw_rad, DEG));
+        (void)snprintf(buf, n, "target %s %s %s", a[0], a[1], a[2]);
         break;
     case SIM_EV_MODE: (void)snprintf(buf, n, "mode %s", adcs_mode_name(e->mode)); break;
     case SIM_EV_ESTIMATOR: (void)snprintf(buf, n, "estimator %s", adcs_estimator_name(e->estimator)); break;
-    case SIM_EV_SLEW: (void)snprintf(buf, n, "slew_rate %g", e->slew_radps * deg); break;
+    case SIM_EV_SLEW:
+        put_double(a[0], sizeof(a[0]), file_value(e->slew_radps, DEG));
+        (void)snprintf(buf, n, "slew_rate %s", a[0]);
+        break;
     case SIM_EV_BALANCE: (void)snprintf(buf, n, "balance"); break;
     case SIM_EV_MASSES:
-        (void)snprintf(buf, n, "masses %g %g %g", e->masses_mm.v[0], e->masses_mm.v[1], e->masses_mm.v[2]);
+        put_double(a[0], sizeof(a[0]), e->masses_mm.v[0]);
+        put_double(a[1], sizeof(a[1]), e->masses_mm.v[1]);
+        put_double(a[2], sizeof(a[2]), e->masses_mm.v[2]);
+        (void)snprintf(buf, n, "masses %s %s %s", a[0], a[1], a[2]);
         break;
     case SIM_EV_FAULT:
-    default:
-        (void)snprintf(buf, n, "fault %s", ((unsigned)e->fault < 11U) ? FAULTS[e->fault] : "?");
+    default: {
+        const char *f = ((unsigned)e->fault < 11U) ? FAULTS[e->fault] : "?";
+        put_double(a[0], sizeof(a[0]), e->duration_s);
+        if (e->fault == SIM_FAULT_GYRO_STUCK) {
+            (void)snprintf(buf, n, "fault %s %s %s", f, axis, a[0]);
+        } else if (e->fault == SIM_FAULT_WHEEL_FAIL) {
+            (void)snprintf(buf, n, "fault %s %s", f, axis);
+        } else if ((e->fault == SIM_FAULT_STAMP_GLITCH) || (e->fault == SIM_FAULT_STAMP_OFFSET)) {
+            (void)snprintf(buf, n, "fault %s %s %s", f, (e->axis < 5U) ? SENSOR_WORDS[e->axis] : "?", a[0]);
+        } else if (e->fault == SIM_FAULT_MAG_BIAS_JUMP) {
+            put_double(a[0], sizeof(a[0]), e->vec.v[0]);
+            put_double(a[1], sizeof(a[1]), e->vec.v[1]);
+            put_double(a[2], sizeof(a[2]), e->vec.v[2]);
+            (void)snprintf(buf, n, "fault %s %s %s %s", f, a[0], a[1], a[2]);
+        } else {
+            (void)snprintf(buf, n, "fault %s %s", f, a[0]); /* the outages, clock_jump */
+        }
         break;
     }
+    }
+}
+
+size_t sim_edit_distance(const char *a, const char *b)
+{
+    /* Levenshtein over at most 63 characters of each (longer words are never "near") */
+    size_t row[64];
+    size_t la = strlen(a);
+    size_t lb = strlen(b);
+    size_t i;
+    size_t j;
+
+    if ((la > 63U) || (lb > 63U)) {
+        return SIZE_MAX;
+    }
+    for (j = 0U; j <= lb; j++) {
+        row[j] = j;
+    }
+    for (i = 1U; i <= la; i++) {
+        size_t diag = row[0];
+        row[0] = i;
+        for (j = 1U; j <= lb; j++) {
+            size_t up = row[j];
+            size_t best = diag + ((a[i - 1U] == b[j - 1U]) ? 0U : 1U);
+            best = (up + 1U < best) ? (up + 1U) : best;
+            best = (row[j - 1U] + 1U < best) ? (row[j - 1U] + 1U) : best;
+            row[j] = best;
+            diag = up;
+        }
+    }
+    return row[lb];
+}
+
+bool sim_is_near(const char *word, const char *candidate, size_t distance)
+{
+    size_t lw = strlen(word);
+    size_t lc = strlen(candidate);
+    size_t longer = (lw > lc) ? lw : lc;
+
+    /* a typo or two: within a third of the longer word, and never the whole of a short one */
+    return (distance > 0U) && (distance <= 3U) && ((3U * distance) <= longer);
+}
+
+const char *sim_closest(const char *word, const char *const *words, size_t n)
+{
+    const char *near = NULL;
+    size_t best = SIZE_MAX;
+
+    for (size_t i = 0U; i < n; i++) {
+        size_t d = sim_edit_distance(word, words[i]);
+        if (d < best) {
+            best = d;
+            near = words[i];
+        }
+    }
+    return ((near != NULL) && sim_is_near(word, near, best)) ? near : NULL;
+}
+
+/** A double as the files write it: the fewest significant digits (15 to 17) that read back to x exactly. */
+static void put_double(char *buf, size_t n, double x)
+{
+    for (int digits = 15; digits <= 17; digits++) {
+        (void)snprintf(buf, n, "%.*g", digits, x);
+        if (strtod(buf, NULL) == x) {
+            break;
+        }
+    }
+}
+
+/** The value in the file's unit that the parser stores as exactly v (x * scale, or 1 / x for scale < 0):
+ *  v / scale, or the double next to it that gives v back (within four steps); v / scale when none does. */
+static double file_value(double v, double scale)
+{
+    double x0 = (scale < 0.0) ? (1.0 / v) : (v / scale);
+    double x = x0;
+    double up = x0;
+    double down = x0;
+
+    for (int i = 0; i < 4; i++) {
+        if (((scale < 0.0) ? (1.0 / x) : (x * scale)) == v) {
+            return x;
+        }
+        up = nextafter(up, HUGE_VAL);
+        down = nextafter(down, -HUGE_VAL);
+        x = (((scale < 0.0) ? (1.0 / up) : (up * scale)) == v) ? up : down;
+    }
+    return (((scale < 0.0) ? (1.0 / x) : (x * scale)) == v) ? x : x0;
+}
+
+/** Key k's value in sc, in the file's unit and spelling. */
+static void key_value(const scn_key_t *k, const sim_scenario_t *sc, char *buf, size_t n)
+{
+    const unsigned char *base = (const unsigned char *)sc;
+    const void *field = base + k->offset;
+    char part[9][32];
+    size_t i;
+
+    buf[0] = '\0';
+    switch (k->kind) {
+    case K_DOUBLE: {
+        double v = *(const double *)field;
+        put_double(buf, n, file_value(v, k->scale));
+        break;
+    }
+    case K_VEC3:
+    case K_EULER: {
+        double v[3];
+        if (k->kind == K_VEC3) {
+            const adcs_vec3_t *x = field;
+            v[0] = x->v[0];
+            v[1] = x->v[1];
+            v[2] = x->v[2];
+        } else {
+            const adcs_euler321_t *e = field;
+            v[0] = e->roll_rad;
+            v[1] = e->pitch_rad;
+            v[2] = e->yaw_rad;
+        }
+        for (i = 0U; i < 3U; i++) {
+            put_double(part[i], sizeof(part[i]), file_value(v[i], k->scale));
+        }
+        (void)snprintf(buf, n, "%s %s %s", part[0], part[1], part[2]);
+        break;
+    }
+    case K_MAT3: {
+        const adcs_mat3_t *m = field;
+        for (i = 0U; i < 9U; i++) {
+            put_double(part[i], sizeof(part[i]), m->m[i / 3U][i % 3U]);
+        }
+        (void)snprintf(buf, n, "%s %s %s  %s %s %s  %s %s %s", part[0], part[1], part[2], part[3], part[4], part[5],
+                       part[6], part[7], part[8]);
+        break;
+    }
+    case K_BOOL: (void)snprintf(buf, n, "%s", *(const bool *)field ? "on" : "off"); break;
+    case K_U64: (void)snprintf(buf, n, "%llu", (unsigned long long)*(const uint64_t *)field); break;
+    case K_U32: (void)snprintf(buf, n, "%u", (unsigned)*(const uint32_t *)field); break;
+    case K_ESTIMATOR: (void)snprintf(buf, n, "%s", adcs_estimator_name(*(const adcs_estimator_t *)field)); break;
+    case K_REPORT:
+        (void)snprintf(buf, n, "%s", (*(const sim_report_t *)field == SIM_REPORT_BIAS_TABLE) ? "bias_table" : "none");
+        break;
+    case K_UTC:
+        (void)snprintf(buf, n, "%04d-%02d-%02dT%02d:%02d:%02.0f", sc->start_utc.year, sc->start_utc.month,
+                       sc->start_utc.day, sc->start_utc.hour, sc->start_utc.minute, sc->start_utc.second);
+        break;
+    case K_NAME: (void)snprintf(buf, n, "%s", sc->name); break;
+    case K_PRESET:
+        (void)snprintf(buf, n, "%s",
+                       (strcmp(k->key, "imu") == 0)            ? sc->sensors.imu_name
+                       : (strcmp(k->key, "magnetometer") == 0) ? sc->sensors.mag_name
+                                                               : sc->sensors.sun_name);
+        break;
+    case K_SETTING:
+    default:
+        break; /* a setting is the keys it sets */
+    }
+}
+
+/** Key k's range in the file's unit ("" when it has none to state). */
+static void key_range(const scn_key_t *k, char *buf, size_t n)
+{
+    buf[0] = '\0';
+    if ((k->kind == K_DOUBLE) || (k->kind == K_VEC3) || (k->kind == K_EULER) || (k->kind == K_MAT3) ||
+        (k->kind == K_U32)) {
+        (void)snprintf(buf, n, "%g .. %g%s", k->lo, k->hi,
+                       ((k->kind == K_VEC3) || (k->kind == K_EULER) || (k->kind == K_MAT3)) ? " each" : "");
+    }
+}
+
+void sim_scenario_print(FILE *f, const sim_scenario_t *sc)
+{
+    char value[512];
+    size_t i;
+
+    (void)fprintf(f, "# the configuration in effect (adcs-sim --print-config): a scenario file that loads to it\n");
+    /* the sensor presets first: the keys after them set what a preset sets, as it is now */
+    for (i = 0U; i < N_KEYS; i++) {
+        if (KEYS[i].kind == K_PRESET) {
+            key_value(&KEYS[i], sc, value, sizeof(value));
+            (void)fprintf(f, "%s = %s\n", KEYS[i].key, value);
+        }
+    }
+    for (i = 0U; i < N_KEYS; i++) {
+        if ((KEYS[i].kind != K_PRESET) && (KEYS[i].kind != K_SETTING)) {
+            key_value(&KEYS[i], sc, value, sizeof(value));
+            (void)fprintf(f, "%s = %s\n", KEYS[i].key, value);
+        }
+    }
+    for (i = 0U; i < sc->n_events; i++) {
+        char label[128];
+        sim_event_label(&sc->events[i], label, sizeof(label));
+        put_double(value, sizeof(value), sc->events[i].t_s);
+        (void)fprintf(f, "event = %s %s\n", value, label);
+    }
+}
+
+void sim_scenario_keys_markdown(FILE *f)
+{
+    sim_scenario_t d;
+    char value[512];
+    char range[96];
+    size_t i;
+
+    sim_scenario_default(&d);
+    (void)fprintf(f, "| key | what | default | range |\n|---|---|---|---|\n");
+    for (i = 0U; i < N_KEYS; i++) {
+        key_value(&KEYS[i], &d, value, sizeof(value));
+        key_range(&KEYS[i], range, sizeof(range));
+        (void)fprintf(f, "| `%s` | ", KEYS[i].key);
+        for (const char *c = KEYS[i].help; *c != '\0'; c++) {
+            (void)fputs((*c == '|') ? "\\|" : (char[2]){*c, '\0'}, f); /* a | inside a cell */
+        }
+        (void)fprintf(f, " | %s%s%s | %s |\n", (value[0] != '\0') ? "`" : "", (value[0] != '\0') ? value : "—",
+                      (value[0] != '\0') ? "`" : "", (range[0] != '\0') ? range : "");
+    }
+}
+
+/** Whether path names a regular file that can be read. */
+static bool readable_file(const char *path)
+{
+    struct stat st;
+
+    return (stat(path, &st) == 0) && S_ISREG(st.st_mode) && (access(path, R_OK) == 0);
+}
+
+int sim_find_scenario(const char *name, char *path, size_t n)
+{
+    char exe[768];
+    const char *dirs[3] = {NULL, NULL, "sim/scenarios"};
+    ssize_t len;
+    int rc = -1;
+
+    if (readable_file(name) || (strchr(name, '/') != NULL)) {
+        return -1; /* a path: as given */
+    }
+#ifdef ADCS_SIM_SCENARIOS
+    dirs[0] = ADCS_SIM_SCENARIOS; /* the source tree's, for the programs of a build tree */
+#endif
+    /* an installed program's: PREFIX/bin/PROG -> PREFIX/share/adcs/scenarios */
+    len = readlink("/proc/self/exe", exe, sizeof(exe) - 1U);
+    if ((len > 0) && ((size_t)len < (sizeof(exe) - 32U))) {
+        char *slash;
+        exe[len] = '\0';
+        slash = strrchr(exe, '/');
+        if (slash != NULL) {
+            (void)strcpy(slash, "/../share/adcs/scenarios");
+            dirs[1] = exe;
+        }
+    }
+    for (size_t i = 0U; (rc != 0) && (i < 3U); i++) {
+        if (dirs[i] == NULL) {
+            continue;
+        }
+        for (int with_ext = 0; (rc != 0) && (with_ext < 2); with_ext++) {
+            int w = snprintf(path, n, "%s/%s%s", dirs[i], name, (with_ext != 0) ? ".scn" : "");
+            if ((w > 0) && ((size_t)w < n) && readable_file(path)) {
+                rc = 0;
+            }
+        }
+    }
+    return rc;
+}
+
+int sim_make_dirs(const char *path)
+{
+    char p[1024];
+    size_t len = strlen(path);
+    int rc = 0;
+
+    if ((len == 0U) || (len >= sizeof(p))) {
+        errno = ENAMETOOLONG;
+        return -1;
+    }
+    (void)strcpy(p, path);
+    for (size_t i = 1U; (rc == 0) && (i <= len); i++) {
+        if ((p[i] == '/') || (p[i] == '\0')) {
+            char c = p[i];
+            p[i] = '\0';
+            if ((mkdir(p, 0777) != 0) && (errno != EEXIST)) {
+                rc = -1;
+            } else {
+                struct stat st;
+                if ((stat(p, &st) != 0) || !S_ISDIR(st.st_mode)) {
+                    errno = ENOTDIR;
+                    rc = -1;
+                }
+            }
+            p[i] = c;
+        }
+    }
+    return rc;
 }

@@ -79,10 +79,35 @@ typedef struct {
 
 /**
  * @brief An event as the scenario files write it, without its time ("mode point", "target 30 30 0"
- *        in degrees, "fault mag_off"): for the summary and the plots.
+ *        in degrees, "fault mag_off 60"): for the summary, the plots and sim_scenario_print().
  * @param[out] buf the label, NUL-terminated, cut to n - 1 characters
  */
 void sim_event_label(const sim_event_t *e, char *buf, size_t n);
+
+/**
+ * @brief The edit (Levenshtein) distance between two words of at most 63 characters (SIZE_MAX beyond).
+ */
+size_t sim_edit_distance(const char *a, const char *b);
+
+/** Whether candidate, at edit distance `distance` from word, is near enough to suggest ("did you mean"). */
+bool sim_is_near(const char *word, const char *candidate, size_t distance);
+
+/** The one of words[0..n) near word to suggest, or NULL. */
+const char *sim_closest(const char *word, const char *const *words, size_t n);
+
+/**
+ * @brief A scenario named without a path (`maneuver`, `maneuver.scn`): the shipped one, from the
+ *        source tree the program was built in, or an installed program's PREFIX/share/adcs/scenarios.
+ * @param[out] path the file found
+ * @return 0 found; -1 name is a path or a readable file itself, or nothing was found (use name as it is)
+ */
+int sim_find_scenario(const char *name, char *path, size_t n);
+
+/**
+ * @brief mkdir -p: path and every directory above it.
+ * @return 0, or -1 with errno (ENOTDIR: a part of the path is a file)
+ */
+int sim_make_dirs(const char *path);
 
 /** Reports a scenario can ask for. */
 typedef enum {
@@ -141,6 +166,15 @@ typedef struct {
  *        they were).
  */
 void sim_scenario_setting(sim_scenario_t *sc, bool realistic);
+
+/**
+ * @brief The configuration in effect as a loadable scenario file: the sensor presets, then every key
+ *        in the files' unit and spelling (doubles to 15 significant digits), then the events.
+ */
+void sim_scenario_print(FILE *f, const sim_scenario_t *sc);
+
+/** Every key, its meaning, its default and its range, as a Markdown table (doc/scenarios.md). */
+void sim_scenario_keys_markdown(FILE *f);
 
 /** Defaults for every key (the paper's table at ITU, 2024-06-20 09:00 UTC, 90 s). */
 void sim_scenario_default(sim_scenario_t *sc);

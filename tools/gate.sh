@@ -110,6 +110,7 @@ check cppcheck-misra "$MAKE" -s cppcheck
 check clang-tidy "$MAKE" -s tidy
 check api-reference "$MAKE" -s doc
 check links "$MAKE" -s links
+check docs-current "$MAKE" -s docs-check
 
 stage "cross build (Cortex-M7, Cortex-M4F: library, OBC link image, stack bounds)"
 check cross-build "$MAKE" -s -j"$JOBS" cross

@@ -128,7 +128,7 @@ int main(int argc, char **argv)
         return 2;
     }
     o.key = key;
-    if ((mkdir(out_dir, 0777) != 0) && (errno != EEXIST)) {
+    if (sim_make_dirs(out_dir) != 0) {
         (void)fprintf(stderr, "adcs-table: cannot create %s: %s\n", out_dir, strerror(errno));
         return 1;
     }

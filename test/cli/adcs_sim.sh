@@ -4,7 +4,7 @@
 # Usage: test/cli/adcs_sim.sh BUILD_DIR
 # Prints "pass NAME" or "FAIL NAME: why" per case.
 set -u
-bin=$1/bin/adcs-sim
+bin=$(cd "$1" && pwd)/bin/adcs-sim
 tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
 ok() { echo "pass  adcs-sim $1"; }
@@ -63,3 +63,48 @@ long="$tmp/$(printf 'a%.0s' $(seq 1 1000))"
 rc=$?
 if [ $rc -eq 2 ] && grep -q -- '--out: .* is longer than 1008 characters' "$tmp/err" && [ ! -e "$long" ]; then
     ok out-path-too-long; else bad out-path-too-long "exit $rc: $(head -c 200 "$tmp/err")"; fi
+
+# --help states each key's default and range
+if grep -A1 '^  duration_s ' "$tmp/help" | grep -q '\[default 90; range 0.1 .. 86400\]'; then
+    ok help-defaults-and-ranges; else bad help-defaults-and-ranges "$(grep -A1 '^  duration_s ' "$tmp/help")"; fi
+
+# --print-config: a scenario file that loads to the configuration in effect, overrides included; the run
+# from it is the run from the file and the overrides, summary for summary
+printf 'event = 120 fault mag_off 10\nevent = 125 fault gyro_stuck y 2.5\n' > "$tmp/more.scn"
+cat sim/scenarios/faults.scn "$tmp/more.scn" > "$tmp/faults.scn"
+"$bin" --scenario "$tmp/faults.scn" --seed 4 --set "estimator = mekf" --duration 140 --print-config > "$tmp/dump.scn" 2> "$tmp/err"
+"$bin" --scenario "$tmp/dump.scn" --print-config > "$tmp/dump2.scn" 2>> "$tmp/err"
+"$bin" --scenario "$tmp/faults.scn" --seed 4 --set "estimator = mekf" --duration 140 --no-csv --out "$tmp/c1" > /dev/null 2>> "$tmp/err"
+"$bin" --scenario "$tmp/dump.scn" --no-csv --out "$tmp/c2" > /dev/null 2>> "$tmp/err"
+if grep -q '^estimator = mekf$' "$tmp/dump.scn" && grep -q '^seed = 4$' "$tmp/dump.scn" && grep -q '^event = ' "$tmp/dump.scn" &&
+    cmp -s "$tmp/dump.scn" "$tmp/dump2.scn" && cmp -s "$tmp/c1/faults.summary" "$tmp/c2/faults.summary"; then
+    ok print-config-loads-to-the-same-run; else bad print-config-loads-to-the-same-run "$(cat "$tmp/err") $(diff "$tmp/c1/faults.summary" "$tmp/c2/faults.summary" | head -n 4)"; fi
+
+# the summary records the version, the seed and the events
+if grep -q '^version: [0-9]*\.[0-9]*\.[0-9]*$' "$tmp/c1/faults.summary" && grep -q '^seed: 4$' "$tmp/c1/faults.summary" &&
+    grep -q '^event: 120.00 fault mag_off 10$' "$tmp/c1/faults.summary" &&
+    grep -q '^event: 125.00 fault gyro_stuck y 2.5$' "$tmp/c1/faults.summary"; then
+    ok summary-records-version-seed-events; else bad summary-records-version-seed-events "$(head -n 4 "$tmp/c1/faults.summary")"; fi
+
+# did you mean: a misspelt key, a misspelt option
+"$bin" --scenario maneuver --set estimatr=mekf > /dev/null 2> "$tmp/err"
+rc=$?
+if [ $rc -eq 2 ] && grep -q 'estimatr: unknown key; did you mean estimator?' "$tmp/err"; then
+    ok did-you-mean-key; else bad did-you-mean-key "exit $rc: $(cat "$tmp/err")"; fi
+"$bin" --scenaro maneuver > /dev/null 2> "$tmp/err"
+rc=$?
+if [ $rc -eq 2 ] && grep -q 'unknown option --scenaro; did you mean --scenario?' "$tmp/err"; then
+    ok did-you-mean-option; else bad did-you-mean-option "exit $rc: $(cat "$tmp/err")"; fi
+
+# --scenario NAME finds the shipped scenario, from any working directory; nested --out is created
+( cd "$tmp" && "$bin" --scenario maneuver --duration 1 --out a/b/c > /dev/null 2> "$tmp/err" )
+rc=$?
+if [ $rc -eq 0 ] && [ -s "$tmp/a/b/c/maneuver.summary" ]; then ok scenario-by-name-nested-out; else
+    bad scenario-by-name-nested-out "exit $rc: $(cat "$tmp/err")"; fi
+
+# an --out below a file: the reason
+: > "$tmp/plain"
+"$bin" --scenario maneuver --duration 1 --out "$tmp/plain/x" > /dev/null 2> "$tmp/err"
+rc=$?
+if [ $rc -eq 1 ] && grep -q 'cannot create .*plain/x: Not a directory' "$tmp/err"; then ok out-below-a-file; else
+    bad out-below-a-file "exit $rc: $(cat "$tmp/err")"; fi

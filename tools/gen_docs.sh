@@ -1,0 +1,34 @@
+#!/bin/sh
+# The docs' generated parts, between their markers, from the programs that own the facts:
+#   doc/scenarios.md   every scenario key, its default and range (adcs-sim --keys-markdown)
+# Usage: tools/gen_docs.sh BUILD_DIR          rewrite them in place (make docs)
+#        tools/gen_docs.sh BUILD_DIR --check  exit 1, naming the file, when one is stale (make test)
+set -u
+build=$1
+mode=${2:-}
+status=0
+tmp=$(mktemp)
+trap 'rm -f "$tmp" "$tmp.new"' EXIT
+
+# replace FILE's lines between "<!-- BEGIN NAME -->" and "<!-- END NAME -->" with stdin
+splice() {
+    file=$1
+    name=$2
+    cat > "$tmp"
+    awk -v b="<!-- BEGIN $name -->" -v e="<!-- END $name -->" -v gen="$tmp" '
+        $0 == b { print; while ((getline l < gen) > 0) print l; skip = 1; next }
+        $0 == e { skip = 0 }
+        !skip { print }' "$file" > "$tmp.new"
+    if [ "$mode" = "--check" ]; then
+        if ! cmp -s "$file" "$tmp.new"; then
+            echo "gen_docs: $file is stale in $name (make docs)"
+            diff "$file" "$tmp.new" | head -n 10
+            status=1
+        fi
+    else
+        cp "$tmp.new" "$file"
+    fi
+}
+
+"$build/bin/adcs-sim" --keys-markdown | splice doc/scenarios.md scenario-keys
+exit $status
