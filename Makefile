@@ -246,8 +246,13 @@ DESTDIR ?=
 INSTALL_ROOT := $(DESTDIR)$(PREFIX)
 INSTALL_BINS := adcs-sim adcs-env $(LCM_PROGS)
 # everything `make install` writes, relative to the prefix; `make uninstall` removes exactly these
+SCENARIOS := $(sort $(wildcard sim/scenarios/*.scn))
 INSTALLED := $(LIB_HDR:inc/%=include/%) lib/libadcs.a lib/arm-none-eabi/cortex-m7/libadcs.a \
-             lib/arm-none-eabi/cortex-m4f/libadcs.a lib/pkgconfig/adcs.pc $(INSTALL_BINS:%=bin/%)
+             lib/arm-none-eabi/cortex-m4f/libadcs.a lib/pkgconfig/adcs.pc $(INSTALL_BINS:%=bin/%) \
+             $(SCENARIOS:sim/%=share/adcs/%) share/adcs/plot_sim.sh share/adcs/hil-run
+# the directories it creates, deepest first: uninstall removes those left empty
+INSTALLED_DIRS := include/adcs include lib/arm-none-eabi/cortex-m7 lib/arm-none-eabi/cortex-m4f lib/arm-none-eabi \
+                  lib/pkgconfig lib bin share/adcs/scenarios share/adcs share
 
 .PHONY: install uninstall doc
 install: $(BUILD)/lib/libadcs.a $(INSTALL_BINS:%=$(BUILD)/bin/%) $(BUILD)/m7/lib/libadcs.a $(BUILD)/m4/lib/libadcs.a
@@ -259,12 +264,13 @@ install: $(BUILD)/lib/libadcs.a $(INSTALL_BINS:%=$(BUILD)/bin/%) $(BUILD)/m7/lib
 	install -m 644 $(BUILD)/m4/lib/libadcs.a $(INSTALL_ROOT)/lib/arm-none-eabi/cortex-m4f/libadcs.a
 	install -m 755 $(INSTALL_BINS:%=$(BUILD)/bin/%) $(INSTALL_ROOT)/bin/
 	sed -e 's|@PREFIX@|$(PREFIX)|' -e 's|@VERSION@|$(VERSION)|' tools/adcs.pc.in > $(INSTALL_ROOT)/lib/pkgconfig/adcs.pc
+	install -d $(INSTALL_ROOT)/share/adcs/scenarios
+	install -m 644 $(SCENARIOS) $(INSTALL_ROOT)/share/adcs/scenarios/
+	install -m 755 tools/plot_sim.sh sim/lab/hil-run $(INSTALL_ROOT)/share/adcs/
 
 uninstall:
 	rm -f $(addprefix $(INSTALL_ROOT)/,$(INSTALLED))
-	rmdir --ignore-fail-on-non-empty $(INSTALL_ROOT)/include/adcs $(INSTALL_ROOT)/lib/arm-none-eabi/cortex-m7 \
-	    $(INSTALL_ROOT)/lib/arm-none-eabi/cortex-m4f 2>/dev/null || true
-	rmdir --ignore-fail-on-non-empty $(INSTALL_ROOT)/lib/arm-none-eabi 2>/dev/null || true
+	for d in $(INSTALLED_DIRS); do rmdir $(INSTALL_ROOT)/$$d 2>/dev/null || true; done
 
 # the API reference from the public headers, build/doc/html; any warning fails
 doc:

@@ -1182,9 +1182,9 @@ int sim_find_scenario(const char *name, char *path, size_t n)
         return -1; /* a path: as given */
     }
 #ifdef ADCS_SIM_SCENARIOS
-    dirs[0] = ADCS_SIM_SCENARIOS; /* the source tree's, for the programs of a build tree */
+    dirs[1] = ADCS_SIM_SCENARIOS; /* the source tree's, for the programs of a build tree */
 #endif
-    /* an installed program's: PREFIX/bin/PROG -> PREFIX/share/adcs/scenarios */
+    /* first an installed program's own: PREFIX/bin/PROG -> PREFIX/share/adcs/scenarios */
     len = readlink("/proc/self/exe", exe, sizeof(exe) - 1U);
     if ((len > 0) && ((size_t)len < (sizeof(exe) - 32U))) {
         char *slash;
@@ -1192,7 +1192,7 @@ int sim_find_scenario(const char *name, char *path, size_t n)
         slash = strrchr(exe, '/');
         if (slash != NULL) {
             (void)strcpy(slash, "/../share/adcs/scenarios");
-            dirs[1] = exe;
+            dirs[0] = exe;
         }
     }
     for (size_t i = 0U; (rc != 0) && (i < 3U); i++) {

@@ -37,9 +37,19 @@ printf 't_s,x\n1,2,3\n' | "$tmp/replay" > /dev/null 2> "$tmp/err"
 rc=$?
 if [ $rc -eq 1 ] && grep -q 'line 2: expected 16 numbers' "$tmp/err"; then ok example-bad-row; else bad example-bad-row "exit $rc"; fi
 
-# uninstall removes exactly what install wrote, and leaves what it did not
+# the shared files: every scenario, the plot tool and hil-run; the installed simulator finds a scenario
+# by name there, from anywhere
+n_scn=$(ls sim/scenarios/*.scn | wc -l)
+if [ "$(grep -c '^share/adcs/scenarios/.*\.scn$' "$tmp/files")" -eq "$n_scn" ] && grep -qx share/adcs/plot_sim.sh "$tmp/files" &&
+    grep -qx share/adcs/hil-run "$tmp/files"; then ok shared-files; else bad shared-files "$(grep share "$tmp/files")"; fi
+if ( cd "$tmp" && "$prefix/bin/adcs-sim" --scenario maneuver --duration 1 --out "$tmp/run" > /dev/null 2>&1 ) &&
+    [ -s "$tmp/run/maneuver.summary" ] && "$prefix/share/adcs/hil-run" --help | grep -q 'PREFIX/bin'; then
+    ok installed-programs-find-their-files; else bad installed-programs-find-their-files "no run from the installed tree"; fi
+
+# uninstall removes exactly what install wrote and the directories it left empty, and leaves what it did not
 touch "$prefix/bin/someone-elses-tool"
 make -s BUILD="$build" uninstall PREFIX="$prefix" > "$tmp/uninstall.log" 2>&1
 left=$(find "$prefix" -type f | sed "s|^$prefix/||")
-if [ "$left" = "bin/someone-elses-tool" ] && [ ! -d "$prefix/include/adcs" ] && [ ! -d "$prefix/lib/arm-none-eabi" ]; then
-    ok uninstall-exact; else bad uninstall-exact "left: $left"; fi
+dirs=$(find "$prefix" -mindepth 1 -type d | sed "s|^$prefix/||")
+if [ "$left" = "bin/someone-elses-tool" ] && [ "$dirs" = "bin" ]; then
+    ok uninstall-exact; else bad uninstall-exact "left: $left; directories: $dirs"; fi
