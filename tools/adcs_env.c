@@ -37,11 +37,11 @@ static const char USAGE[] =
     "                     (IGRF-14 to degree 13; X north, Y east, Z down, geodetic)\n"
     "  igrf --geocentric  rows: decimal_year r_km colat_deg lon_deg\n"
     "                     out:  year,r_km,colat_deg,lon_deg,br_nT,btheta_nT,bphi_nT\n"
-    "  sun                rows: jd_utc\n"
-    "                     out:  jd_utc,x,y,z,dist_au\n"
+    "  sun                rows: jd_utc, or a UTC time YYYY-MM-DDTHH:MM:SS[.s]\n"
+    "                     out:  jd_utc,x,y,z,dist_au (a UTC row's Julian date computed)\n"
     "                     (geocentric unit vector to the Sun in GCRS/EME2000, distance)\n"
     "  sun --site LAT_DEG,LON_DEG,ALT_KM\n"
-    "                     rows: jd_utc\n"
+    "                     rows: jd_utc, or a UTC time YYYY-MM-DDTHH:MM:SS[.s]\n"
     "                     out:  jd_utc,n,e,d,az_deg,el_deg\n"
     "                     (unit vector from the site to the Sun in local NED;\n"
     "                     azimuth from north toward east; elevation without refraction)\n"
@@ -164,7 +164,18 @@ int main(int argc, char **argv)
         }
         mode = MODE_SUN_SITE;
     } else {
-        (void)fputs(USAGE, stderr);
+        static const char *const COMMANDS[2] = {"igrf", "sun"};
+        const char *near = (argc >= 2) ? sim_closest(argv[1], COMMANDS, 2U) : NULL;
+        if (argc < 2) {
+            (void)fprintf(stderr, "adcs-env: a command is needed: igrf or sun\n");
+        } else if ((strcmp(argv[1], "igrf") == 0) || (strcmp(argv[1], "sun") == 0)) {
+            (void)fprintf(stderr, "adcs-env: %s: unexpected arguments\n", argv[1]);
+        } else if (near != NULL) {
+            (void)fprintf(stderr, "adcs-env: unknown command %s; did you mean %s?\n", argv[1], near);
+        } else {
+            (void)fprintf(stderr, "adcs-env: unknown command %s (igrf or sun)\n", argv[1]);
+        }
+        (void)fputs("(adcs-env --help for the usage)\n", stderr);
         return 2;
     }
 
@@ -214,6 +225,22 @@ int main(int argc, char **argv)
         }
         if ((*p == '\0') || (*p == '#')) {
             continue;
+        }
+        {
+            /* a Sun row may be a UTC time: its Julian date, and that is what the row echoes */
+            adcs_utc_t u;
+            char tail = '\0';
+            if ((mode != MODE_IGRF) && (mode != MODE_IGRF_GEOCENTRIC) &&
+                (sscanf(p, "%d-%d-%dT%d:%d:%lf %c", &u.year, &u.month, &u.day, &u.hour, &u.minute, &u.second,
+                        &tail) == 6)) {
+                double jd = 0.0;
+                if (adcs_time_jd_from_utc(&u, &jd) != ADCS_OK) {
+                    (void)fprintf(stderr, "adcs-env: line %ld: not a valid UTC time\n", lineno);
+                    rejected = 1;
+                    continue;
+                }
+                (void)snprintf(line, sizeof(line), "%.17g", jd);
+            }
         }
         n = parse_fields(line, f, text, MAX_FIELDS, why, sizeof(why));
         if ((n >= 0) && (n != want)) {

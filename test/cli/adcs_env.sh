@@ -16,10 +16,15 @@ if "$bin" --help > "$tmp/help" 2>&1 && grep -q 'igrf --geocentric' "$tmp/help" &
     grep -q 'sun --site' "$tmp/help" && grep -q 'x_nT,y_nT,z_nT' "$tmp/help" &&
     grep -q 'jd_utc,n,e,d,az_deg,el_deg' "$tmp/help"; then ok help; else bad help "see $tmp/help"; fi
 
-# a bad command line: exit 2 and the usage on stderr
+# a bad command line: exit 2, what is wrong in one line, and where the usage is
 "$bin" magnetism < /dev/null > "$tmp/out" 2> "$tmp/err"
 rc=$?
-if [ $rc -eq 2 ] && grep -q usage "$tmp/err"; then ok bad-command; else bad bad-command "exit $rc"; fi
+if [ $rc -eq 2 ] && grep -q 'unknown command magnetism (igrf or sun)' "$tmp/err" && grep -q -- '--help' "$tmp/err"; then
+    ok bad-command; else bad bad-command "exit $rc: $(cat "$tmp/err")"; fi
+"$bin" igr < /dev/null > "$tmp/out" 2> "$tmp/err"
+rc=$?
+if [ $rc -eq 2 ] && grep -q 'unknown command igr; did you mean igrf?' "$tmp/err"; then ok did-you-mean-command; else
+    bad did-you-mean-command "exit $rc: $(cat "$tmp/err")"; fi
 
 # good rows only: exit 0, the header, one row each, 17 significant digits
 printf '# the lab site\n2024.5 41.1055 29.0235 0.1\n\n2024.5,0,0,0\n   # indented comment\n2030 -90 10 -10\n' |
@@ -93,6 +98,12 @@ printf '2460482.0\n' | "$bin" sun --site 41,29,1e300 > "$tmp/out" 2> "$tmp/err"
 rc=$?
 if [ $rc -eq 1 ] && [ "$(wc -l < "$tmp/out")" -eq 1 ] && grep -q 'line 1: rejected by the model' "$tmp/err"; then
     ok sun-site-out-of-reach; else bad sun-site-out-of-reach "exit $rc: $(cat "$tmp/out")"; fi
+
+# a Sun row as a UTC time is its Julian date: the same row as the date's
+printf '2024-06-20T09:00:00\n2460481.875\n2024-02-30T00:00:00\n' | "$bin" sun --site 41.1055,29.0235,0.1 > "$tmp/out" 2> "$tmp/err"
+rc=$?
+if [ $rc -eq 1 ] && [ "$(sed -n 2p "$tmp/out")" = "$(sed -n 3p "$tmp/out")" ] && [ "$(wc -l < "$tmp/out")" -eq 3 ] &&
+    grep -q 'line 3: not a valid UTC time' "$tmp/err"; then ok sun-utc-rows; else bad sun-utc-rows "exit $rc: $(cat "$tmp/out" "$tmp/err")"; fi
 
 echo "adcs-env: $passed passed, $failed failed"
 [ $failed -eq 0 ]
