@@ -18,6 +18,7 @@ void adcs_output_fill(const adcs_t *s, const adcs_wheels_cmd_t *cmd, const bool 
     (void)adcs_mekf_covariance(&s->mekf, p_mekf);
     (void)memset(&o, 0, sizeof(o));
     (void)memcpy(o.wheel_torque_Nm, cmd->torque_Nm, sizeof(o.wheel_torque_Nm));
+    (void)memcpy(o.wheel_radps, s->wheel_radps, sizeof(o.wheel_radps));
     o.mode = s->mode;
     o.estimator = s->estimator;
     o.estimated = estimated;

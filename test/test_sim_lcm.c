@@ -93,6 +93,7 @@ static void test_other_types_round_trip_and_refuse_truncation(void **state)
     out.health = 0x3FU;
     out.estimated = true;
     out.att_cov_rad2 = (adcs_mat3_t){{{4e-6, 1e-6, 2e-7}, {1e-6, 2e-6, -3e-7}, {2e-7, -3e-7, 9.0}}};
+    out.wheel_radps[2] = -81.5;
     sim_lcm_telemetry(&out, NULL, 7, 1.5, &tm);
     n = adcs_telemetry_t_encoded_size(&tm);
     assert_int_equal(adcs_telemetry_t_encode(buf, 0, (int)sizeof(buf), &tm), n);
@@ -106,6 +107,7 @@ static void test_other_types_round_trip_and_refuse_truncation(void **state)
         sim_lcm_to_output(&tm2, &back);
         assert_true(back.estimated);
         assert_memory_equal(&back.att_cov_rad2, &out.att_cov_rad2, sizeof(out.att_cov_rad2)); /* row-major, whole */
+        assert_memory_equal(back.wheel_radps, out.wheel_radps, sizeof(out.wheel_radps));
     }
     for (len = 0; len < n; len++) {
         assert_true(adcs_telemetry_t_decode(buf, 0, len, &tm2) < 0);

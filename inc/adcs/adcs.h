@@ -321,6 +321,8 @@ typedef struct {
 /** One step's output. */
 typedef struct {
     double wheel_torque_Nm[ADCS_WHEELS_MAX]; /**< [N m] wheel torque commands */
+    double wheel_radps[ADCS_WHEELS_MAX];     /**< [rad/s] the wheel speeds this step used: the tachometers', or
+                                                  across a tachometer gap carried forward from the commands */
     adcs_mode_t mode;                        /**< the mode after this step */
     adcs_estimator_t estimator;              /**< the estimator in use */
     adcs_quat_t q_BN;                        /**< attitude estimate */

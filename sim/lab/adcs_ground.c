@@ -14,6 +14,7 @@
 #include <stdlib.h>
 #include <string.h>
 #include <time.h>
+#include <unistd.h>
 
 #include "sim_lcm.h"
 #include "sim_link.h"
@@ -25,7 +26,7 @@ static void usage(FILE *f)
 {
     (void)fprintf(f,
                   "usage: adcs-ground [--lcm-url URL] [--prefix P] [--key FILE] [--timeout S] [--seq N] [--id N]\n"
-                  "                   COMMAND [ARGS]\n"
+                  "                   [--every K] [--lines] COMMAND [ARGS]    (the options before the command)\n"
                   "\n"
                   "Commands to the OBC node (signed with --key, for the table run its telemetry names, with a seq\n"
                   "above the last it passed; the answer is its acknowledgement):\n"
@@ -36,9 +37,13 @@ static void usage(FILE *f)
                   "  estimator svd|conv|mekf             switch estimator (it is re-initialised)\n"
                   "  masses DX DY DZ                     the balance masses were moved [mm]\n"
                   "Other commands:\n"
-                  "  watch [COUNT]                       live view: a line per telemetry message (every 10th\n"
-                  "                                      with --every 10), COUNT lines (exit 3 if the telemetry\n"
-                  "                                      stops for --timeout first) or until Ctrl-C\n"
+                  "  watch [COUNT]                       the live view: on a terminal, redrawn in place (time,\n"
+                  "                                      mode, attitude, target and pointing error, rates, wheels\n"
+                  "                                      against their limit, biases with sigma, health by name,\n"
+                  "                                      link counters, a notice when telemetry or sensor data\n"
+                  "                                      stop); else, or with --lines, a line per message (every\n"
+                  "                                      10th with --every 10); COUNT messages (exit 3 if the\n"
+                  "                                      telemetry stops for --timeout first) or until Ctrl-C\n"
                   "  keygen FILE                         write a new random key (mode 0600; not over a file)\n"
                   "\n"
                   "  --lcm-url URL   the LCM provider (default: $LCM_DEFAULT_URL, else LCM's default multicast)\n"
@@ -50,7 +55,8 @@ static void usage(FILE *f)
                   "                  one above the last the OBC passed in this run if that is greater); the OBC\n"
                   "                  refuses one not above its last\n"
                   "  --id N          the command's id, echoed in telemetry (default: seq's low 31 bits)\n"
-                  "  --every K       watch: print every K-th message (default 1)\n"
+                  "  --every K       watch: every K-th message (default 1)\n"
+                  "  --lines         watch: a line per message even on a terminal\n"
                   "  --help          this text\n"
                   "\n"
                   "Only telemetry and acknowledgements signed with the key are believed (one that does not\n"
@@ -104,7 +110,158 @@ typedef struct {
     bool got;           /**< a telemetry message that verifies has come (seq -1 included) */
     int64_t session;    /**< its table run (0: the OBC idles) */
     int64_t last_seq;   /**< the last command seq the OBC passed in that run */
+    bool live;          /**< the live view (a terminal): redrawn in place by the loop, not a line per message */
+    bool have;          /**< last holds a stepping message */
+    adcs_telemetry_t last; /**< the last stepping message */
+    double first_t_s;   /**< [s] its telemetry time, the first one's (the elapsed time's origin) */
+    double rx_s;        /**< [s] when the last stepping message came (sim_node_now_s) */
+    double idle_rx_s;   /**< [s] when the last announcement of an idle OBC came (0: none) */
 } watch_t;
+
+#define RPM_PER_RADPS (30.0 / ADCS_PI)
+
+/** The names of the health bits set in h, joined by sep, into buf. */
+static void health_names(uint32_t h, const char *sep, char *buf, size_t n)
+{
+    size_t used = 0U;
+
+    buf[0] = '\0';
+    for (uint32_t bit = 1U; (bit != 0U) && (bit <= ADCS_HEALTH_STAMP_REFUSED); bit <<= 1U) {
+        if ((h & bit) != 0U) {
+            int w = snprintf(buf + used, n - used, "%s%s", (used > 0U) ? sep : "", adcs_health_bit_name(bit));
+            used = ((w > 0) && ((size_t)w < (n - used))) ? (used + (size_t)w) : used;
+        }
+    }
+}
+
+/** UTC of telemetry time t_s (J2000 seconds) as YYYY-MM-DD HH:MM:SS.ss. */
+static void utc_text(double t_s, char *buf, size_t n)
+{
+    adcs_utc_t u;
+
+    if (adcs_time_utc_from_jd(ADCS_JD_J2000 + (t_s / 86400.0), &u) == ADCS_OK) {
+        (void)snprintf(buf, n, "%04d-%02d-%02d %02d:%02d:%05.2f", u.year, u.month, u.day, u.hour, u.minute, u.second);
+    } else {
+        (void)snprintf(buf, n, "t = %.2f s", t_s);
+    }
+}
+
+/** The pointing error: the estimate against the target [deg]. */
+static double pointing_error_deg(const adcs_telemetry_t *m)
+{
+    adcs_quat_t q = adcs_quat(m->q_BN[0], m->q_BN[1], m->q_BN[2], m->q_BN[3]);
+    adcs_quat_t t = adcs_quat(m->q_target_RN[0], m->q_target_RN[1], m->q_target_RN[2], m->q_target_RN[3]);
+
+    return adcs_quat_angle_between(q, t) / DEG;
+}
+
+/** A line of the plain (not a terminal) view: one per telemetry message. */
+static void print_line(watch_t *w, const adcs_telemetry_t *m)
+{
+    char utc[40];
+    char names[400];
+
+    if (w->printed == 0) {
+        (void)printf("%8s %9s %-22s %-9s %-8s %8s %8s %8s %8s %8s %9s %9s %9s %6s %6s %6s %5s %5s %5s %s\n", "seq",
+                     "elapsed_s", "utc", "mode", "est", "roll_deg", "pitch_deg", "yaw_deg", "err_deg", "sig_deg",
+                     "wx_dps", "wy_dps", "wz_dps", "wx_rpm", "wy_rpm", "wz_rpm", "cmdok", "rej", "lost", "health");
+    }
+    utc_text(m->t_s, utc, sizeof(utc));
+    health_names((uint32_t)m->health, ",", names, sizeof(names));
+    (void)printf("%8lld %9.2f %-22s %-9s %-8s %8.3f %8.3f %8.3f %8.3f %8.4f %9.4f %9.4f %9.4f %6.0f %6.0f %6.0f %5d %5lld "
+                 "%5d %s\n",
+                 (long long)m->seq, m->t_s - w->first_t_s, utc, adcs_mode_name((adcs_mode_t)m->mode),
+                 adcs_estimator_name((adcs_estimator_t)m->estimator), m->euler_rad[0] / DEG, m->euler_rad[1] / DEG,
+                 m->euler_rad[2] / DEG, pointing_error_deg(m),
+                 fmax(fmax(m->att_sigma_rad[0], m->att_sigma_rad[1]), m->att_sigma_rad[2]) / DEG,
+                 m->omega_B_radps[0] / DEG, m->omega_B_radps[1] / DEG, m->omega_B_radps[2] / DEG,
+                 m->wheel_radps[0] * RPM_PER_RADPS, m->wheel_radps[1] * RPM_PER_RADPS, m->wheel_radps[2] * RPM_PER_RADPS,
+                 (int)m->counters[6], sim_lcm_refused_commands(m), (int)m->link_samples_lost, names);
+    (void)fflush(stdout);
+}
+
+/** The live view, redrawn in place (ANSI: cursor home, each line cleared to its end). */
+static void draw_live(const watch_t *w, const char *channel, double now_s, double stale_s)
+{
+    const adcs_telemetry_t *m = &w->last;
+    char utc[40];
+    char names[400];
+    char notice[256];
+    double age = now_s - w->rx_s;
+    double wmax = 0.0;
+    const char *missing[5];
+    size_t n_missing = 0U;
+    static const uint32_t SENSOR_BITS[5] = {ADCS_HEALTH_GYRO_OK, ADCS_HEALTH_ACCEL_OK, ADCS_HEALTH_MAG_OK,
+                                            ADCS_HEALTH_SUN_OK, ADCS_HEALTH_WHEELS_OK};
+    static const char *const SENSOR_NAMES[5] = {"gyro", "accelerometer", "magnetometer", "Sun sensor",
+                                                "tachometers"};
+
+    (void)printf("\033[H");
+    (void)printf("adcs-ground watch: %s (Ctrl-C to stop)\033[K\n", channel);
+    if (!w->have) {
+        (void)printf("waiting for telemetry of a table run%s\033[K\n\033[J",
+                     (w->idle_rx_s > 0.0) ? ": the OBC idles (no table run)" : "");
+        (void)fflush(stdout);
+        return;
+    }
+    utc_text(m->t_s, utc, sizeof(utc));
+    (void)printf("time      %s UTC   elapsed %.1f s   seq %lld\033[K\n", utc, m->t_s - w->first_t_s, (long long)m->seq);
+    (void)printf("mode      %-10s estimator %-9s last command id %d: %s\033[K\n", adcs_mode_name((adcs_mode_t)m->mode),
+                 adcs_estimator_name((adcs_estimator_t)m->estimator), (int)m->last_cmd_id,
+                 sim_link_reason((int)m->last_cmd_result));
+    (void)printf("attitude  roll %9.3f  pitch %9.3f  yaw %9.3f deg   sigma %.3f %.3f %.3f deg\033[K\n",
+                 m->euler_rad[0] / DEG, m->euler_rad[1] / DEG, m->euler_rad[2] / DEG, m->att_sigma_rad[0] / DEG,
+                 m->att_sigma_rad[1] / DEG, m->att_sigma_rad[2] / DEG);
+    {
+        adcs_euler321_t e = adcs_quat_to_euler321(
+            adcs_quat(m->q_target_RN[0], m->q_target_RN[1], m->q_target_RN[2], m->q_target_RN[3]));
+        (void)printf("target    roll %9.3f  pitch %9.3f  yaw %9.3f deg   pointing error %.3f deg (estimate)\033[K\n",
+                     e.roll_rad / DEG, e.pitch_rad / DEG, e.yaw_rad / DEG, pointing_error_deg(m));
+    }
+    (void)printf("rate      x %9.4f  y %9.4f  z %9.4f deg/s\033[K\n", m->omega_B_radps[0] / DEG,
+                 m->omega_B_radps[1] / DEG, m->omega_B_radps[2] / DEG);
+    for (size_t i = 0U; i < 3U; i++) {
+        wmax = fmax(wmax, fabs(m->wheel_radps[i]));
+    }
+    (void)printf("wheels    x %7.0f  y %7.0f  z %7.0f RPM   limit %.0f RPM (the fastest at %.0f%%)\033[K\n",
+                 m->wheel_radps[0] * RPM_PER_RADPS, m->wheel_radps[1] * RPM_PER_RADPS, m->wheel_radps[2] * RPM_PER_RADPS,
+                 m->wheel_limit_radps * RPM_PER_RADPS,
+                 (m->wheel_limit_radps > 0.0) ? (100.0 * wmax / m->wheel_limit_radps) : 0.0);
+    (void)printf("gyro bias x %9.5f  y %9.5f  z %9.5f deg/s   sigma %.5f %.5f %.5f\033[K\n",
+                 m->gyro_bias_B_radps[0] / DEG, m->gyro_bias_B_radps[1] / DEG, m->gyro_bias_B_radps[2] / DEG,
+                 m->gyro_bias_sigma_radps[0] / DEG, m->gyro_bias_sigma_radps[1] / DEG, m->gyro_bias_sigma_radps[2] / DEG);
+    (void)printf("mag bias  x %9.1f  y %9.1f  z %9.1f nT      sigma %.1f %.1f %.1f\033[K\n", m->mag_bias_B_nT[0],
+                 m->mag_bias_B_nT[1], m->mag_bias_B_nT[2], m->mag_bias_sigma_nT[0], m->mag_bias_sigma_nT[1],
+                 m->mag_bias_sigma_nT[2]);
+    (void)printf("CoM       x %9.3f  y %9.3f  z %9.3f um      sigma %.3f %.3f %.3f   balance %.2f %.2f %.2f mm\033[K\n",
+                 m->com_B_m[0] * 1e6, m->com_B_m[1] * 1e6, m->com_B_m[2] * 1e6, m->com_sigma_m[0] * 1e6,
+                 m->com_sigma_m[1] * 1e6, m->com_sigma_m[2] * 1e6, m->balance_mm[0], m->balance_mm[1],
+                 m->balance_mm[2]);
+    health_names((uint32_t)m->health, " ", names, sizeof(names));
+    (void)printf("health    %s\033[K\n", names);
+    (void)printf("link      commands passed %d, refused %lld; samples lost %d, late %d, bad tag %d; telemetry refused "
+                 "%ld\033[K\n",
+                 (int)m->link_cmd_passed, sim_lcm_refused_commands(m), (int)m->link_samples_lost,
+                 (int)m->link_samples_late, (int)m->link_samples_bad_tag, w->unverified);
+    for (size_t i = 0U; i < 5U; i++) {
+        if (((uint32_t)m->health & SENSOR_BITS[i]) == 0U) {
+            missing[n_missing++] = SENSOR_NAMES[i];
+        }
+    }
+    if (age > stale_s) {
+        (void)snprintf(notice, sizeof(notice), "NO TELEMETRY for %.1f s%s", age,
+                       ((w->idle_rx_s > w->rx_s)) ? ": the OBC idles (the table run ended)" : " (is adcs-obc running?)");
+    } else if (n_missing > 0U) {
+        int used = snprintf(notice, sizeof(notice), "no sensor data this step from:");
+        for (size_t i = 0U; (i < n_missing) && (used > 0) && ((size_t)used < sizeof(notice)); i++) {
+            used += snprintf(notice + used, sizeof(notice) - (size_t)used, " %s", missing[i]);
+        }
+    } else {
+        (void)snprintf(notice, sizeof(notice), "-");
+    }
+    (void)printf("notice    %s\033[K\n\033[J", notice);
+    (void)fflush(stdout);
+}
 
 static void on_telemetry(const lcm_recv_buf_t *rbuf, const char *channel, void *user)
 {
@@ -120,24 +277,25 @@ static void on_telemetry(const lcm_recv_buf_t *rbuf, const char *channel, void *
     w->got = true;
     w->session = m.table_session;
     w->last_seq = m.cmd_last_seq;
-    if ((m.seq < 0) || (w->every == 0)) {
-        return; /* an announcement (not stepping), or a command's wait for the session */
+    if (m.seq < 0) {
+        w->idle_rx_s = sim_node_now_s(); /* an announcement: the OBC idles */
+        return;
     }
+    if (w->every == 0) {
+        return; /* a command's wait for the session */
+    }
+    if (!w->have) {
+        w->first_t_s = m.t_s;
+    }
+    w->have = true;
+    w->last = m;
+    w->rx_s = sim_node_now_s();
     if ((w->seen++ % w->every) != 0) {
         return;
     }
-    if (w->printed == 0) {
-        (void)printf("%8s %9s %-9s %8s %8s %8s %9s %9s %9s %8s %6s %5s %5s %5s\n", "seq", "t_s", "mode", "roll",
-                     "pitch", "yaw", "wx_dps", "wy_dps", "wz_dps", "sig_deg", "health", "cmdok", "rej", "lost");
+    if (!w->live) {
+        print_line(w, &m);
     }
-    (void)printf("%8lld %9.2f %-9s %8.3f %8.3f %8.3f %9.4f %9.4f %9.4f %8.4f %6x %5d %5lld %5d\n", (long long)m.seq,
-                 fmod(m.t_s, 1e5), adcs_mode_name((adcs_mode_t)m.mode), m.euler_rad[0] / DEG, m.euler_rad[1] / DEG,
-                 m.euler_rad[2] / DEG, m.omega_B_radps[0] / DEG, m.omega_B_radps[1] / DEG, m.omega_B_radps[2] / DEG,
-                 fmax(fmax(m.att_sigma_rad[0], m.att_sigma_rad[1]), m.att_sigma_rad[2]) / DEG, (unsigned)m.health,
-                 (int)m.counters[6],
-                 sim_lcm_refused_commands(&m),
-                 (int)m.link_samples_lost);
-    (void)fflush(stdout);
     w->printed++;
 }
 
@@ -232,6 +390,8 @@ int main(int argc, char **argv)
     double seq_d = -1.0;
     double id_d = -1.0;
     double every = 1.0;
+    bool lines = false;
+    bool live;
     sim_channels_t ch;
     char err[640];
     lcm_t *lcm;
@@ -245,7 +405,8 @@ int main(int argc, char **argv)
         const sim_cli_option_t opts[] = {{"--key", &key_path, NULL},    {"--lcm-url", &url, NULL},
                                          {"--prefix", &prefix, NULL},   {"--timeout", &num_s[0], NULL},
                                          {"--seq", &num_s[1], NULL},    {"--id", &num_s[2], NULL},
-                                         {"--every", &num_s[3], NULL},  {NULL, NULL, NULL}};
+                                         {"--every", &num_s[3], NULL},  {"--lines", NULL, &lines},
+                                         {NULL, NULL, NULL}};
         int parsed = sim_cli_parse(argc, argv, opts, "adcs-ground", &i);
         size_t k;
         if (parsed == 1) {
@@ -274,6 +435,31 @@ int main(int argc, char **argv)
     if (i >= argc) {
         (void)fprintf(stderr, "adcs-ground: a command is needed (--help)\n");
         return 2;
+    }
+    live = !lines;
+    for (int k = i + 1; k < argc; k++) {
+        if (strncmp(argv[k], "--", 2U) == 0) {
+            (void)fprintf(stderr, "adcs-ground: %s after the command %s: options come before it (adcs-ground %s ... %s)\n",
+                          argv[k], argv[i], argv[k], argv[i]);
+            return 2;
+        }
+    }
+    {
+        static const char *const COMMANDS[8] = {"mode",   "target", "quat",  "slew",
+                                                "estimator", "masses", "watch", "keygen"};
+        bool known = false;
+        for (size_t k = 0U; k < 8U; k++) {
+            known = known || (strcmp(argv[i], COMMANDS[k]) == 0);
+        }
+        if (!known) {
+            const char *near = sim_closest(argv[i], COMMANDS, 8U);
+            if (near != NULL) {
+                (void)fprintf(stderr, "adcs-ground: unknown command %s; did you mean %s? (--help)\n", argv[i], near);
+            } else {
+                (void)fprintf(stderr, "adcs-ground: unknown command %s (--help)\n", argv[i]);
+            }
+            return 2;
+        }
     }
     if (strcmp(argv[i], "keygen") == 0) {
         if ((argc - i) != 2) {
@@ -318,11 +504,18 @@ int main(int argc, char **argv)
             return 3;
         }
         sim_node_stop_on_signals();
+        w.live = live && (isatty(STDOUT_FILENO) == 1);
+        if (w.live) {
+            (void)printf("\033[2J"); /* the view is drawn from the top of a clear screen */
+        }
         end = sim_node_now_s() + timeout_s;
         while (!sim_node_stop_requested() && ((w.count == 0) || (w.printed < w.count))) {
             long seen = w.seen;
             if (lcm_handle_timeout(lcm, 200) < 0) {
                 break;
+            }
+            if (w.live) {
+                draw_live(&w, ch.telemetry, sim_node_now_s(), 1.0);
             }
             if (w.seen != seen) {
                 end = sim_node_now_s() + timeout_s;

@@ -85,6 +85,7 @@ void sim_lcm_telemetry(const adcs_output_t *out, const sim_link_counters_t *link
         msg->q_cmd_RN[i] = out->q_cmd_RN.q[i];
         msg->q_target_RN[i] = out->q_target_RN.q[i];
         msg->wheel_torque_Nm[i] = out->wheel_torque_Nm[i];
+        msg->wheel_radps[i] = out->wheel_radps[i];
     }
     msg->euler_rad[0] = out->euler.roll_rad;
     msg->euler_rad[1] = out->euler.pitch_rad;
@@ -146,6 +147,7 @@ void sim_lcm_to_output(const adcs_telemetry_t *msg, adcs_output_t *out)
     out->q_target_RN = adcs_quat(msg->q_target_RN[0], msg->q_target_RN[1], msg->q_target_RN[2], msg->q_target_RN[3]);
     for (i = 0U; i < 4U; i++) {
         out->wheel_torque_Nm[i] = msg->wheel_torque_Nm[i];
+        out->wheel_radps[i] = msg->wheel_radps[i];
     }
     out->euler.roll_rad = msg->euler_rad[0];
     out->euler.pitch_rad = msg->euler_rad[1];

@@ -121,6 +121,7 @@ static void obc_publish_telemetry(sim_obc_node_t *n, int64_t seq, double t_s)
     tm.cmd_last_seq = n->gate.last_seq;
     tm.table_session = n->run_table_session;
     tm.obc_session = n->obc_session;
+    tm.wheel_limit_radps = n->obc.adcs.config.wheels.max_speed_radps;
     if (n->run_table_session == 0) { /* idle: no table, no wheel commanded */
         tm.mode = (int8_t)ADCS_MODE_SAFE;
         for (i = 0U; i < ADCS_WHEELS_MAX; i++) {

@@ -115,6 +115,20 @@ rc=$(g --key "$tmp/key" watch 5)
 rows=$(grep -c '^ *[0-9]' "$tmp/g.out")
 if [ "$rc" -eq 0 ] && [ "$rows" -eq 5 ] && grep -q 'mode' "$tmp/g.out" && grep -q ' point ' "$tmp/g.out"; then
     ok ground-watch; else bad ground-watch "exit $rc, $rows rows: $(cat "$tmp/g.out")"; fi
+# on a terminal the live view, redrawn in place: every part of it there (script gives watch a terminal)
+timeout 10 script -qec "$bin/adcs-ground --key $tmp/key watch 5" /dev/null > "$tmp/live.out" 2>&1
+if grep -q "$(printf '\033\[H')" "$tmp/live.out" && grep -q '^time .* UTC   elapsed' "$tmp/live.out" &&
+    grep -q '^mode      point' "$tmp/live.out" && grep -q 'pointing error [0-9.]* deg' "$tmp/live.out" &&
+    grep -q '^wheels .* RPM   limit 9240 RPM' "$tmp/live.out" && grep -q '^health .*gyro_ok' "$tmp/live.out" &&
+    grep -q '^link      commands passed' "$tmp/live.out" && grep -q '^notice' "$tmp/live.out"; then
+    ok ground-watch-live-view; else bad ground-watch-live-view "$(tr -d '\033' < "$tmp/live.out" | head -n 16)"; fi
+# an option after the command: said so
+rc=$(g --key "$tmp/key" watch --every 10 2)
+if [ "$rc" -eq 2 ] && grep -q -- '--every after the command watch: options come before it' "$tmp/g.out"; then
+    ok ground-options-before-the-command; else bad ground-options-before-the-command "exit $rc: $(cat "$tmp/g.out")"; fi
+rc=$(g --key "$tmp/key" wach 2)
+if [ "$rc" -eq 2 ] && grep -q 'unknown command wach; did you mean watch?' "$tmp/g.out"; then
+    ok ground-did-you-mean; else bad ground-did-you-mean "exit $rc: $(cat "$tmp/g.out")"; fi
 rc=$(g --key "$tmp/key" --prefix NOBODY --timeout 0.5 mode point)
 if [ "$rc" -eq 3 ] && grep -q 'no telemetry that verifies' "$tmp/g.out"; then ok ground-no-obc; else bad ground-no-obc "exit $rc"; fi
 rc=$(g mode point)
