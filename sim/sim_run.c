@@ -562,7 +562,7 @@ static int run_variant(const sim_scenario_t *sc, uint32_t r, const char *csv_dir
     int rc;
 
     mc_variant(sc, r, &v);
-    if ((csv_dir != NULL) && (sc->mc_runs <= 20U)) {
+    if ((csv_dir != NULL) && (sc->mc_runs <= 20U) && (sc->mc_first_run == 0U)) {
         f = open_csv(csv_dir, sc->name, (int)r, err, err_len);
         if (f == NULL) {
             return -1;
@@ -676,7 +676,7 @@ static int mc_run_all(const sim_scenario_t *sc, const char *csv_dir, sim_summary
 
     if (jobs == 1U) {
         for (r = 0U; (rc == 0) && (r < n); r++) {
-            rc = run_variant(sc, r, csv_dir, &all[r], err, err_len);
+            rc = run_variant(sc, sc->mc_first_run + r, csv_dir, &all[r], err, err_len);
         }
         return rc;
     }
@@ -697,8 +697,8 @@ static int mc_run_all(const sim_scenario_t *sc, const char *csv_dir, sim_summary
             for (r = j; r < n; r += jobs) {
                 sim_summary_t one;
                 char e[256];
-                if (run_variant(sc, r, csv_dir, &one, e, sizeof(e)) != 0) {
-                    (void)fprintf(stderr, "adcs-sim: run %u: %s\n", r, e);
+                if (run_variant(sc, sc->mc_first_run + r, csv_dir, &one, e, sizeof(e)) != 0) {
+                    (void)fprintf(stderr, "adcs-sim: run %u: %s\n", sc->mc_first_run + r, e);
                     status = 1;
                     break;
                 }
@@ -754,10 +754,7 @@ int sim_run_observed(const sim_scenario_t *sc, const char *csv_dir, sim_summary_
 
 int sim_run(const sim_scenario_t *sc, const char *csv_dir, sim_summary_t *sum, char *err, size_t err_len)
 {
-    FILE *f = NULL;
     sim_summary_t *all;
-    double *v;
-    uint32_t r;
     uint32_t n = sc->mc_runs;
     int rc = 0;
 
@@ -765,15 +762,32 @@ int sim_run(const sim_scenario_t *sc, const char *csv_dir, sim_summary_t *sum, c
         return sim_run_observed(sc, csv_dir, sum, NULL, NULL, err, err_len);
     }
     all = calloc(n, sizeof(*all));
-    v = calloc(n, sizeof(*v));
-    if ((all == NULL) || (v == NULL)) {
-        free(all);
-        free(v);
+    if (all == NULL) {
         (void)snprintf(err, err_len, "out of memory for %u runs", n);
         return -1;
     }
     rc = mc_run_all(sc, csv_dir, all, err, err_len);
     if (rc == 0) {
+        rc = sim_mc_summarise(sc, all, csv_dir, sum, err, err_len);
+    }
+    free(all);
+    return rc;
+}
+
+int sim_mc_summarise(const sim_scenario_t *sc, const sim_summary_t *all, const char *csv_dir, sim_summary_t *sum,
+                     char *err, size_t err_len)
+{
+    FILE *f = NULL;
+    uint32_t r;
+    uint32_t n = sc->mc_runs;
+    int rc = 0;
+    double *v = calloc(n, sizeof(double));
+
+    if (v == NULL) {
+        (void)snprintf(err, err_len, "out of memory for %u runs", n);
+        return -1;
+    }
+    {
         double nees = 0.0;
         long n_nees = 0L;
         *sum = all[0];
@@ -852,7 +866,6 @@ int sim_run(const sim_scenario_t *sc, const char *csv_dir, sim_summary_t *sum, c
             }
         }
     }
-    free(all);
     free(v);
     return rc;
 }
@@ -922,4 +935,248 @@ void sim_summary_print(FILE *f, const sim_scenario_t *sc, const sim_summary_t *s
                           100.0 * fabs(e[1]) / fmax(fabs(b->v[1]), 1e-9), 100.0 * fabs(e[2]) / fmax(fabs(b->v[2]), 1e-9));
         }
     }
+}
+
+/* ---- a campaign in shards ------------------------------------------------------------ */
+
+#define SHARD_MAGIC "adcs-sim shard 1"
+
+/** The probe that tells one build's layout of the records from another's: the record's size and a double's bytes. */
+static void shard_layout(char *buf, size_t n)
+{
+    const double probe = 1.0 / 3.0;
+    uint64_t bits;
+
+    (void)memcpy(&bits, &probe, sizeof(bits));
+    (void)snprintf(buf, n, "layout %u %016llx", (unsigned)sizeof(sim_summary_t), (unsigned long long)bits);
+}
+
+/** The scenario text without the lines a shard may differ in (its runs, its first run, its processes). */
+static void shard_config_key(const char *text, char *out, size_t n)
+{
+    static const char *const OWN[3] = {"monte_carlo_runs = ", "mc_first_run = ", "mc_jobs = "};
+    size_t used = 0U;
+    const char *line = text;
+
+    out[0] = '\0';
+    while ((line != NULL) && (*line != '\0')) {
+        const char *end = strchr(line, '\n');
+        size_t len = (end != NULL) ? (size_t)(end - line + 1) : strlen(line);
+        bool own = false;
+        for (size_t k = 0U; k < 3U; k++) {
+            own = own || (strncmp(line, OWN[k], strlen(OWN[k])) == 0);
+        }
+        if (!own && ((used + len) < n)) {
+            (void)memcpy(out + used, line, len);
+            used += len;
+            out[used] = '\0';
+        }
+        line = (end != NULL) ? (end + 1) : NULL;
+    }
+}
+
+int sim_run_shard(const sim_scenario_t *sc, const char *path, char *err, size_t err_len)
+{
+    sim_summary_t *all;
+    char layout[64];
+    char *text = NULL;
+    size_t text_len = 0U;
+    FILE *m;
+    FILE *f;
+    int rc;
+
+    if (sc->mc_runs == 0U) {
+        (void)snprintf(err, err_len, "a shard is a Monte Carlo campaign's runs: monte_carlo_runs (--runs) is 0");
+        return -1;
+    }
+    all = calloc(sc->mc_runs, sizeof(*all));
+    if (all == NULL) {
+        (void)snprintf(err, err_len, "out of memory for %u runs", sc->mc_runs);
+        return -1;
+    }
+    rc = mc_run_all(sc, NULL, all, err, err_len);
+    m = (rc == 0) ? open_memstream(&text, &text_len) : NULL;
+    if ((rc == 0) && (m != NULL)) {
+        sim_scenario_print(m, sc);
+        rc = (fclose(m) == 0) ? 0 : -1;
+    } else if (rc == 0) {
+        rc = -1;
+    } else {
+        /* the runs failed: err says why */
+    }
+    if (rc == 0) {
+        f = fopen(path, "wb");
+        if (f == NULL) {
+            (void)snprintf(err, err_len, "%s: cannot write: %s", path, strerror(errno));
+            rc = -1;
+        } else {
+            shard_layout(layout, sizeof(layout));
+            (void)fprintf(f, "%s\n%s\nfirst_run %u runs %u config %zu\n", SHARD_MAGIC, layout, sc->mc_first_run,
+                          sc->mc_runs, text_len);
+            (void)fwrite(text, 1U, text_len, f);
+            for (uint32_t r = 0U; r < sc->mc_runs; r++) {
+                uint32_t run = sc->mc_first_run + r;
+                (void)fwrite(&run, sizeof(run), 1U, f);
+                (void)fwrite(&all[r], sizeof(all[r]), 1U, f);
+            }
+            if ((ferror(f) != 0) || (fclose(f) != 0)) {
+                (void)snprintf(err, err_len, "%s: write failed: %s", path, strerror(errno));
+                rc = -1;
+            }
+        }
+    }
+    free(text);
+    free(all);
+    return rc;
+}
+
+/** One shard read whole: its first run, its runs, its scenario text (malloc'd) and records (malloc'd). */
+typedef struct {
+    uint32_t first;
+    uint32_t n;
+    char *config;
+    sim_summary_t *runs;
+    const char *path;
+} shard_t;
+
+static int read_shard(const char *path, shard_t *s, char *err, size_t err_len)
+{
+    char magic[64];
+    char layout[64];
+    char want[64];
+    size_t config_len = 0U;
+    FILE *f = fopen(path, "rb");
+    int rc = 0;
+
+    (void)memset(s, 0, sizeof(*s));
+    s->path = path;
+    if (f == NULL) {
+        (void)snprintf(err, err_len, "%s: cannot open: %s", path, strerror(errno));
+        return -1;
+    }
+    shard_layout(want, sizeof(want));
+    if ((fgets(magic, sizeof(magic), f) == NULL) || (strcmp(magic, SHARD_MAGIC "\n") != 0)) {
+        (void)snprintf(err, err_len, "%s: not a shard of adcs-sim (adcs-sim --shard writes them)", path);
+        rc = -1;
+    } else if ((fgets(layout, sizeof(layout), f) == NULL) || (strncmp(layout, want, strlen(want)) != 0)) {
+        (void)snprintf(err, err_len, "%s: written by another build of adcs-sim (%.40s; this one: %s): merge with the "
+                                     "build that ran it", path, layout, want);
+        rc = -1;
+    } else if ((fscanf(f, "first_run %u runs %u config %zu", &s->first, &s->n, &config_len) != 3) ||
+               (fgetc(f) != '\n') || (s->n == 0U) || (config_len > 1000000U)) {
+        (void)snprintf(err, err_len, "%s: a malformed shard header", path);
+        rc = -1;
+    } else {
+        s->config = calloc(config_len + 1U, 1U);
+        s->runs = calloc(s->n, sizeof(*s->runs));
+        if ((s->config == NULL) || (s->runs == NULL) || (fread(s->config, 1U, config_len, f) != config_len)) {
+            (void)snprintf(err, err_len, "%s: truncated", path);
+            rc = -1;
+        }
+        for (uint32_t r = 0U; (rc == 0) && (r < s->n); r++) {
+            uint32_t run = 0U;
+            if ((fread(&run, sizeof(run), 1U, f) != 1U) || (fread(&s->runs[r], sizeof(s->runs[r]), 1U, f) != 1U)) {
+                (void)snprintf(err, err_len, "%s: truncated at run %u of %u", path, r, s->n);
+                rc = -1;
+            } else if (run != (s->first + r)) {
+                (void)snprintf(err, err_len, "%s: run %u where run %u belongs", path, run, s->first + r);
+                rc = -1;
+            } else {
+                /* the record */
+            }
+        }
+        if ((rc == 0) && (fgetc(f) != EOF)) {
+            (void)snprintf(err, err_len, "%s: data after its last run", path);
+            rc = -1;
+        }
+    }
+    (void)fclose(f);
+    return rc;
+}
+
+static int cmp_shard(const void *a, const void *b)
+{
+    const shard_t *x = a;
+    const shard_t *y = b;
+    return (x->first < y->first) ? -1 : ((x->first > y->first) ? 1 : 0);
+}
+
+int sim_mc_merge(const char *const *paths, size_t n_paths, sim_scenario_t *sc, sim_summary_t **all_out, char *err,
+                 size_t err_len)
+{
+    shard_t *s = calloc((n_paths > 0U) ? n_paths : 1U, sizeof(*s));
+    char *key0 = malloc(1000001U);
+    char *key = malloc(1000001U);
+    uint64_t total = 0U;
+    int rc = ((s != NULL) && (key0 != NULL) && (key != NULL)) ? 0 : -1;
+
+    *all_out = NULL;
+    if (rc != 0) {
+        (void)snprintf(err, err_len, "out of memory");
+    } else if (n_paths == 0U) {
+        (void)snprintf(err, err_len, "no shards to merge");
+        rc = -1;
+    } else {
+        /* every shard whole */
+    }
+    for (size_t i = 0U; (rc == 0) && (i < n_paths); i++) {
+        rc = read_shard(paths[i], &s[i], err, err_len);
+    }
+    if (rc == 0) {
+        qsort(s, n_paths, sizeof(*s), cmp_shard);
+        shard_config_key(s[0].config, key0, 1000001U);
+        for (size_t i = 0U; (rc == 0) && (i < n_paths); i++) {
+            shard_config_key(s[i].config, key, 1000001U);
+            if (strcmp(key, key0) != 0) {
+                (void)snprintf(err, err_len, "%s and %s: shards of different campaigns (their scenarios differ)",
+                               s[0].path, s[i].path);
+                rc = -1;
+            } else if (s[i].first != total) {
+                (void)snprintf(err, err_len, "%s: starts at run %u where run %llu is next (%s)", s[i].path,
+                               s[i].first, (unsigned long long)total,
+                               (s[i].first < total) ? "two shards hold the same runs" : "runs are missing");
+                rc = -1;
+            } else {
+                total += s[i].n;
+            }
+        }
+        if ((rc == 0) && (total > 4000000000ULL)) {
+            (void)snprintf(err, err_len, "more than 4e9 runs");
+            rc = -1;
+        }
+    }
+    if (rc == 0) {
+        FILE *m = fmemopen(s[0].config, strlen(s[0].config), "r");
+        sim_scenario_default(sc);
+        if ((m == NULL) || (sim_scenario_read(sc, m, s[0].path, err, err_len) != 0)) {
+            rc = -1;
+        }
+        if (m != NULL) {
+            (void)fclose(m);
+        }
+    }
+    if (rc == 0) {
+        sim_summary_t *all = calloc((size_t)total, sizeof(*all));
+        size_t at = 0U;
+        if (all == NULL) {
+            (void)snprintf(err, err_len, "out of memory for %llu runs", (unsigned long long)total);
+            rc = -1;
+        } else {
+            for (size_t i = 0U; i < n_paths; i++) {
+                (void)memcpy(&all[at], s[i].runs, s[i].n * sizeof(*all));
+                at += s[i].n;
+            }
+            sc->mc_runs = (uint32_t)total;
+            sc->mc_first_run = 0U;
+            *all_out = all;
+        }
+    }
+    for (size_t i = 0U; (s != NULL) && (i < n_paths); i++) {
+        free(s[i].config);
+        free(s[i].runs);
+    }
+    free(s);
+    free(key0);
+    free(key);
+    return rc;
 }

@@ -183,6 +183,35 @@ adcs_status_t sim_obc_step(sim_obc_t *obc, const adcs_input_t *in);
 int sim_run(const sim_scenario_t *sc, const char *csv_dir, sim_summary_t *sum, char *err, size_t err_len);
 
 /**
+ * @brief A Monte Carlo campaign's figures from its runs: the summary (the worst case of each figure, the
+ *        pass count, the percentiles, the failed seeds) and, with csv_dir, NAME_runs.csv. sim_run() ends in
+ *        it, and a merge of shards calls it on their runs: the same runs give the same figures, bit for bit.
+ * @param[in]  sc  the campaign (mc_runs runs, run r of seed + r)
+ * @param[in]  all each run's summary, run 0 first
+ * @return 0, or -1 (err says why)
+ */
+int sim_mc_summarise(const sim_scenario_t *sc, const sim_summary_t *all, const char *csv_dir, sim_summary_t *sum,
+                     char *err, size_t err_len);
+
+/**
+ * @brief One shard of a campaign: runs mc_first_run ... mc_first_run + mc_runs - 1 (each of seed + r, as in
+ *        one process), written to path with the scenario (sim_scenario_print) and every run's summary.
+ *        The records are this build's binary layout (a header names it): merge with the same build.
+ * @return 0, or -1 (err says why; nothing merged from a failed shard)
+ */
+int sim_run_shard(const sim_scenario_t *sc, const char *path, char *err, size_t err_len);
+
+/**
+ * @brief Shards back into their campaign: each read whole and checked (this build's layout, the same
+ *        scenario, runs 0 ... N - 1 each exactly once, in any order of the paths).
+ * @param[out] sc      the campaign (mc_runs N, mc_first_run 0)
+ * @param[out] all_out its runs' summaries (malloc'd, the caller frees), for sim_mc_summarise()
+ * @return 0, or -1 (err names the shard and what is wrong)
+ */
+int sim_mc_merge(const char *const *paths, size_t n_paths, sim_scenario_t *sc, sim_summary_t **all_out, char *err,
+                 size_t err_len);
+
+/**
  * Called after every control step of a single run (not Monte Carlo) with the
  * plant, the executive and its output, for checks that need the whole state
  * (the soak test). Return non-zero to stop the run as failed.

@@ -204,6 +204,8 @@ static const scn_key_t KEYS[] = {
     {"mc_wheel_limit_rpm", K_DOUBLE, OFF(mc_wheel_limit_rpm), 1.0, 1.0, 9240.0,
      "MC: a run passes only with every wheel below this [RPM]"},
     {"mc_jobs", K_U32, OFF(mc_jobs), 1.0, 1.0, 64.0, "MC: processes to run on (1: this one)"},
+    {"mc_first_run", K_U32, OFF(mc_first_run), 1.0, 0.0, 4e9,
+     "MC: a shard's first run (its runs are this one on, seed + r each; adcs-sim --shard, --merge)"},
     {"mc_com_offset_um", K_VEC3, OFF(mc_com_offset_m), 1e-6, 0.0, 1e4,
      "MC: the true CoM offset within +- these of the nominal, per axis [um]"},
     {"mc_friction_pct", K_DOUBLE, OFF(mc_friction_frac), 0.01, 0.0, 100.0,
@@ -775,8 +777,11 @@ void sim_scenario_help(FILE *f)
 
 int sim_scenario_option(sim_scenario_t *sc, const char *opt, const char *value, char *err, size_t err_len)
 {
-    static const char *const MAP[4][2] = {
-        {"--seed", "seed"}, {"--duration", "duration_s"}, {"--runs", "monte_carlo_runs"}, {"--jobs", "mc_jobs"}};
+    static const char *const MAP[5][2] = {{"--seed", "seed"},
+                                          {"--duration", "duration_s"},
+                                          {"--runs", "monte_carlo_runs"},
+                                          {"--jobs", "mc_jobs"},
+                                          {"--first-run", "mc_first_run"}};
     char kv[512];
     char *eq;
     size_t i;
@@ -793,7 +798,7 @@ int sim_scenario_option(sim_scenario_t *sc, const char *opt, const char *value, 
             rc = (sim_scenario_set(sc, trim(kv), trim(eq + 1), err, err_len) == 0) ? 1 : -1;
         }
     } else {
-        for (i = 0U; i < 4U; i++) {
+        for (i = 0U; i < 5U; i++) {
             if (strcmp(opt, MAP[i][0]) == 0) {
                 rc = (sim_scenario_set(sc, MAP[i][1], value, err, err_len) == 0) ? 1 : -1;
             }

@@ -138,6 +138,8 @@ typedef struct {
     double mc_wheel_limit_rpm;      /**< [RPM] a run passes only with every wheel below this */
     double mc_max_com_residual_m;   /**< [m] and, when > 0, with the CoM residual at the end within this */
     uint32_t mc_jobs;               /**< processes for the Monte Carlo runs (1: in this process) */
+    uint32_t mc_first_run;          /**< a campaign's shard: its runs are mc_first_run ... + mc_runs - 1 (seed + r
+                                         each, as in one process) */
     adcs_vec3_t mc_com_offset_m;    /**< [m] the true CoM offset: each axis within +- this component of the nominal */
     double mc_friction_frac;        /**< each wheel's true friction within +- this fraction of nominal */
     bool mc_sensor_errors;          /**< draw each run's turn-on biases, scale and cross-axis errors from the
@@ -222,7 +224,7 @@ int sim_scenario_read(sim_scenario_t *sc, FILE *f, const char *path, char *err, 
 /**
  * @brief The scenario overrides the programs share: `--set key=value`, `--seed N`
  *        (seed), `--duration S` (duration_s), `--runs N` (monte_carlo_runs), `--jobs J`
- *        (mc_jobs). The caller applies them in command-line order after the file.
+ *        (mc_jobs), `--first-run K` (mc_first_run). The caller applies them in command-line order after the file.
  * @param[in] opt   the option
  * @param[in] value its value
  * @return 1 applied, 0 not one of these options, -1 a bad value (the reason in err)

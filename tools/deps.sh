@@ -9,8 +9,9 @@ set -eu
 # gnuplot-nox draws the simulator's plots (`make sim`); doxygen builds the API reference (`make doc`);
 # clang-14 and libclang-rt-14-dev build the libFuzzer harnesses (`make fuzz`); liblcm-dev, liblcm-bin
 # (lcm-gen) and libglib2.0-dev (which `pkg-config lcm` needs) build the LCM messages; libsodium-dev
-# authenticates the link's messages; gcovr reports the flight library's coverage (`make coverage`).
-PKGS="libcmocka-dev pkg-config gcovr cppcheck clang-tidy-14 gcc-arm-none-eabi libnewlib-arm-none-eabi qemu-system-arm python3 valgrind gnuplot-nox doxygen clang-14 libclang-rt-14-dev liblcm-dev liblcm-bin libglib2.0-dev libsodium-dev"
+# authenticates the link's messages; gcovr reports the flight library's coverage (`make coverage`);
+# parallel (GNU parallel) runs a Monte Carlo campaign's shards (doc/campaigns.md, test/cli/campaign.sh).
+PKGS="libcmocka-dev pkg-config gcovr parallel cppcheck clang-tidy-14 gcc-arm-none-eabi libnewlib-arm-none-eabi qemu-system-arm python3 valgrind gnuplot-nox doxygen clang-14 libclang-rt-14-dev liblcm-dev liblcm-bin libglib2.0-dev libsodium-dev"
 
 missing=""
 for p in $PKGS; do
