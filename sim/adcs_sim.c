@@ -21,7 +21,7 @@ static void usage(FILE *f)
                   "usage: adcs-sim --scenario FILE|NAME [--out DIR] [--seed N] [--duration S] [--runs N] [--jobs J]\n"
                   "                [--set key=value ...] [--no-csv] [--print-config] [--first-run K --shard FILE]\n"
                   "       adcs-sim --merge [--out DIR] SHARD...\n"
-                  "       adcs-sim --keys-markdown\n"
+                  "       adcs-sim --keys-markdown | --csv-markdown\n"
                   "\n"
                   "Simulates the air-bearing table (rigid body, three reaction wheels, CoM gravity torque,\n"
                   "IMU, magnetometer, Sun sensor) closed-loop through the flight library's adcs_step().\n"
@@ -52,6 +52,8 @@ static void usage(FILE *f)
                   "                    scenario file that loads to it, and exit without running\n"
                   "  --keys-markdown   print every scenario key with its default and range as a Markdown\n"
                   "                    table (doc/scenarios.md) and exit\n"
+                  "  --csv-markdown    print the CSV log's columns with their units as a Markdown table\n"
+                  "                    (doc/csv.md) and exit\n"
                   "  --help            this text and every scenario key\n"
                   "\n"
                   "Exit status: 0 run completed; 1 the run failed (refused configuration, unwritable\n"
@@ -137,11 +139,13 @@ int main(int argc, char **argv)
     char path[1024];
     bool print_config = false;
     bool keys_markdown = false;
+    bool csv_markdown = false;
     const char *shard = NULL;
     const sim_cli_option_t opts[] = {{"--scenario", &scenario, NULL}, {"--out", &out_dir, NULL},
                                      {"--no-csv", NULL, &no_csv},       {"--set", NULL, NULL},
                                      {"--print-config", NULL, &print_config},
                                      {"--keys-markdown", NULL, &keys_markdown},
+                                     {"--csv-markdown", NULL, &csv_markdown},
                                      {"--runs", NULL, NULL},            {"--jobs", NULL, NULL},
                                      {"--seed", NULL, NULL},            {"--duration", NULL, NULL},
                                      {"--first-run", NULL, NULL},       {"--shard", &shard, NULL},
@@ -162,6 +166,10 @@ int main(int argc, char **argv)
     }
     if (keys_markdown) {
         sim_scenario_keys_markdown(stdout);
+        return 0;
+    }
+    if (csv_markdown) {
+        sim_csv_markdown(stdout);
         return 0;
     }
     if (scenario == NULL) {

@@ -21,12 +21,45 @@
 /* refused steps in a row after which the simulated OBC calls adcs_resync_time() */
 #define SIM_RESYNC_AFTER_REFUSED 10U
 
-static const char CSV_HEADER[] =
-    "time_s,roll_deg,pitch_deg,yaw_deg,roll_est_deg,pitch_est_deg,yaw_est_deg,roll_cmd_deg,pitch_cmd_deg,"
-    "yaw_cmd_deg,wx_radps,wy_radps,wz_radps,wheel_rpm_x,wheel_rpm_y,wheel_rpm_z,wheel_torque_cmd_x_Nm,"
-    "wheel_torque_cmd_y_Nm,wheel_torque_cmd_z_Nm,mag_bias_est_x_nT,mag_bias_est_y_nT,mag_bias_est_z_nT,"
-    "mag_bias_true_x_nT,mag_bias_true_y_nT,mag_bias_true_z_nT,att_err_est_deg,point_err_deg,mode,"
-    "tilt_deg,com_est_x_um,com_est_y_um,com_est_z_um,com_true_x_um,com_true_y_um,com_true_z_um\n";
+/** The CSV log's columns, in order: the header and doc/csv.md are made from this table, the rows by
+ *  sim_csv_row() in the same order (test/cli/adcs_sim.sh csv-columns: every row has them all). */
+const sim_csv_column_t SIM_CSV_COLUMNS[SIM_CSV_N_COLUMNS] = {
+    {"time_s", "[s] time since the scenario's start (`start_utc`)"},
+    {"roll_deg", "[deg] the true attitude of B in N: roll of the 3-2-1 Euler angles of A_BN"},
+    {"pitch_deg", "[deg] its pitch"},
+    {"yaw_deg", "[deg] its yaw"},
+    {"roll_est_deg", "[deg] the flight software's estimate (adcs_output_t.euler): roll"},
+    {"pitch_est_deg", "[deg] its pitch"},
+    {"yaw_est_deg", "[deg] its yaw"},
+    {"roll_cmd_deg", "[deg] the commanded target (adcs_output_t.q_target_RN as 3-2-1 angles): roll"},
+    {"pitch_cmd_deg", "[deg] its pitch"},
+    {"yaw_cmd_deg", "[deg] its yaw"},
+    {"wx_radps", "[rad/s] the true body rate of B relative to N, x (body axes)"},
+    {"wy_radps", "[rad/s] y"},
+    {"wz_radps", "[rad/s] z"},
+    {"wheel_rpm_x", "[RPM] the true speed of the wheel on body x"},
+    {"wheel_rpm_y", "[RPM] the wheel on y"},
+    {"wheel_rpm_z", "[RPM] the wheel on z"},
+    {"wheel_torque_cmd_x_Nm", "[N m] the motor torque the flight software commands, wheel x"},
+    {"wheel_torque_cmd_y_Nm", "[N m] wheel y"},
+    {"wheel_torque_cmd_z_Nm", "[N m] wheel z"},
+    {"mag_bias_est_x_nT", "[nT] the magnetometer-bias estimate, body x"},
+    {"mag_bias_est_y_nT", "[nT] y"},
+    {"mag_bias_est_z_nT", "[nT] z"},
+    {"mag_bias_true_x_nT", "[nT] the magnetometer's true bias, body x"},
+    {"mag_bias_true_y_nT", "[nT] y"},
+    {"mag_bias_true_z_nT", "[nT] z"},
+    {"att_err_est_deg", "[deg] the estimation error: the eigenangle between the estimate and the truth"},
+    {"point_err_deg", "[deg] the pointing error: the eigenangle between the truth and the commanded target"},
+    {"mode", "the mode after the step (adcs_mode_name: standby, rate_damp, point, safe, balance)"},
+    {"tilt_deg", "[deg] the table's tilt from level (the bearing touches down at `tilt_limit_deg`)"},
+    {"com_est_x_um", "[um] the CoM-offset estimate from the rotation centre, body x"},
+    {"com_est_y_um", "[um] y"},
+    {"com_est_z_um", "[um] z"},
+    {"com_true_x_um", "[um] the true CoM offset (the balance masses' moves included), body x"},
+    {"com_true_y_um", "[um] y"},
+    {"com_true_z_um", "[um] z"},
+};
 
 /**
  * Append x with `dec` decimals (fixed point, rounded half away from zero) and a
@@ -80,7 +113,17 @@ void sim_truth_of(const sim_plant_t *plant, const sim_sensors_t *sens, sim_truth
 
 void sim_csv_header(FILE *f)
 {
-    (void)fputs(CSV_HEADER, f);
+    for (size_t i = 0U; i < SIM_CSV_N_COLUMNS; i++) {
+        (void)fprintf(f, "%s%c", SIM_CSV_COLUMNS[i].name, ((i + 1U) < SIM_CSV_N_COLUMNS) ? ',' : '\n');
+    }
+}
+
+void sim_csv_markdown(FILE *f)
+{
+    (void)fprintf(f, "| column | what |\n|---|---|\n");
+    for (size_t i = 0U; i < SIM_CSV_N_COLUMNS; i++) {
+        (void)fprintf(f, "| `%s` | %s |\n", SIM_CSV_COLUMNS[i].name, SIM_CSV_COLUMNS[i].meaning);
+    }
 }
 
 void sim_csv_row(FILE *f, const sim_truth_t *tr, const adcs_output_t *o)

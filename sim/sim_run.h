@@ -69,8 +69,22 @@ typedef struct {
 /** The truth of a plant and its sensors. */
 void sim_truth_of(const sim_plant_t *plant, const sim_sensors_t *sens, sim_truth_t *truth);
 
-/** The CSV log's header line (the columns are listed in sim/README.md). */
+/** One column of the CSV log: its name (the header's) and what it holds, with its unit. */
+typedef struct {
+    const char *name;    /**< the header's word */
+    const char *meaning; /**< [unit] what it holds (doc/csv.md) */
+} sim_csv_column_t;
+
+#define SIM_CSV_N_COLUMNS 35U /**< the CSV log's columns */
+
+/** The CSV log's columns, in order (doc/csv.md is generated from it: adcs-sim --csv-markdown). */
+extern const sim_csv_column_t SIM_CSV_COLUMNS[SIM_CSV_N_COLUMNS];
+
+/** The CSV log's header line: SIM_CSV_COLUMNS' names. */
 void sim_csv_header(FILE *f);
+
+/** The CSV log's columns as a Markdown table (doc/csv.md). */
+void sim_csv_markdown(FILE *f);
 
 /** One CSV row: the truth and the flight software's output of the same control step. */
 void sim_csv_row(FILE *f, const sim_truth_t *truth, const adcs_output_t *out);

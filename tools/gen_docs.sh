@@ -1,6 +1,8 @@
 #!/bin/sh
 # The docs' generated parts, between their markers, from the programs that own the facts:
 #   doc/scenarios.md   every scenario key, its default and range (adcs-sim --keys-markdown)
+#   doc/csv.md         the CSV log's columns (adcs-sim --csv-markdown, from the writer's own table)
+#   doc/validation.md  every scenario in the ideal and the realistic setting (tools/scenario_table.sh)
 # Usage: tools/gen_docs.sh BUILD_DIR          rewrite them in place (make docs)
 #        tools/gen_docs.sh BUILD_DIR --check  exit 1, naming the file, when one is stale (make test)
 set -u
@@ -31,4 +33,6 @@ splice() {
 }
 
 "$build/bin/adcs-sim" --keys-markdown | splice doc/scenarios.md scenario-keys
+"$build/bin/adcs-sim" --csv-markdown | splice doc/csv.md csv-columns
+sh tools/scenario_table.sh "$build" | splice doc/validation.md scenario-table
 exit $status

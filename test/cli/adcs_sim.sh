@@ -45,6 +45,11 @@ if [ $rc -eq 0 ] && [ "$(wc -l < "$tmp/o/short.csv")" -eq 32 ] && head -n 1 "$tm
     grep -q '^max_wheel_rpm: ' "$tmp/out" && grep -q '^rms_att_err_est_deg: ' "$tmp/out"; then
     ok run-writes-csv-and-summary; else bad run-writes-csv-and-summary "exit $rc: $(cat "$tmp/err")"; fi
 
+# every row has every column of the header, and the header is doc/csv.md's
+if awk -F, 'NR == 1 { n = NF } NF != n { bad = 1 } END { exit !(n == 35 && !bad && NR > 1) }' "$tmp/o/short.csv" &&
+    [ "$(head -n 1 "$tmp/o/short.csv" | tr ',' '\n')" = "$(sed -n 's/^| `\([a-z_A-Z0-9]*\)` |.*/\1/p' doc/csv.md)" ]; then
+    ok csv-columns; else bad csv-columns "$(head -n 1 "$tmp/o/short.csv")"; fi
+
 # the same seed, the same log; another seed, another log
 "$bin" --scenario sim/scenarios/maneuver.scn --out "$tmp/p" --duration 3 --seed 7 --set name=short > /dev/null 2>&1
 "$bin" --scenario sim/scenarios/maneuver.scn --out "$tmp/q" --duration 3 --seed 8 --set name=short > /dev/null 2>&1

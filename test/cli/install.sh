@@ -28,9 +28,10 @@ if arm-none-eabi-objdump -f "$prefix/lib/arm-none-eabi/cortex-m7/libadcs.a" 2>/d
 flags=$(PKG_CONFIG_PATH=$prefix/lib/pkgconfig pkg-config --cflags --libs adcs)
 if cc -std=c99 -Wall -Wextra -Werror doc/examples/replay_csv.c $flags -o "$tmp/replay" 2> "$tmp/cc.log"; then
     ok pkg-config-build; else bad pkg-config-build "$(cat "$tmp/cc.log")"; fi
+# (the data is consistent: the Sun moves, the gyro senses the Earth's rate; the table at rest stays within 0.01 deg)
 if [ -x "$tmp/replay" ] && "$tmp/replay" < doc/examples/level_table.csv > "$tmp/out.csv" 2> "$tmp/err" &&
     [ "$(wc -l < "$tmp/out.csv")" -eq 301 ] && [ ! -s "$tmp/err" ] &&
-    tail -n 1 "$tmp/out.csv" | awk -F, '{ exit !($3 * $3 < 0.25 && $4 * $4 < 0.25 && $5 * $5 < 0.25) }'; then
+    tail -n 1 "$tmp/out.csv" | awk -F, '{ exit !($3 * $3 < 1e-4 && $4 * $4 < 1e-4 && $5 * $5 < 1e-4) }'; then
     ok example-runs; else bad example-runs "$(tail -n 2 "$tmp/out.csv") $(cat "$tmp/err")"; fi
 # a bad row is named by its line
 printf 't_s,x\n1,2,3\n' | "$tmp/replay" > /dev/null 2> "$tmp/err"
