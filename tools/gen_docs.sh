@@ -3,6 +3,7 @@
 #   doc/scenarios.md   every scenario key, its default and range (adcs-sim --keys-markdown)
 #   doc/csv.md         the CSV log's columns (adcs-sim --csv-markdown, from the writer's own table)
 #   doc/validation.md  every scenario in the ideal and the realistic setting (tools/scenario_table.sh)
+#   README.md          make sim's summary table, its maneuver row (tools/summary_row.awk)
 # Usage: tools/gen_docs.sh BUILD_DIR          rewrite them in place (make docs)
 #        tools/gen_docs.sh BUILD_DIR --check  exit 1, naming the file, when one is stale (make test)
 set -u
@@ -35,4 +36,8 @@ splice() {
 "$build/bin/adcs-sim" --keys-markdown | splice doc/scenarios.md scenario-keys
 "$build/bin/adcs-sim" --csv-markdown | splice doc/csv.md csv-columns
 sh tools/scenario_table.sh "$build" | splice doc/validation.md scenario-table
+"$build/bin/adcs-sim" --scenario maneuver --no-csv --out "$tmp.run" > /dev/null
+{ awk -v header=1 -f tools/summary_row.awk /dev/null; awk -v n=maneuver -f tools/summary_row.awk "$tmp.run/maneuver.summary"; } |
+    sed 's/^/    /' | splice README.md readme-summary-table
+rm -rf "$tmp.run"
 exit $status

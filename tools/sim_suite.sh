@@ -9,7 +9,7 @@ out=${2:-out}
 mkdir -p "$out"
 status=0
 table="$out/summary_table.txt"
-printf '%-22s %9s %10s %11s %12s %10s %10s %9s\n' scenario settle_s max_wheel rms_est_deg max_point_deg com_res_um bias_err_nT touched > "$table"
+awk -v header=1 -f tools/summary_row.awk /dev/null > "$table"
 for scn in sim/scenarios/*.scn; do
     name=$(basename "$scn" .scn)
     if ! "$bin" --scenario "$scn" --out "$out" > "$out/$name.log" 2>&1; then
@@ -24,11 +24,7 @@ for scn in sim/scenarios/*.scn; do
     else
         tools/plot_sim.sh "$out/$name.csv" || status=1
     fi
-    awk -v n="$name" -F': ' '
-        $1 == "settle_time_s" { s = $2 } $1 == "max_wheel_rpm" { w = $2 } $1 == "rms_att_err_est_deg" { r = $2 }
-        $1 == "max_point_err_deg" { p = $2 } $1 == "com_residual_um" { c = $2 } $1 == "touched_down" { t = $2 }
-        $1 == "mag_bias_err_nT" { split($2, b, " "); e = sqrt(b[1]*b[1] + b[2]*b[2] + b[3]*b[3]) }
-        END { printf "%-22s %9s %10s %11s %12s %10s %10.1f %9s\n", n, s, w, r, p, c, e, t }' "$out/$name.summary" >> "$table"
+    awk -v n="$name" -f tools/summary_row.awk "$out/$name.summary" >> "$table"
 done
 # the bias table of the calibration scenarios, as the paper prints it
 cat "$table"
