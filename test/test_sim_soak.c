@@ -161,6 +161,10 @@ static void test_soak(void **state)
     if (env != NULL) {
         assert_int_equal(sim_scenario_set(&sc, "duration_s", env, err, sizeof(err)), 0);
     }
+    if (sc.duration_s < 600.0) {
+        /* the checks start at 60 s: a shorter soak checks nothing, or too little to say anything */
+        fail_msg("ADCS_SOAK_S = %.0f s: a soak is at least 600 s", sc.duration_s);
+    }
     if (sim_run_observed(&sc, NULL, &sum, observe, &s, err, sizeof(err)) != 0) {
         fail_msg("%s: %s", err, s.why);
     }

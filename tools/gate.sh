@@ -4,7 +4,9 @@
 # of them, and the exit status is non-zero on any failure.
 #
 # A CMocka program counts its test cases (a program that dies before its
-# summary counts as one failure more); every other check counts as one.
+# summary, or runs fewer cases than its source lists, counts as one failure
+# more); every other check counts as one. A stage that skips is counted as
+# skipped and fails the gate (ADCS_ALLOW_SKIP=1 lets it pass, reported).
 # Stages go on after a failure, so that one run reports everything.
 set -u
 MAKE=${MAKE:-make}
@@ -17,6 +19,7 @@ export LCM_DEFAULT_URL=memq://
 mkdir -p "$LOG"
 passed=0
 failed=0
+skipped=0
 
 stage() { echo "==== $1"; }
 
@@ -34,10 +37,13 @@ check() {
     fi
 }
 
-# cmocka PROGRAM: run one CMocka program, its summary (stderr) sent to stdout
+# cmocka PROGRAM: run one CMocka program, its summary (stderr) sent to stdout; it must run every case its
+# source lists (test/NAME.c's cmocka_unit_test entries): fewer is a failure, not a smaller pass
 cmocka() {
     prog=$1
     name=$(basename "$(dirname "$(dirname "$prog")")")_$(basename "$prog")
+    src=test/$(basename "$prog").c
+    want=$(grep -c '^ *cmocka_unit_test' "$src" 2>/dev/null)
     "$prog" > "$LOG/$name.log" 2>&1
     rc=$?
     p=$(sed -n 's/^\[  PASSED  \] \([0-9]*\) test.*/\1/p' "$LOG/$name.log" | tail -n 1)
@@ -46,6 +52,10 @@ cmocka() {
     f=${f:-0}
     if [ "$rc" -ne 0 ] && [ "$f" -eq 0 ]; then
         f=1 # died before its summary (a sanitizer report, a crash)
+    fi
+    if [ -n "$want" ] && [ "$want" -gt 0 ] && [ $((p + f)) -lt "$want" ] && [ "$f" -eq 0 ]; then
+        f=1 # ran fewer cases than its source lists
+        echo "      $prog ran $((p + f - 1)) of the $want cases in $src" >> "$LOG/$name.log"
     fi
     passed=$((passed + p))
     failed=$((failed + f))
@@ -57,7 +67,10 @@ cmocka() {
     fi
 }
 
-# counted NAME PASS_RE FAIL_RE COMMAND...: a command whose output lines are its cases
+# counted NAME PASS_RE FAIL_RE COMMAND...: a command whose output lines are its cases. A line "skip ..."
+# means the stage did not run: it is counted as skipped, and a skipped stage fails the gate unless
+# ADCS_ALLOW_SKIP=1 (make test as CI runs it skips nothing). A stage with no case that passed, and none
+# that failed, is a failure too: it proved nothing.
 counted() {
     name=$1
     pass_re=$2
@@ -67,8 +80,18 @@ counted() {
     rc=$?
     p=$(grep -cE "$pass_re" "$LOG/$name.log")
     f=$(grep -cE "$fail_re" "$LOG/$name.log")
+    if grep -q '^skip ' "$LOG/$name.log"; then
+        skipped=$((skipped + 1))
+        echo "SKIP  $name: $(grep '^skip ' "$LOG/$name.log" | head -n 1 | sed 's/^skip *//')"
+        passed=$((passed + p))
+        return
+    fi
     if [ "$rc" -ne 0 ] && [ "$f" -eq 0 ]; then
         f=1 # failed before any case ran
+    fi
+    if [ "$p" -eq 0 ] && [ "$f" -eq 0 ]; then
+        f=1 # no case ran
+        echo "      no case of $name ran" >> "$LOG/$name.log"
     fi
     passed=$((passed + p))
     failed=$((failed + f))
@@ -120,5 +143,11 @@ stage "target tests (QEMU mps2-an500 Cortex-M7, mps2-an386 Cortex-M4)"
 counted target-test "^check .* pass$|^target .*: pass$" "^check .* fail$|^target .*: FAIL" "$MAKE" -s target-test
 grep '^target \|^selfcheck' "$LOG/target-test.log" | sed 's/^/      /'
 
+if [ "$skipped" -gt 0 ]; then
+    echo "$skipped stages skipped (they did not run: see SKIP above)"
+    if [ "${ADCS_ALLOW_SKIP:-0}" != 1 ]; then
+        failed=$((failed + skipped))
+    fi
+fi
 echo "$passed passed, $failed failed"
 [ "$failed" -eq 0 ]

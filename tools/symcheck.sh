@@ -13,6 +13,11 @@ WHITELIST="sqrt sin cos tan asin acos atan atan2 sincos hypot fabs fmod fmax fmi
 exp log pow cbrt memcpy memset memmove memcmp"
 
 status=0
+# an archive that is not there, or that nm cannot read, proves nothing: a failure, not a pass
+if [ ! -r "$lib" ] || ! $NM "$lib" > /dev/null 2>&1; then
+    echo "symcheck: $lib is missing or not an archive nm can read"
+    exit 1
+fi
 defined=$($NM --defined-only "$lib" 2>/dev/null | awk 'NF == 3 {print $3}' | sort -u)
 needed=$($NM -u "$lib" 2>/dev/null | awk 'NF >= 2 && $1 == "U" {print $2}' | sort -u)
 for sym in $needed; do
