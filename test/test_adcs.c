@@ -650,6 +650,24 @@ static void test_command_gate(void **state)
     out = loop_step(&w, &a, &c);
     assert_int_equal(out.last_cmd_result, ADCS_CMD_ACCEPTED);
     assert_close(a.masses_B_mm.v[1], -300.0, 0.0);
+    /* and on each axis alone, just outside the travel in total and just inside: +600 then +400.5 refused,
+     * +400 accepted (x and z; y above) */
+    for (int axis = 0; axis < 3; axis += 2) {
+        double d[3] = {0.0, 0.0, 0.0};
+        d[axis] = 600.0;
+        c.masses_moved_mm = adcs_vec3(d[0], d[1], d[2]);
+        out = loop_step(&w, &a, &c);
+        assert_int_equal(out.last_cmd_result, ADCS_CMD_ACCEPTED);
+        d[axis] = 400.5;
+        c.masses_moved_mm = adcs_vec3(d[0], d[1], d[2]);
+        out = loop_step(&w, &a, &c);
+        assert_int_equal(out.last_cmd_result, ADCS_CMD_REJ_MASSES_RANGE);
+        d[axis] = 400.0;
+        c.masses_moved_mm = adcs_vec3(d[0], d[1], d[2]);
+        out = loop_step(&w, &a, &c);
+        assert_int_equal(out.last_cmd_result, ADCS_CMD_ACCEPTED);
+        assert_close(a.masses_B_mm.v[axis], 1000.0, 0.0);
+    }
 }
 
 /* a command for the table of gate cases */
