@@ -277,6 +277,14 @@ doc:
 	@mkdir -p $(BUILD)/doc
 	doxygen doc/Doxyfile
 
+# the mutation gate: each mutant of test/mutants/mutants.txt planted alone, its tests must fail
+# (make test runs the "fast" set)
+.PHONY: mutate mutate-fast
+mutate:
+	@sh tools/mutate.sh $(BUILD) full
+mutate-fast:
+	@sh tools/mutate.sh $(BUILD) fast
+
 # every path into the tree that the docs and the source comments name, and every relative link, exists
 .PHONY: links docs docs-check
 links:
@@ -386,6 +394,7 @@ help:
 	@echo "make uninstall   remove exactly what make install wrote"
 	@echo "make doc         the API reference (doxygen) in build/doc/html; warnings are errors"
 	@echo "make links       every path the docs and source comments name, and every relative link, exists"
+	@echo "make mutate      every mutant of test/mutants/mutants.txt must be killed by its tests (mutate-fast: the gate's set)"
 	@echo "make docs        rewrite the docs' generated parts (doc/scenarios.md's keys); make docs-check: stale?"
 	@echo "make soak        the soak test for 24 simulated hours (make test runs one hour)"
 	@echo "make fuzz        each libFuzzer harness (test/fuzz) for FUZZ_SECONDS (60); fails on a finding"

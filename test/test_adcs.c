@@ -796,15 +796,19 @@ static void test_modes_and_transitions(void **state)
         out = loop_step(&w, &a, NULL);
     }
     assert_true(adcs_quat_angle_between(w.plant.q_BN, out.q_target_RN) < 0.5 * DEG);
-    /* POINT -> SAFE: the gyro lost for 20 steps */
-    for (k = 0; k < 25; k++) {
+    /* POINT -> SAFE: the gyro lost for safe_after_invalid_steps (20) steps, at the 20th and not before */
+    for (k = 0; k < (int)a.config.limits.safe_after_invalid_steps; k++) {
         adcs_input_t in;
         sense(&w, &in);
         in.gyro_valid = false;
         assert_status(adcs_step(&a, &in, &out), ADCS_OK);
         sim_plant_advance(&w.plant, out.wheel_torque_Nm, 0.1);
         w.t_s += 0.1;
+        if ((k + 1) < (int)a.config.limits.safe_after_invalid_steps) {
+            assert_int_equal(out.mode, ADCS_MODE_POINT);
+        }
     }
+    assert_int_equal(a.config.limits.safe_after_invalid_steps, 20U);
     assert_int_equal(out.mode, ADCS_MODE_SAFE);
     assert_int_equal(out.counters.safe_entries, 1U);
     assert_true(out.counters.estimator_resets >= 1U);
@@ -1897,6 +1901,141 @@ static void test_night_magnetometer_and_gravity(void **state)
     assert_true(mekf < 0.5);
 }
 
+/*
+ * At night (the attitude from the magnetometer and gravity), an accelerometer reading 1.2 g for 3 s (the
+ * table knocked, a loose mount) and turned 10 deg from the vertical: beyond the 5% of g within which
+ * the executive takes it for gravity, it is not used, and the estimate stays with the truth. Taken, it
+ * would turn the Wahba solution by up to its 10 deg.
+ */
+static void test_night_accelerometer_beyond_g_not_used(void **state)
+{
+    static adcs_t a;
+    adcs_command_t c;
+    adcs_output_t out;
+    world_t w;
+    adcs_quat_t turn;
+    double worst = 0.0;
+    int k;
+    (void)state;
+    world_init(&w, adcs_vec3(0.0, 0.0, 0.0), 81U);
+    w.t_s += 12.0 * 3600.0; /* night at the lab */
+    assert_status(adcs_init(&a, NULL, NULL), ADCS_OK);
+    c = mode_cmd(ADCS_MODE_POINT, 1U);
+    out = loop_step(&w, &a, &c);
+    for (k = 0; k < 300; k++) {
+        out = loop_step(&w, &a, NULL);
+    }
+    assert_true((out.health & (ADCS_HEALTH_ESTIMATE_OK | ADCS_HEALTH_SUN_OK)) == ADCS_HEALTH_ESTIMATE_OK);
+    assert_status(adcs_quat_from_axis_angle(adcs_vec3(1.0, 0.0, 0.0), 10.0 * DEG, &turn), ADCS_OK);
+    for (k = 0; k < 30; k++) {
+        adcs_input_t in;
+        sense(&w, &in);
+        in.accel_B_mps2 = adcs_vec3_scale(adcs_mat3_mul_vec(adcs_quat_to_dcm(turn), in.accel_B_mps2), 1.2);
+        out = step_on(&w, &a, &in);
+        worst = fmax(worst, adcs_quat_angle_between(w.plant.q_BN, out.q_BN));
+    }
+    for (k = 0; k < 20; k++) {
+        out = loop_step(&w, &a, NULL);
+        worst = fmax(worst, adcs_quat_angle_between(w.plant.q_BN, out.q_BN));
+    }
+    print_message("night, the accelerometer at 1.2 g and 10 deg off for 3 s: estimate within %.3f deg of the truth\n",
+                  worst / DEG);
+    assert_true(worst < 0.5 * DEG);
+}
+
+/*
+ * Between estimator steps the attitude is carried with the gyro, by the trapezoid of the last two samples
+ * less the bias: under a constant unknown torque of 0.05 N m (the table accelerating at 0.07 rad/s^2) in
+ * STANDBY, each step's rotation of the estimate is the table's within 5e-5 rad (a rectangle rule would be
+ * 3.5e-4 rad off, half the rate's change over the step); with a gyro bias of 1e-3 rad/s learnt, the bias is
+ * taken off, not added (2e-4 rad a step off otherwise).
+ */
+static void test_gyro_carried_between_estimator_steps(void **state)
+{
+    static adcs_t a;
+    adcs_output_t out;
+    world_t w;
+    adcs_quat_t est_prev;
+    adcs_quat_t true_prev;
+    bool est_step_prev = true;
+    double worst = 0.0;
+    int compared = 0;
+    int k;
+    (void)state;
+    adcs_config_t cfg;
+    world_init(&w, adcs_vec3(0.0, 0.0, 0.0), 83U);
+    w.gyro_bias_radps = adcs_vec3(1e-3, -1e-3, 5e-4);
+    adcs_config_defaults(&cfg);
+    cfg.gyro_cal.duration_s = 0.0; /* no turn-on calibration: the bias is the tracker's, learnt in the loop */
+    assert_status(adcs_init(&a, &cfg, NULL), ADCS_OK);
+    for (k = 0; k < 1200; k++) { /* the bias learnt at rest, in STANDBY */
+        out = loop_step(&w, &a, NULL);
+    }
+    assert_true((out.health & ADCS_HEALTH_GYRO_CALIBRATED) == 0U);
+    assert_true(adcs_vec3_norm(adcs_vec3_sub(out.gyro_bias_B_radps, w.gyro_bias_radps)) < 5e-5);
+    w.plant.p.disturbance_B_Nm = adcs_vec3(0.05, 0.0, 0.0);
+    est_prev = out.q_BN;
+    true_prev = w.plant.q_BN; /* (the output of a step is the attitude at its samples' time, before the advance) */
+    for (k = 0; k < 30; k++) {
+        adcs_quat_t q_true = w.plant.q_BN;
+        out = loop_step(&w, &a, NULL);
+        if (!out.estimated && !est_step_prev) {
+            adcs_quat_t d_est = adcs_quat_error(out.q_BN, est_prev);
+            adcs_quat_t d_true = adcs_quat_error(q_true, true_prev);
+            worst = fmax(worst, adcs_quat_angle_between(d_est, d_true));
+            compared++;
+        }
+        est_step_prev = out.estimated;
+        est_prev = out.q_BN;
+        true_prev = q_true;
+    }
+    print_message("accelerating at 0.07 rad/s^2 with a 1e-3 rad/s gyro bias: each step carried within %.1e rad (%d "
+                  "steps)\n", worst, compared);
+    assert_true(compared >= 20);
+    assert_true(worst < 5e-5);
+}
+
+/*
+ * The CoM estimator skips the intervals in which the set point accelerates: there the inertia's error (the
+ * table's true J 5% above the flight software's here) would show as a gravity torque. On a table with no
+ * offset, through a 20 deg slew and its settling, the estimate stays within 3 um of zero (seeds 85-87).
+ */
+static void test_com_estimate_not_fooled_by_a_slew(void **state)
+{
+    (void)state;
+    for (unsigned int seed = 85U; seed < 88U; seed++) {
+        static adcs_t a;
+        adcs_command_t c;
+        adcs_output_t out;
+        world_t w;
+        sim_plant_params_t pp;
+        double worst_um = 0.0;
+        int k;
+        world_init(&w, adcs_vec3(0.0, 0.0, 0.0), seed);
+        sim_plant_params_ideal(&pp, adcs_vec3(0.0, 0.0, 0.0));
+        pp.gravity_torque = true;
+        pp.J_B_kgm2 = adcs_mat3_scale(pp.J_B_kgm2, 1.05);
+        assert_int_equal(sim_plant_init(&w.plant, &pp, adcs_quat_identity(), adcs_vec3(0.0, 0.0, 0.0),
+                                        500.0 * ADCS_RADPS_PER_RPM), 0);
+        assert_status(adcs_init(&a, NULL, NULL), ADCS_OK);
+        (void)loop_step(&w, &a, NULL);
+        c = target_cmd(20.0 * DEG, 0.0, 0.0, 1U);
+        (void)loop_step(&w, &a, &c);
+        c = mode_cmd(ADCS_MODE_POINT, 2U);
+        out = loop_step(&w, &a, &c);
+        for (k = 0; k < 900; k++) {
+            out = loop_step(&w, &a, NULL);
+            if (k > 100) {
+                worst_um = fmax(worst_um, adcs_vec3_norm(out.com_B_m) * 1e6);
+            }
+        }
+        print_message("seed %u, a 20 deg slew with the true J 5%% above the flight one: CoM estimate within %.3f um of "
+                      "zero\n", seed, worst_um);
+        assert_true(adcs_quat_angle_between(w.plant.q_BN, out.q_target_RN) < 0.5 * DEG);
+        assert_true(worst_um < 3.0); /* 1.4 um measured; 6.6 um when the accelerating intervals are not skipped */
+    }
+}
+
 /* ---- the slew's set point ------------------------------------------------------------ */
 
 /*
@@ -2192,6 +2331,9 @@ int main(void)
         cmocka_unit_test(test_gyro_calibration_refused_when_the_field_moves),
         cmocka_unit_test(test_gyro_bias_kept_across_resets),
         cmocka_unit_test(test_night_magnetometer_and_gravity),
+        cmocka_unit_test(test_night_accelerometer_beyond_g_not_used),
+        cmocka_unit_test(test_gyro_carried_between_estimator_steps),
+        cmocka_unit_test(test_com_estimate_not_fooled_by_a_slew),
         cmocka_unit_test(test_slew_profile),
         cmocka_unit_test(test_point_again_while_turning),
         cmocka_unit_test(test_com_estimated_in_the_loop),

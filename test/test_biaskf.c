@@ -181,6 +181,29 @@ static void test_correct_and_errors(void **state)
     assert_status(adcs_biaskf_update(&f, adcs_vec3(0.0, 0.0, 0.0), adcs_vec3(0.0, 0.0, 0.0), 0.0), ADCS_OK);
 }
 
+/* the prediction adds dt^2 Q_ub to P (the paper's bias random walk over the interval), in closed form per axis:
+ * p = (p0 + dt^2 q) r / (p0 + dt^2 q + r) after one update, for intervals other than the 1 s of every other test */
+static void test_process_noise_grows_with_dt_squared(void **state)
+{
+    const double dts[3] = {0.25, 0.5, 3.0};
+    adcs_biaskf_config_t cfg = adcs_biaskf_config_default;
+    (void)state;
+    cfg.p0_nT2 = 1.0; /* the random walk's share of P large, so that dt against dt^2 shows */
+    cfg.q_ub_nT2_per_s2 = 100.0;
+    for (size_t i = 0U; i < 3U; i++) {
+        adcs_biaskf_t f;
+        const adcs_biaskf_config_t *c = &cfg;
+        double p_pred = c->p0_nT2 + (dts[i] * dts[i] * c->q_ub_nT2_per_s2);
+        double r = c->sigma_meas_nT * c->sigma_meas_nT;
+        assert_status(adcs_biaskf_init(&f, &cfg), ADCS_OK);
+        assert_status(adcs_biaskf_update(&f, adcs_vec3(100.0, 0.0, 0.0), adcs_vec3(0.0, 0.0, 0.0), dts[i]), ADCS_OK);
+        for (size_t k = 0U; k < 3U; k++) {
+            assert_close(f.P_nT2.m[k][k], (p_pred * r) / (p_pred + r), 1e-9 * r);
+        }
+        assert_close(f.bias_B_nT.v[0], 100.0 * p_pred / (p_pred + r), 1e-9);
+    }
+}
+
 /*
  * With no attitude at all (night): the paper's bias (2000, 3000, 1000) nT learnt from the field's
  * magnitude and its up component along gravity, the table turning slowly through +-30 deg of
@@ -372,6 +395,7 @@ int main(void)
         cmocka_unit_test(test_defaults_at_or_below_table1),
         cmocka_unit_test(test_noise_floor_and_honest_sigma),
         cmocka_unit_test(test_correct_and_errors),
+        cmocka_unit_test(test_process_noise_grows_with_dt_squared),
         cmocka_unit_test(test_night_without_attitude),
         cmocka_unit_test(test_attitude_free_updates_statuses),
     };

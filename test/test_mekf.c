@@ -418,6 +418,47 @@ static void test_gravity_corrects_roll_and_pitch(void **state)
     }
 }
 
+/* the gate at its chi-square: with the attitude block sigma_a^2 I and a direction of sigma, S = sigma_a^2 (I - a a^T)
+ * + sigma^2 I, so a direction turned by theta has d2 = sin^2(theta) / (sigma_a^2 + sigma^2) + (1 - cos(theta))^2 /
+ * sigma^2; a turn with d2 at 0.95 of gate_chi2 is taken, one at 1.05 refused */
+static double gate_d2(double theta, double sa, double sg)
+{
+    return ((sin(theta) * sin(theta)) / ((sa * sa) + (sg * sg))) + (((1.0 - cos(theta)) * (1.0 - cos(theta))) / (sg * sg));
+}
+
+static void test_gate_at_its_chi2(void **state)
+{
+    const double sa = 0.01;
+    const double sg = 0.002;
+    const double fractions[2] = {0.95, 1.05};
+    (void)state;
+    for (size_t i = 0U; i < 2U; i++) {
+        adcs_mekf_t f;
+        adcs_quat_t turn;
+        bool accepted = false;
+        double lo = 0.0;
+        double hi = 0.5;
+        double target = fractions[i] * adcs_mekf_config_default.gate_chi2;
+        for (int k = 0; k < 60; k++) { /* d2 rises with theta on (0, 0.5) rad */
+            double mid = 0.5 * (lo + hi);
+            if (gate_d2(mid, sa, sg) < target) {
+                lo = mid;
+            } else {
+                hi = mid;
+            }
+        }
+        assert_status(adcs_mekf_init(&f, NULL), ADCS_OK);
+        assert_status(adcs_mekf_start(&f, adcs_quat_identity(), adcs_mat3_scale(adcs_mat3_identity(), sa * sa)),
+                      ADCS_OK);
+        assert_status(adcs_quat_from_axis_angle(adcs_vec3(1.0, 0.0, 0.0), 0.5 * (lo + hi), &turn), ADCS_OK);
+        assert_status(adcs_mekf_update_gravity(&f, adcs_mat3_mul_vec(adcs_quat_to_dcm(turn), adcs_vec3(0.0, 0.0, -1.0)),
+                                               sg, &accepted),
+                      ADCS_OK);
+        assert_int_equal(accepted, i == 0U);
+        assert_int_equal(f.rejected_grav, (i == 0U) ? 0U : 1U);
+    }
+}
+
 /*
  * An outside magnetometer-bias estimate is taken over only when it is the more certain; then the
  * bias states are it, their covariance its own and their correlation with the rest zero.
@@ -610,6 +651,7 @@ int main(void)
         cmocka_unit_test(test_single_vector_corrects_two_axes),
         cmocka_unit_test(test_covariance_whole_and_symmetric),
         cmocka_unit_test(test_gate_rejects_an_outlier),
+        cmocka_unit_test(test_gate_at_its_chi2),
         cmocka_unit_test(test_nees_static_and_slewing),
         cmocka_unit_test(test_biases_converge_while_slewing),
         cmocka_unit_test(test_gravity_corrects_roll_and_pitch),

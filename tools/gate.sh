@@ -115,6 +115,9 @@ for t in test/cli/*.sh; do
     counted "cli-$(basename "$t" .sh)" "^pass " "^FAIL " sh "$t" "$BUILD"
 done
 
+stage "mutation (each mutant of test/mutants/mutants.txt's fast set planted alone: its tests must fail)"
+counted mutants "^killed " "^SURVIVED |^STALE |^NO BUILD |^mutate: " sh tools/mutate.sh "$BUILD" fast
+
 stage "sanitizers (AddressSanitizer + UndefinedBehaviorSanitizer; libFuzzer harnesses)"
 check asan-build "$MAKE" -s -j"$JOBS" asan-tests
 for t in "$BUILD"/asan/test/test_*; do
