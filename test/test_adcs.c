@@ -810,6 +810,24 @@ static void test_modes_and_transitions(void **state)
     }
     assert_int_equal(a.config.limits.safe_after_invalid_steps, 20U);
     assert_int_equal(out.mode, ADCS_MODE_SAFE);
+    {
+        /* SAFE ends by itself safe_recover_s (10 s) after its causes have cleared: the gyro back, the
+         * estimate restarted at the next estimator step (within 1 s, 2 with the interval's start) */
+        static adcs_t copy;
+        world_t w2 = w;
+        adcs_output_t o2 = out;
+        int steps = 0;
+        copy = a;
+        while ((o2.mode == ADCS_MODE_SAFE) && (steps < 400)) {
+            o2 = loop_step(&w2, &copy, NULL);
+            steps++;
+        }
+        print_message("SAFE ended by itself %d steps after the gyro came back (safe_recover_s %.0f s)\n", steps,
+                      copy.config.limits.safe_recover_s);
+        assert_int_equal(o2.mode, ADCS_MODE_RATE_DAMP);
+        assert_int_equal(o2.counters.safe_recoveries, 1U);
+        assert_true((steps >= 100) && (steps <= 120));
+    }
     assert_int_equal(out.counters.safe_entries, 1U);
     assert_true(out.counters.estimator_resets >= 1U);
     /* SAFE -> STANDBY by command */
@@ -1286,6 +1304,34 @@ static void test_balance_through_a_commanded_target(void **state)
     assert_true((out.health & ADCS_HEALTH_BALANCED) != 0U);
     assert_true((adcs_vec3_norm(sim_plant_r_cm_B_m(&w.plant)) * 1e6) <= 1.0);
     assert_true(acos(fmin(1.0, adcs_quat_to_dcm(out.q_target_RN).m[2][2])) < 1e-7);
+}
+
+/* BALANCE balances to its tolerance on every axis: with tol_m = 2 um, from (15, 0, 0) um it moves the masses
+ * (15 um is beyond it on x alone) and ends BALANCED with the true residual within the 2 um */
+static void test_balance_to_its_tolerance(void **state)
+{
+    static adcs_t a;
+    adcs_config_t cfg;
+    adcs_command_t c;
+    adcs_output_t out;
+    world_t w;
+    int k;
+    (void)state;
+    world_init(&w, adcs_vec3(15e-6, 0.0, 0.0), 46U);
+    adcs_config_defaults(&cfg);
+    cfg.balance.tol_m = 2e-6;
+    assert_status(adcs_init(&a, &cfg, NULL), ADCS_OK);
+    (void)loop_step(&w, &a, NULL);
+    c = mode_cmd(ADCS_MODE_BALANCE, 1U);
+    out = loop_step(&w, &a, &c);
+    for (k = 0; (k < 9000) && ((out.health & (ADCS_HEALTH_BALANCED | ADCS_HEALTH_BALANCE_FAILED)) == 0U); k++) {
+        out = loop_step(&w, &a, NULL);
+    }
+    print_message("BALANCE to 2 um from (15, 0, 0) um: %u moves, residual %.3f um\n", out.balance_moves,
+                  adcs_vec3_norm(sim_plant_r_cm_B_m(&w.plant)) * 1e6);
+    assert_true((out.health & ADCS_HEALTH_BALANCED) != 0U);
+    assert_true(out.balance_moves >= 1U);
+    assert_true(fabs(sim_plant_r_cm_B_m(&w.plant).v[0]) <= cfg.balance.tol_m);
 }
 
 /* BALANCE whose move would pass the masses' travel (1 mm here) fails, says so in health, and moves
@@ -2324,6 +2370,7 @@ int main(void)
         cmocka_unit_test(test_balance_mode),
         cmocka_unit_test(test_balance_top_heavy_moves_the_vertical_first),
         cmocka_unit_test(test_balance_through_a_commanded_target),
+        cmocka_unit_test(test_balance_to_its_tolerance),
         cmocka_unit_test(test_balance_fails_beyond_the_travel),
         cmocka_unit_test(test_mekf_without_references_and_through_a_gyro_outage),
         cmocka_unit_test(test_executive_corners),
