@@ -938,8 +938,8 @@ static void test_every_transition(void **state)
 
 /* ---- the paper's maneuver through adcs_step ---------------------------------------- */
 
-static void fly_maneuver(adcs_estimator_t est, adcs_vec3_t gyro_bias_radps, double *err_deg, double *max_rpm,
-                         adcs_output_t *last)
+static void fly_maneuver(adcs_estimator_t est, adcs_vec3_t gyro_bias_radps, unsigned int seed, double *err_deg,
+                         double *max_rpm, adcs_output_t *last)
 {
     static adcs_t a;
     adcs_config_t cfg;
@@ -955,7 +955,7 @@ static void fly_maneuver(adcs_estimator_t est, adcs_vec3_t gyro_bias_radps, doub
     cfg.estimator = est;
     cfg.slew_rate_radps = 2.0 * DEG;
     cfg.sigma_grav_dir_rad = 0.002; /* this world's accelerometer: 0.01 m/s^2, 1e-3 rad per sample */
-    world_init(&w, adcs_vec3(0.0, 0.0, 0.0), 5U + (unsigned int)est);
+    world_init(&w, adcs_vec3(0.0, 0.0, 0.0), seed);
     w.gyro_bias_radps = gyro_bias_radps;
     assert_status(adcs_init(&a, &cfg, NULL), ADCS_OK);
     for (k = 0; k < 50; k++) { /* let the estimator start */
@@ -986,15 +986,22 @@ static void test_paper_maneuver_with_every_estimator(void **state)
     int e;
     (void)state;
     for (e = 0; e < 3; e++) {
-        double err;
-        double rpm;
-        adcs_output_t out;
-        fly_maneuver((adcs_estimator_t)e, adcs_vec3(0.0, 0.0, 0.0), &err, &rpm, &out);
-        print_message("30/30 deg with the %s: pointing error (truth) <= %.2f deg from 60 s, wheels <= %.0f RPM\n",
-                      names[e], err, rpm);
-        assert_true(rpm < 1000.0);
-        /* the conventional EKF cannot see yaw: its yaw drifts with the gyro; the others hold 1 deg */
-        assert_true(err < ((e == 1) ? 5.0 : 1.0));
+        double worst_err = 0.0;
+        double worst_rpm = 0.0;
+        for (unsigned int seed = 5U; seed < 15U; seed++) {
+            double err;
+            double rpm;
+            adcs_output_t out;
+            fly_maneuver((adcs_estimator_t)e, adcs_vec3(0.0, 0.0, 0.0), seed, &err, &rpm, &out);
+            worst_err = fmax(worst_err, err);
+            worst_rpm = fmax(worst_rpm, rpm);
+        }
+        print_message("30/30 deg with the %s, seeds 5-14: pointing error (truth) <= %.3f deg from 60 s, wheels <= %.0f "
+                      "RPM\n", names[e], worst_err, worst_rpm);
+        assert_true(worst_rpm < 1000.0);
+        /* within half as much again as the worst of the ten seeds measured (0.257, 0.217 and 0.167 deg; the
+         * conventional EKF's yaw, which it cannot see, drifts with the gyro over the 90 s) */
+        assert_true(worst_err < ((const double[3]){0.40, 0.35, 0.25})[e]);
     }
 }
 
@@ -1068,7 +1075,7 @@ static void test_gyro_bias_learnt_in_the_loop(void **state)
         double worst_sigmas = 0.0;
         adcs_output_t out;
         size_t i;
-        fly_maneuver((adcs_estimator_t)e, bias, &err, &rpm, &out);
+        fly_maneuver((adcs_estimator_t)e, bias, 5U + (unsigned int)e, &err, &rpm, &out);
         for (i = 0U; i < 3U; i++) {
             double d = out.gyro_bias_B_radps.v[i] - bias.v[i];
             assert_true(out.gyro_bias_sigma_radps.v[i] > 0.0);
