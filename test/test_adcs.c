@@ -839,7 +839,9 @@ static void test_modes_and_transitions(void **state)
     out = loop_step(&w, &a, NULL);
     assert_int_equal(out.mode, ADCS_MODE_SAFE);
     assert_int_equal(out.counters.safe_entries, 2U);
-    /* in SAFE only damping: with the table at rest and the wheel slowing, the torque is small */
+    /* in SAFE only damping: with the table at rest, the torque is the rate damping's, small */
+    print_message("SAFE, the table at rest: body torque %.2e N m\n", adcs_vec3_norm(out.torque_B_Nm));
+    assert_true(adcs_vec3_norm(out.torque_B_Nm) < 5e-4); /* 1.5e-4 N m measured */
     w.plant.wheel_radps[1] = 500.0 * ADCS_RADPS_PER_RPM;
     c = mode_cmd(ADCS_MODE_RATE_DAMP, 5U);
     out = loop_step(&w, &a, &c);
@@ -2246,8 +2248,9 @@ static void test_com_estimated_in_the_loop(void **state)
     print_message("CoM in the loop (um): %.1f %.1f %.1f (truth 28 22 17); balance (mm): %.2f %.2f %.2f\n",
                   out.com_B_m.v[0] * 1e6, out.com_B_m.v[1] * 1e6, out.com_B_m.v[2] * 1e6, out.balance_mm.v[0],
                   out.balance_mm.v[1], out.balance_mm.v[2]);
-    assert_close(out.com_B_m.v[0], 28e-6, 4e-6);
-    assert_close(out.com_B_m.v[1], 22e-6, 4e-6);
+    assert_close(out.com_B_m.v[0], 28e-6, 1e-6); /* each within 0.1 um measured */
+    assert_close(out.com_B_m.v[1], 22e-6, 1e-6);
+    assert_close(out.com_B_m.v[2], 17e-6, 1e-6); /* the vertical too, which the slews' tilts show */
     assert_close(out.balance_mm.v[0], -out.com_B_m.v[0] * 226.1 * 1000.0, 1e-9);
     /* holding the uncorrected offset loads the wheels (doc/paper.md): by now one is near its
      * limit and the executive went to SAFE, which is why the table must be balanced */
