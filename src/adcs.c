@@ -105,6 +105,37 @@ static bool sample_time(adcs_t *s, size_t k, double stamp, double t, double *t_k
     return ok;
 }
 
+/**
+ * Whether a tachometer sample is one the wheels can have made: each speed within twice the
+ * largest change the motors' torque limit allows since the last valid sample (2 tau_max dt /
+ * I_w, dt at least one step) of the speed the executive carries. A sample beyond it (a
+ * glitch: a wheel at 9,000 RPM from 500 in one step) is refused; ADCS_TACH_JUMP_SAMPLES of
+ * them in a row are believed (the carried speeds were wrong, as after a long outage).
+ */
+static bool tach_plausible(adcs_t *s, const adcs_input_t *in, double t_k)
+{
+    const adcs_wheels_config_t *w = &s->wheels.config;
+    double since = fmax(t_k - s->t_sensor_s[S_WHEEL], s->config.control_period_s);
+    double most = (2.0 * w->max_torque_Nm * since) / w->inertia_kgm2;
+    bool ok = true;
+
+    if (s->have_time && (s->t_sensor_s[S_WHEEL] > -HUGE_VAL)) {
+        for (size_t i = 0U; i < w->n; i++) {
+            ok = ok && (fabs(in->wheel_radps[i] - s->wheel_radps[i]) <= most);
+        }
+    }
+    if (ok) {
+        s->tach_jump_run = 0U;
+    } else {
+        s->tach_jump_run++;
+        if (s->tach_jump_run >= ADCS_TACH_JUMP_SAMPLES) {
+            s->tach_jump_run = 0U;
+            ok = true;
+        }
+    }
+    return ok;
+}
+
 /** Validate the samples; count the rejected ones; remember the accepted times and wheel speeds. */
 static void validate_inputs(adcs_t *s, const adcs_input_t *in, bool *valid)
 {
@@ -131,6 +162,9 @@ static void validate_inputs(adcs_t *s, const adcs_input_t *in, bool *valid)
         bool fresh = timed && (!s->have_time || (t_k > s->t_sensor_s[k]));
         s->stamp_refused = s->stamp_refused || (flags[k] && !fresh);
         valid[k] = flags[k] && range[k] && fresh;
+        if ((k == S_WHEEL) && valid[k]) {
+            valid[k] = tach_plausible(s, in, t_k);
+        }
         if (flags[k] && !valid[k]) {
             (*count[k])++;
         }

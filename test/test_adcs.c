@@ -481,6 +481,46 @@ static void test_names(void **state)
     assert_string_equal(adcs_version(), ADCS_VERSION);
 }
 
+/* a tachometer sample no wheel can have made (one wheel 9,000 RPM from 500 in a step, twice the motors'
+ * torque limit allows 13 rad/s) is refused and counted, the speeds carried instead; a change the motors can
+ * make is taken; ADCS_TACH_JUMP_SAMPLES such samples in a row are believed */
+static void test_tachometer_glitch_refused(void **state)
+{
+    static adcs_t a;
+    world_t w;
+    adcs_input_t in;
+    adcs_output_t out;
+    uint32_t refused;
+    int k;
+    (void)state;
+    world_init(&w, adcs_vec3(0.0, 0.0, 0.0), 3U);
+    assert_status(adcs_init(&a, NULL, NULL), ADCS_OK);
+    for (k = 0; k < 10; k++) {
+        out = loop_step(&w, &a, NULL);
+    }
+    refused = out.counters.wheel;
+    sense(&w, &in);
+    in.wheel_radps[1] = 9000.0 * ADCS_RADPS_PER_RPM;
+    out = step_on(&w, &a, &in);
+    assert_true((out.health & ADCS_HEALTH_WHEELS_OK) == 0U);
+    assert_int_equal(out.counters.wheel, refused + 1U);
+    assert_close(out.wheel_radps[1], w.plant.wheel_radps[1], 1.0); /* carried, not the glitch */
+    out = loop_step(&w, &a, NULL);
+    assert_true((out.health & ADCS_HEALTH_WHEELS_OK) != 0U);
+    /* 10 rad/s in a step: within 2 tau_max dt / I_w = 13.3 rad/s, taken */
+    sense(&w, &in);
+    in.wheel_radps[0] += 10.0;
+    out = step_on(&w, &a, &in);
+    assert_true((out.health & ADCS_HEALTH_WHEELS_OK) != 0U);
+    /* a jump that persists is believed at the third sample */
+    w.plant.wheel_radps[2] += 300.0;
+    for (k = 1; k <= (int)ADCS_TACH_JUMP_SAMPLES; k++) {
+        out = loop_step(&w, &a, NULL);
+        assert_int_equal((out.health & ADCS_HEALTH_WHEELS_OK) != 0U, k == (int)ADCS_TACH_JUMP_SAMPLES);
+    }
+    assert_close(out.wheel_radps[2], w.plant.wheel_radps[2], 15.0);
+}
+
 /* an input whose per-sensor stamps are left at 0 (a common first mistake): every sample refused and
  * counted, and health says why (STAMP_REFUSED); stamps filled in, it clears */
 static void test_stamps_left_at_zero_say_so(void **state)
@@ -834,15 +874,25 @@ static void test_modes_and_transitions(void **state)
     c = mode_cmd(ADCS_MODE_STANDBY, 4U);
     out = loop_step(&w, &a, &c);
     assert_int_equal(out.mode, ADCS_MODE_STANDBY);
-    /* a wheel near its speed limit: SAFE from STANDBY too */
+    /* a wheel near its speed limit: SAFE from STANDBY too. Set there at once (no motor can), its tachometer is
+     * refused as a glitch twice and believed the third time (ADCS_TACH_JUMP_SAMPLES) */
     w.plant.wheel_radps[1] = 0.97 * 9240.0 * ADCS_RADPS_PER_RPM;
+    for (k = 1; k < (int)ADCS_TACH_JUMP_SAMPLES; k++) {
+        out = loop_step(&w, &a, NULL);
+        assert_int_equal(out.mode, ADCS_MODE_STANDBY);
+        assert_true((out.health & ADCS_HEALTH_WHEELS_OK) == 0U);
+    }
     out = loop_step(&w, &a, NULL);
+    assert_true((out.health & ADCS_HEALTH_WHEELS_OK) != 0U);
     assert_int_equal(out.mode, ADCS_MODE_SAFE);
     assert_int_equal(out.counters.safe_entries, 2U);
     /* in SAFE only damping: with the table at rest, the torque is the rate damping's, small */
     print_message("SAFE, the table at rest: body torque %.2e N m\n", adcs_vec3_norm(out.torque_B_Nm));
     assert_true(adcs_vec3_norm(out.torque_B_Nm) < 5e-4); /* 1.5e-4 N m measured */
-    w.plant.wheel_radps[1] = 500.0 * ADCS_RADPS_PER_RPM;
+    w.plant.wheel_radps[1] = 500.0 * ADCS_RADPS_PER_RPM; /* back at once: believed the third time */
+    for (k = 0; k < (int)ADCS_TACH_JUMP_SAMPLES; k++) {
+        out = loop_step(&w, &a, NULL);
+    }
     c = mode_cmd(ADCS_MODE_RATE_DAMP, 5U);
     out = loop_step(&w, &a, &c);
     assert_int_equal(out.mode, ADCS_MODE_RATE_DAMP);
@@ -885,10 +935,15 @@ static void test_every_transition(void **state)
                 reach(&a, &w, commandable[i]);
             } else {
                 reach(&a, &w, ADCS_MODE_STANDBY);
-                w.plant.wheel_radps[0] = 0.99 * 9240.0 * ADCS_RADPS_PER_RPM; /* into SAFE */
-                out = loop_step(&w, &a, NULL);
+                w.plant.wheel_radps[0] = 0.99 * 9240.0 * ADCS_RADPS_PER_RPM; /* into SAFE (believed the third time) */
+                for (k = 0; k < (int)ADCS_TACH_JUMP_SAMPLES; k++) {
+                    out = loop_step(&w, &a, NULL);
+                }
                 assert_int_equal(out.mode, ADCS_MODE_SAFE);
                 w.plant.wheel_radps[0] = 50.0;
+                for (k = 0; k < (int)ADCS_TACH_JUMP_SAMPLES; k++) {
+                    out = loop_step(&w, &a, NULL);
+                }
             }
             c = mode_cmd(commandable[j], 101U);
             out = loop_step(&w, &a, &c);
@@ -2325,6 +2380,49 @@ static void test_garbage_in_bounded_torque_out(void **state)
             t = a.t_last_s; /* resume from the last good time */
         }
     }
+    /* and garbage inside a sound closed loop, where POINT flies with an estimate: one step in ten, one
+     * sensor's sample (said valid) replaced by garbage; the torque stays bounded and finite, and most steps
+     * are still POINT with an estimate (the refusals and the gates keep the loop) */
+    {
+        world_t w;
+        adcs_command_t c;
+        int pointing = 0;
+        world_init(&w, adcs_vec3(0.0, 0.0, 0.0), 98U);
+        assert_status(adcs_init(&a, NULL, NULL), ADCS_OK);
+        c = mode_cmd(ADCS_MODE_POINT, 1U);
+        (void)loop_step(&w, &a, &c);
+        for (k = 0; k < 3000; k++) {
+            adcs_input_t in;
+            adcs_output_t out;
+            sense(&w, &in);
+            if (sim_rng_uniform(&rng) < 0.1) {
+                int which = (int)(5.0 * sim_rng_uniform(&rng));
+                adcs_vec3_t g = adcs_vec3(garbage(&rng), garbage(&rng), garbage(&rng));
+                if (which == 0) {
+                    in.gyro_B_radps = g;
+                } else if (which == 1) {
+                    in.accel_B_mps2 = adcs_vec3_scale(g, 10.0);
+                } else if (which == 2) {
+                    in.mag_B_nT = adcs_vec3_scale(g, 40000.0);
+                } else if (which == 3) {
+                    in.sun_B = g;
+                } else {
+                    in.wheel_radps[0] = g.v[0] * 500.0;
+                }
+            }
+            out = step_on(&w, &a, &in);
+            for (i = 0U; i < 3U; i++) {
+                assert_true(isfinite(out.wheel_torque_Nm[i]));
+                assert_true(fabs(out.wheel_torque_Nm[i]) <= 0.05 + 1e-15);
+            }
+            pointing += ((out.mode == ADCS_MODE_POINT) && ((out.health & ADCS_HEALTH_ESTIMATE_OK) != 0U)) ? 1 : 0;
+        }
+        print_message("garbage in one step in ten of a closed loop: %d of 3000 steps in POINT with an estimate, %u SAFE "
+                      "entries\n", pointing, a.counters.safe_entries);
+        assert_int_equal(pointing, 3000); /* 367 when a tachometer glitch tripped the wheel-speed SAFE rule */
+        assert_int_equal(a.counters.safe_entries, 0U);
+        assert_false(w.plant.touched_down);
+    }
 }
 
 static void run_sequence(adcs_output_t *outs, int n)
@@ -2368,6 +2466,7 @@ int main(void)
         cmocka_unit_test(test_time_rules),
         cmocka_unit_test(test_names),
         cmocka_unit_test(test_stamps_left_at_zero_say_so),
+        cmocka_unit_test(test_tachometer_glitch_refused),
         cmocka_unit_test(test_input_validation),
         cmocka_unit_test(test_command_gate),
         cmocka_unit_test(test_command_gate_each_term),

@@ -9,7 +9,9 @@
  *     state change;
  *  2. input validation: a sensor whose flag is down, whose value is
  *     non-finite or outside its physical range, or whose timestamp did not
- *     advance is invalid for this step (counted); the step goes on;
+ *     advance is invalid for this step (counted); so is a tachometer sample
+ *     that jumps beyond what the motors' torque can do since the last one
+ *     (ADCS_TACH_JUMP_SAMPLES of them in a row are believed); the step goes on;
  *  3. the command gate: a ground command is accepted only when well-formed
  *     and within limits, else rejected with a reason (counted, no change);
  *  4. every step the gyro's rotation is integrated by the trapezoid of the
@@ -287,6 +289,9 @@ typedef struct {
     adcs_command_t command;            /**< it */
 } adcs_input_t;
 
+/** Tachometer samples in a row that jump beyond what the wheels can do, after which they are believed. */
+#define ADCS_TACH_JUMP_SAMPLES 3U
+
 /** Health flags of the output (bits). */
 #define ADCS_HEALTH_GYRO_OK 0x01U        /**< gyro valid this step */
 #define ADCS_HEALTH_ACCEL_OK 0x02U       /**< accelerometer valid this step */
@@ -455,6 +460,9 @@ typedef struct {
     bool bal_failed;               /**< the last BALANCE failed (a SAFE cause until the next mode command) */
     uint8_t mag_refused_run;       /**< consecutive estimator steps whose magnetometer sample the MEKF's gate
                                         refused (saturating; ADCS_MEKF_LOST_STEPS of them restart its attitude) */
+    uint8_t tach_jump_run;         /**< consecutive tachometer samples refused as a jump no wheel can make
+                                        (ADCS_TACH_JUMP_SAMPLES of them are believed: the speeds were not what the
+                                        executive carried) */
 } adcs_t;
 
 /**
