@@ -22,6 +22,7 @@ failed=0
 skipped=0
 
 stage() { echo "==== $1"; }
+CASES= # a counted stage's stated cases (the CLI scripts'), empty for none
 
 # check NAME COMMAND...: run it, count it, show its output only on failure
 check() {
@@ -93,6 +94,10 @@ counted() {
         f=1 # no case ran
         echo "      no case of $name ran" >> "$LOG/$name.log"
     fi
+    if [ -n "${CASES:-}" ] && [ $((p + f)) -lt "$CASES" ]; then
+        echo "      $name ran $((p + f)) of its $CASES cases" >> "$LOG/$name.log"
+        f=$((f + 1))
+    fi
     passed=$((passed + p))
     failed=$((failed + f))
     if [ "$f" -eq 0 ]; then
@@ -112,7 +117,10 @@ for t in "$BUILD"/test/test_*; do
     [ -x "$t" ] && cmocka "$t"
 done
 for t in test/cli/*.sh; do
+    # each script states its cases ("# cases: N"): fewer that passed or failed is a failure of the stage
+    CASES=$(sed -n 's/^# cases: \([0-9]*\).*/\1/p' "$t" | head -n 1)
     counted "cli-$(basename "$t" .sh)" "^pass " "^FAIL " sh "$t" "$BUILD"
+    CASES=
 done
 
 stage "mutation (each mutant of test/mutants/mutants.txt's fast set planted alone: its tests must fail)"

@@ -1,4 +1,5 @@
 #!/bin/sh
+# cases: 17 (the gate fails the stage on fewer: tools/gate.sh)
 # Command-line tests of build/bin/adcs-env: good and bad rows, every mode, the
 # exit status, --help. Usage: test/cli/adcs_env.sh BUILD_DIR
 # Prints "pass NAME" or "FAIL NAME: why" per case and "adcs-env: N passed, M failed".

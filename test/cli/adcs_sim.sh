@@ -1,4 +1,5 @@
 #!/bin/sh
+# cases: 17 (the gate fails the stage on fewer: tools/gate.sh)
 # Command-line tests of build/bin/adcs-sim: --help, bad options and scenarios
 # (exit 2, file:line and the reason), a run's CSV and summary, --set/--seed/--duration.
 # Usage: test/cli/adcs_sim.sh BUILD_DIR

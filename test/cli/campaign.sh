@@ -1,4 +1,5 @@
 #!/bin/sh
+# cases: 8 (the gate fails the stage on fewer: tools/gate.sh)
 # A Monte Carlo campaign in shards: 12 runs of monte_carlo.scn (30 s each) in one process, and as four
 # shards of 3 run by GNU parallel and merged; the merge's summary and runs table are the one process's,
 # byte for byte; a merge refuses missing runs, runs twice, another campaign's shard, a file that is not a

@@ -1,4 +1,5 @@
 #!/bin/sh
+# cases: 23 (the gate fails the stage on fewer: tools/gate.sh)
 # Multi-process tests of the LCM nodes over udpm://239.255.76.67:7667?ttl=0, only
 # inside a fresh network namespace that has nothing but loopback (unshare -n): the
 # machine's own interfaces never see a packet. Skipped, with a message, where

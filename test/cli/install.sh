@@ -1,4 +1,5 @@
 #!/bin/sh
+# cases: 9 (the gate fails the stage on fewer: tools/gate.sh)
 # make install into a temporary prefix, build the host example against it with pkg-config
 # and run it on the sample data, check the installed tree, then make uninstall removes exactly
 # what was installed. Usage: test/cli/install.sh BUILD_DIR

@@ -1,4 +1,5 @@
 #!/bin/sh
+# cases: 35 (the gate fails the stage on fewer: tools/gate.sh)
 # Command-line tests of the LCM programs that need no network: --help (exit 0, the options it
 # documents), bad options and values (exit 2 and the reason), key files (keygen writes 64 hex
 # digits with mode 0600 and never over a file; a bad key file is refused by name), and

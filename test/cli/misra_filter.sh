@@ -1,4 +1,5 @@
 #!/bin/sh
+# cases: 6 (the gate fails the stage on fewer: tools/gate.sh)
 # The MISRA gate's filter (tools/misra_filter.py): the recorded deviations pass by their
 # shape, and a real rule 9.3, 8.7 or 19.2 violation still fails the gate.
 # Usage: test/cli/misra_filter.sh BUILD_DIR

@@ -1,4 +1,5 @@
 #!/bin/sh
+# cases: 4 (the gate fails the stage on fewer: tools/gate.sh)
 # The README's "Using the library" snippet, as a reader would copy it: extracted from README.md,
 # compiled with the project's strict flags against inc/, linked with the library and a stub HAL
 # (a table at rest, every sample stamped with the step's time), and run for 20 periods: it prints

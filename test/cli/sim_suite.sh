@@ -1,4 +1,5 @@
 #!/bin/sh
+# cases: 6 (the gate fails the stage on fewer: tools/gate.sh)
 # make sim's suite (tools/sim_suite.sh) into a temporary directory: it exits 0, leaves no empty file
 # and no file named by an unmatched pattern, draws each single run's four figures and a campaign's
 # two; the plotter refuses a missing or empty CSV (exit 1, nothing written).
