@@ -139,16 +139,18 @@ static void test_paper_maneuver_closed_loop(void **state)
     /* the paper's idealised setting: no CoM torque */
     maneuver(adcs_vec3(0.0, 0.0, 0.0), false, &err, &rpm);
     print_message("30/30 deg, no CoM torque: error after 60 s <= %.3f deg, wheels <= %.0f RPM\n", err, rpm);
-    assert_true(err <= 0.5);
-    assert_true(rpm < 1000.0);
+    /* the loop has no noise (the truth fed back): the figures are the law's, held within about 10% of what
+     * it gives (0.091 deg, 775 RPM; the paper's requirement is 0.5 deg and 1000 RPM) */
+    assert_true(err <= 0.10);
+    assert_true(rpm < 800.0);
     /* the paper's CoM offset (0.028, 0.022, 0.017) mm: 8.75 mN m the PD cannot hold alone */
     maneuver(adcs_vec3(28e-6, 22e-6, 17e-6), false, &err, &rpm);
     print_message("30/30 deg, paper's CoM offset, no feed-forward: error after 60 s up to %.1f deg\n", err);
-    assert_true(err > 5.0);
+    assert_true((err > 40.0) && (err < 46.0)); /* 43.0 deg (doc/paper.md: 16-43 deg) */
     /* with the gravity torque fed forward it is held again */
     maneuver(adcs_vec3(28e-6, 22e-6, 17e-6), true, &err, &rpm);
     print_message("30/30 deg, CoM torque fed forward: error after 60 s <= %.3f deg, wheels <= %.0f RPM\n", err, rpm);
-    assert_true(err <= 0.5);
+    assert_true(err <= 0.10); /* 0.085 deg */
 }
 
 /* each argument of the gains and of the law non-finite, or out of range, alone: refused with its

@@ -48,6 +48,8 @@ static void test_maneuver(void **state)
     /* Figs. 5-6: settled within 60 s, <= 0.5 deg from 60 s on, wheels below 1000 RPM */
     assert_true((s.settle_time_s >= 0.0) && (s.settle_time_s <= 60.0));
     assert_true(s.max_point_err_deg <= 0.5);
+    /* and at the figure measured: seeds 1-10 give 0.12 ... 0.32 deg (seed 1: 0.14); a quarter above their worst */
+    assert_true(s.max_point_err_deg <= 0.40);
     assert_true(s.max_wheel_rpm < 1000.0);
     assert_true(s.simulated_s >= 90.0);
     assert_int_equal(s.touched_down, 0);
@@ -63,7 +65,7 @@ static void test_successive(void **state)
      * and CoM residual, held by the wheels over the 400 s, take them to about 1,080 RPM; the idealised
      * world's 900) */
     assert_true(s.max_wheel_rpm < 1500.0);
-    assert_true(s.max_point_err_deg <= 0.5);
+    assert_true(s.max_point_err_deg <= 0.375); /* seeds 1-10: 0.12 ... 0.30 deg; a quarter above their worst */
     assert_int_equal(s.safe_entries, 0U);
 }
 
@@ -75,9 +77,11 @@ static void test_estimators(void **state)
     for (i = 0U; i < 3U; i++) {
         sim_summary_t s;
         run(names[i], &s);
-        /* Fig. 9: RMS estimation error <= 1 deg after 30 s */
+        /* Fig. 9: RMS estimation error <= 1 deg after 30 s; and at the figures measured, a quarter above the
+         * worst of seeds 1-10 (RMS 0.38, 0.11, 0.27 deg; pointing 0.32, 0.27, 0.31 deg) */
         assert_true(s.rms_att_err_est_deg <= 1.0);
-        assert_true(s.max_point_err_deg <= 0.5);
+        assert_true(s.rms_att_err_est_deg <= ((const double[3]){0.48, 0.14, 0.34})[i]);
+        assert_true(s.max_point_err_deg <= ((const double[3]){0.40, 0.34, 0.39})[i]);
         /* the NEES at the 1 Hz estimator's instants from 30 s to 90 s, not at the 10 Hz steps */
         assert_int_equal(s.nees_att_count, 61);
         print_message("%-22s attitude NEES %.3f over %ld estimator instants\n", names[i], s.nees_att_mean,
