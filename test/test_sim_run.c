@@ -234,7 +234,7 @@ static void test_balance(void **state)
     run("balance", &s);
     print_message("balance: CoM %.3f um -> %.3f um\n", s.com_initial_um, s.com_residual_um);
     assert_close(s.com_initial_um, sqrt((28.0 * 28.0) + (22.0 * 22.0) + (17.0 * 17.0)), 1e-9);
-    assert_true(s.com_residual_um <= 0.1 * s.com_initial_um);
+    assert_true(s.com_residual_um <= 0.75); /* seeds 1-10: 0.11 ... 0.59 um of the 39.5 um (seed 1: 0.33) */
     assert_int_equal(s.touched_down, 0);
     assert_int_equal(s.safe_entries, 0U);
     /* after the correction the estimate followed the masses: it is near the residual */

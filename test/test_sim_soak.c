@@ -180,6 +180,7 @@ static void test_soak(void **state)
     assert_true((double)s.beyond_3sigma <= 0.01 * (double)s.checks);
     assert_int_equal(sum.touched_down, 0);
     assert_int_equal(sum.safe_entries, 0U);
+    assert_true(sum.max_wheel_rpm < 1000.0); /* 838 RPM over seeds 1-5, for 1 h and for 2 h */
     assert_close(sum.simulated_s, sc.duration_s, 0.5 / sc.control_rate_hz); /* every step run (t summed in 10 ms steps) */
 }
 
