@@ -107,26 +107,28 @@ static void run_case(const fault_case_t *c)
 
 static void test_faults(void **state)
 {
-    /* the bounds: the measured figure (doc/reliability.md) with room for a change of seed, not more */
+    /* the bounds: the measured figure (doc/reliability.md) with room for a change of seed, not more: the peaks
+     * of the faults the executive rides through in POINT were 0.09-0.20 deg over seeds 1-10 (0.25 allowed);
+     * a stuck gyro axis 0.18-1.28 deg (1.6); the magnetometer's bias jump 2.65-2.83 deg (3.5) */
     static const fault_case_t CASES[] = {
-        {"gyro_off 1", NULL, 1.0, 0, 0.5, 0.0},
+        {"gyro_off 1", NULL, 1.0, 0, 0.25, 0.0},
         {"gyro_off 60", NULL, 60.0, 1, 1.2, 10.0},
-        {"accel_off 60", NULL, 60.0, 0, 0.5, 0.0},
-        {"mag_off 1", NULL, 1.0, 0, 0.5, 0.0},
+        {"accel_off 60", NULL, 60.0, 0, 0.25, 0.0},
+        {"mag_off 1", NULL, 1.0, 0, 0.25, 0.0},
         /* the estimate lost in SAFE, the rates damped on the gyro; POINT again starts from the re-acquired
          * estimate's error: seeds 1-20 reach 0.18-1.06 deg and 0-27.7 s (seed 1: 0.82 deg, 21.8 s) */
         {"mag_off 60", NULL, 60.0, 1, 1.2, 28.0},
-        {"sun_off 1", NULL, 1.0, 0, 0.5, 0.0},
+        {"sun_off 1", NULL, 1.0, 0, 0.25, 0.0},
         /* without the Sun the Wahba solution is the magnetometer's and gravity's */
-        {"sun_off 60", NULL, 60.0, 0, 0.5, 0.0},
+        {"sun_off 60", NULL, 60.0, 0, 0.25, 0.0},
         /* and without gravity too, one vector: no attitude measurement, SAFE (as mag_off 60: seeds 1-20
          * 0.18-1.15 deg, 0-30.2 s; seed 1: 0.83 deg, 22.6 s) */
         {"sun_off 60", "accel_off 60", 60.0, 1, 1.3, 31.0},
-        {"tach_off 1", NULL, 1.0, 0, 0.5, 0.0},
-        {"tach_off 60", NULL, 60.0, 0, 0.5, 0.0},
-        {"gyro_stuck x 60", NULL, 60.0, 0, 1.0, 0.0},
-        {"mag_bias_jump 3000 -2000 1000", NULL, 0.0, 0, 4.0, 60.0},
-        {"clock_jump -5", NULL, 0.0, 0, 0.5, 0.0},
+        {"tach_off 1", NULL, 1.0, 0, 0.25, 0.0},
+        {"tach_off 60", NULL, 60.0, 0, 0.25, 0.0},
+        {"gyro_stuck x 60", NULL, 60.0, 0, 1.6, 0.0},
+        {"mag_bias_jump 3000 -2000 1000", NULL, 0.0, 0, 3.5, 60.0},
+        {"clock_jump -5", NULL, 0.0, 0, 0.25, 0.0},
     };
     size_t i;
     (void)state;
