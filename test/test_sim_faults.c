@@ -112,6 +112,8 @@ static void test_faults(void **state)
      * a stuck gyro axis 0.18-1.28 deg (1.6); the magnetometer's bias jump 2.65-2.83 deg (3.5) */
     static const fault_case_t CASES[] = {
         {"gyro_off 1", NULL, 1.0, 0, 0.25, 0.0},
+        /* seed 1's figures; over seeds 1-10 the peak is 0.6-9.2 deg: without its gyro SAFE cannot damp, and the
+         * table drifts on its rates for the minute (a weakness of the flight software, not of this bound) */
         {"gyro_off 60", NULL, 60.0, 1, 1.2, 10.0},
         {"accel_off 60", NULL, 60.0, 0, 0.25, 0.0},
         {"mag_off 1", NULL, 1.0, 0, 0.25, 0.0},
