@@ -1236,6 +1236,33 @@ static void test_gyro_turn_on_calibration(void **state)
     assert_false(standby_calibrates(&a, &w, &cfg, 200, &out));
 }
 
+/** A fresh executive (cfg, or NULL for the defaults) on a world with CoM offset r_cm, put in BALANCE. */
+static adcs_output_t balance_started(world_t *w, adcs_t *a, adcs_vec3_t r_cm, unsigned int seed,
+                                     const adcs_config_t *cfg)
+{
+    adcs_command_t c;
+
+    world_init(w, r_cm, seed);
+    assert_status(adcs_init(a, cfg, NULL), ADCS_OK);
+    (void)loop_step(w, a, NULL);
+    c = mode_cmd(ADCS_MODE_BALANCE, 1U);
+    return loop_step(w, a, &c);
+}
+
+/** The loop until BALANCE ends (BALANCED or BALANCE_FAILED) or max_steps; the last output. */
+static adcs_output_t balance_ended(world_t *w, adcs_t *a, adcs_output_t out, int max_steps, int *steps)
+{
+    int k;
+
+    for (k = 0; (k < max_steps) && ((out.health & (ADCS_HEALTH_BALANCED | ADCS_HEALTH_BALANCE_FAILED)) == 0U); k++) {
+        out = loop_step(w, a, NULL);
+    }
+    if (steps != NULL) {
+        *steps = k;
+    }
+    return out;
+}
+
 /*
  * BALANCE on this file's idealised world with a CoM offset of (20, -10, 30) um: the executive
  * drives the masses (the output's targets are the sum of its moves, and the world's motorised
@@ -1245,17 +1272,12 @@ static void test_gyro_turn_on_calibration(void **state)
 static void test_balance_mode(void **state)
 {
     static adcs_t a;
-    adcs_command_t c;
     adcs_output_t out;
     world_t w;
     int k;
     double residual_um;
     (void)state;
-    world_init(&w, adcs_vec3(20e-6, -10e-6, 30e-6), 41U);
-    assert_status(adcs_init(&a, NULL, NULL), ADCS_OK);
-    (void)loop_step(&w, &a, NULL);
-    c = mode_cmd(ADCS_MODE_BALANCE, 1U);
-    out = loop_step(&w, &a, &c);
+    out = balance_started(&w, &a, adcs_vec3(20e-6, -10e-6, 30e-6), 41U, NULL);
     assert_int_equal(out.last_cmd_result, ADCS_CMD_ACCEPTED);
     assert_int_equal(out.mode, ADCS_MODE_BALANCE);
     for (k = 0; (k < 9000) && ((out.health & ADCS_HEALTH_BALANCED) == 0U); k++) {
@@ -1343,11 +1365,7 @@ static void test_balance_through_a_commanded_target(void **state)
     adcs_quat_t q_ground;
     int k;
     (void)state;
-    world_init(&w, adcs_vec3(20e-6, -10e-6, 30e-6), 41U);
-    assert_status(adcs_init(&a, NULL, NULL), ADCS_OK);
-    (void)loop_step(&w, &a, NULL);
-    c = mode_cmd(ADCS_MODE_BALANCE, 1U);
-    out = loop_step(&w, &a, &c);
+    out = balance_started(&w, &a, adcs_vec3(20e-6, -10e-6, 30e-6), 41U, NULL);
     for (k = 0; k < 30; k++) {
         out = loop_step(&w, &a, NULL);
     }
@@ -1362,9 +1380,7 @@ static void test_balance_through_a_commanded_target(void **state)
     }
     assert_int_equal(out.mode, ADCS_MODE_BALANCE);
     assert_true(adcs_quat_angle_between(w.plant.q_BN, q_ground) < 0.5 * DEG);
-    for (k = 0; (k < 9000) && ((out.health & (ADCS_HEALTH_BALANCED | ADCS_HEALTH_BALANCE_FAILED)) == 0U); k++) {
-        out = loop_step(&w, &a, NULL);
-    }
+    out = balance_ended(&w, &a, out, 9000, NULL);
     assert_true((out.health & ADCS_HEALTH_BALANCED) != 0U);
     assert_true((adcs_vec3_norm(sim_plant_r_cm_B_m(&w.plant)) * 1e6) <= 1.0);
     assert_true(acos(fmin(1.0, adcs_quat_to_dcm(out.q_target_RN).m[2][2])) < 1e-7);
@@ -1376,21 +1392,13 @@ static void test_balance_to_its_tolerance(void **state)
 {
     static adcs_t a;
     adcs_config_t cfg;
-    adcs_command_t c;
     adcs_output_t out;
     world_t w;
-    int k;
     (void)state;
-    world_init(&w, adcs_vec3(15e-6, 0.0, 0.0), 46U);
     adcs_config_defaults(&cfg);
     cfg.balance.tol_m = 2e-6;
-    assert_status(adcs_init(&a, &cfg, NULL), ADCS_OK);
-    (void)loop_step(&w, &a, NULL);
-    c = mode_cmd(ADCS_MODE_BALANCE, 1U);
-    out = loop_step(&w, &a, &c);
-    for (k = 0; (k < 9000) && ((out.health & (ADCS_HEALTH_BALANCED | ADCS_HEALTH_BALANCE_FAILED)) == 0U); k++) {
-        out = loop_step(&w, &a, NULL);
-    }
+    out = balance_started(&w, &a, adcs_vec3(15e-6, 0.0, 0.0), 46U, &cfg);
+    out = balance_ended(&w, &a, out, 9000, NULL);
     print_message("BALANCE to 2 um from (15, 0, 0) um: %u moves, residual %.3f um\n", out.balance_moves,
                   adcs_vec3_norm(sim_plant_r_cm_B_m(&w.plant)) * 1e6);
     assert_true((out.health & ADCS_HEALTH_BALANCED) != 0U);
@@ -1409,46 +1417,28 @@ static void test_balance_fails_beyond_the_travel(void **state)
     world_t w;
     int k;
     (void)state;
-    world_init(&w, adcs_vec3(20e-6, -10e-6, 30e-6), 43U);
     adcs_config_defaults(&cfg);
     cfg.limits.masses_travel_mm = 1.0;
-    assert_status(adcs_init(&a, &cfg, NULL), ADCS_OK);
-    (void)loop_step(&w, &a, NULL);
-    c = mode_cmd(ADCS_MODE_BALANCE, 1U);
-    out = loop_step(&w, &a, &c);
+    out = balance_started(&w, &a, adcs_vec3(20e-6, -10e-6, 30e-6), 43U, &cfg);
     assert_int_equal(out.mode, ADCS_MODE_BALANCE);
-    for (k = 0; (k < 9000) && ((out.health & ADCS_HEALTH_BALANCE_FAILED) == 0U); k++) {
-        out = loop_step(&w, &a, NULL);
-    }
+    out = balance_ended(&w, &a, out, 9000, NULL);
     assert_true((out.health & ADCS_HEALTH_BALANCE_FAILED) != 0U);
     assert_true((out.health & ADCS_HEALTH_BALANCED) == 0U);
     assert_int_equal(out.balance_moves, 0U);
     assert_vec3_close(a.masses_B_mm, adcs_vec3(0.0, 0.0, 0.0), 0.0);
     /* and one allowed move where the offset needs more (test_balance_mode takes at least 2): failed
      * after it */
-    world_init(&w, adcs_vec3(20e-6, -10e-6, 30e-6), 41U);
     adcs_config_defaults(&cfg);
     cfg.balance.max_moves = 1U;
-    assert_status(adcs_init(&a, &cfg, NULL), ADCS_OK);
-    (void)loop_step(&w, &a, NULL);
-    c = mode_cmd(ADCS_MODE_BALANCE, 1U);
-    out = loop_step(&w, &a, &c);
-    for (k = 0; (k < 9000) && ((out.health & (ADCS_HEALTH_BALANCE_FAILED | ADCS_HEALTH_BALANCED)) == 0U); k++) {
-        out = loop_step(&w, &a, NULL);
-    }
+    out = balance_started(&w, &a, adcs_vec3(20e-6, -10e-6, 30e-6), 41U, &cfg);
+    out = balance_ended(&w, &a, out, 9000, NULL);
     assert_true((out.health & ADCS_HEALTH_BALANCE_FAILED) != 0U);
     assert_int_equal(out.balance_moves, 1U);
     /* a held attitude error beyond max_error_rad (1e-5 rad here) once level: failed, nothing moved */
-    world_init(&w, adcs_vec3(20e-6, -10e-6, 30e-6), 42U);
     adcs_config_defaults(&cfg);
     cfg.balance.max_error_rad = 1e-5;
-    assert_status(adcs_init(&a, &cfg, NULL), ADCS_OK);
-    (void)loop_step(&w, &a, NULL);
-    c = mode_cmd(ADCS_MODE_BALANCE, 1U);
-    out = loop_step(&w, &a, &c);
-    for (k = 0; (k < 3000) && ((out.health & ADCS_HEALTH_BALANCE_FAILED) == 0U); k++) {
-        out = loop_step(&w, &a, NULL);
-    }
+    out = balance_started(&w, &a, adcs_vec3(20e-6, -10e-6, 30e-6), 42U, &cfg);
+    out = balance_ended(&w, &a, out, 3000, NULL);
     assert_true((out.health & ADCS_HEALTH_BALANCE_FAILED) != 0U);
     assert_int_equal(out.balance_moves, 0U);
     /* BALANCE with no estimate (no field model in 2040): it waits, nothing moved, no failure */
