@@ -12,7 +12,7 @@ set -u
 build=$1
 shift
 LINE_FLOOR=${LINE_FLOOR:-100.0}
-BRANCH_FLOOR=${BRANCH_FLOOR:-97.3}
+BRANCH_FLOOR=${BRANCH_FLOOR:-97.4}
 find "$build/cov" -name '*.gcda' -delete
 status=0
 for t in "$@"; do
@@ -35,6 +35,11 @@ echo "coverage branches: $branches"
 below() { # "P% ..." FLOOR: whether P < FLOOR
     awk -v p="${1%%%*}" -v f="$2" 'BEGIN { exit !(p + 0 < f + 0) }'
 }
+# doc/reliability.md names every line with an untaken branch, and no other
+if ! python3 tools/coverage_doc.py "$build"; then
+    echo "FAIL  coverage: doc/reliability.md's list of the untaken branches is not this revision's"
+    status=1
+fi
 if below "$lines" "$LINE_FLOOR" || below "$branches" "$BRANCH_FLOOR"; then
     echo "FAIL  coverage below its floor (lines $LINE_FLOOR%, branches $BRANCH_FLOOR%)"
     status=1
