@@ -116,6 +116,10 @@ static int merge(int argc, char **argv)
         (void)fprintf(stderr, "adcs-sim: cannot create %s: %s\n", out_dir, strerror(errno));
         rc = 1;
     }
+    if (rc == 0) {
+        /* the shards' overrides are in their configuration; the summary says where it came from */
+        (void)snprintf(sc.overrides, sizeof(sc.overrides), "(merged from %zu shards)", n);
+    }
     if ((rc == 0) && (sim_mc_summarise(&sc, all, out_dir, &sum, err, sizeof(err)) != 0)) {
         (void)fprintf(stderr, "adcs-sim: --merge: %s\n", err);
         rc = 1;

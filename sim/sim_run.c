@@ -922,6 +922,7 @@ void sim_summary_print(FILE *f, const sim_scenario_t *sc, const sim_summary_t *s
                   sc->sensors.mag_name, sc->sensors.sun_name, sc->sensors.earth_rate ? "on" : "off");
     (void)fprintf(f, "version: %s\n", adcs_version());
     (void)fprintf(f, "seed: %llu\n", (unsigned long long)sc->seed);
+    (void)fprintf(f, "overrides: %s\n", (sc->overrides[0] != '\0') ? sc->overrides : "none");
     (void)fprintf(f, "simulated_s: %.2f\n", s->simulated_s);
     (void)fprintf(f, "settle_time_s: %.2f\n", s->settle_time_s);
     (void)fprintf(f, "max_wheel_rpm: %.1f\n", s->max_wheel_rpm);

@@ -843,9 +843,16 @@ int sim_scenario_args(sim_scenario_t *sc, int argc, char **argv, const sim_cli_o
         if (is_flag(argv[i], opts)) {
             continue;
         }
-        if (sim_scenario_option(sc, argv[i], argv[i + 1], e, sizeof(e)) < 0) {
+        int applied = sim_scenario_option(sc, argv[i], argv[i + 1], e, sizeof(e));
+        if (applied < 0) {
             (void)snprintf(err, err_len, "%s: %s %s: %s", prog, argv[i], argv[i + 1], e);
             rc = -1;
+        } else if (applied > 0) {
+            size_t used = strlen(sc->overrides);
+            (void)snprintf(sc->overrides + used, sizeof(sc->overrides) - used, "%s%s '%s'", (used > 0U) ? " " : "",
+                           argv[i], argv[i + 1]);
+        } else {
+            /* a program's own option */
         }
         i++;
     }

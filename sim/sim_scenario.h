@@ -147,6 +147,8 @@ typedef struct {
     sim_plant_params_t plant;       /**< the table */
     sim_sensor_params_t sensors;    /**< the sensors */
     adcs_config_t adcs;             /**< the flight software's configuration */
+    char overrides[512];            /**< the command line's overrides of the file, as given (for the summary; not
+                                         part of the configuration: sim_scenario_print() bakes them in) */
     uint32_t n_events;              /**< events used */
     sim_event_t events[SIM_MAX_EVENTS]; /**< in time order */
 } sim_scenario_t;

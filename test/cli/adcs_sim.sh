@@ -82,12 +82,16 @@ cat sim/scenarios/faults.scn "$tmp/more.scn" > "$tmp/faults.scn"
 "$bin" --scenario "$tmp/dump.scn" --print-config > "$tmp/dump2.scn" 2>> "$tmp/err"
 "$bin" --scenario "$tmp/faults.scn" --seed 4 --set "estimator = mekf" --duration 140 --no-csv --out "$tmp/c1" > /dev/null 2>> "$tmp/err"
 "$bin" --scenario "$tmp/dump.scn" --no-csv --out "$tmp/c2" > /dev/null 2>> "$tmp/err"
+# (the summaries differ in their overrides line only: the dump has them in its configuration)
 if grep -q '^estimator = mekf$' "$tmp/dump.scn" && grep -q '^seed = 4$' "$tmp/dump.scn" && grep -q '^event = ' "$tmp/dump.scn" &&
-    cmp -s "$tmp/dump.scn" "$tmp/dump2.scn" && cmp -s "$tmp/c1/faults.summary" "$tmp/c2/faults.summary"; then
+    cmp -s "$tmp/dump.scn" "$tmp/dump2.scn" &&
+    [ "$(grep -v '^overrides:' "$tmp/c1/faults.summary")" = "$(grep -v '^overrides:' "$tmp/c2/faults.summary")" ]; then
     ok print-config-loads-to-the-same-run; else bad print-config-loads-to-the-same-run "$(cat "$tmp/err") $(diff "$tmp/c1/faults.summary" "$tmp/c2/faults.summary" | head -n 4)"; fi
 
-# the summary records the version, the seed and the events
+# the summary records the version, the seed, the overrides and the events
 if grep -q '^version: [0-9]*\.[0-9]*\.[0-9]*$' "$tmp/c1/faults.summary" && grep -q '^seed: 4$' "$tmp/c1/faults.summary" &&
+    grep -q "^overrides: --seed '4' --set 'estimator = mekf' --duration '140'$" "$tmp/c1/faults.summary" &&
+    grep -q '^overrides: none$' "$tmp/c2/faults.summary" &&
     grep -q '^event: 120.00 fault mag_off 10$' "$tmp/c1/faults.summary" &&
     grep -q '^event: 125.00 fault gyro_stuck y 2.5$' "$tmp/c1/faults.summary"; then
     ok summary-records-version-seed-events; else bad summary-records-version-seed-events "$(head -n 4 "$tmp/c1/faults.summary")"; fi

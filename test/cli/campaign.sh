@@ -23,7 +23,9 @@ if parallel --will-cite -j 2 "$bin" $common --runs 3 --first-run {} --shard "$tm
     ok shards-through-gnu-parallel; else bad shards-through-gnu-parallel "$(cat "$tmp/err")"; fi
 "$bin" --merge --out "$tmp/merged" "$tmp"/shard_*.bin > "$tmp/merge.out" 2> "$tmp/err"
 rc=$?
-if [ $rc -eq 0 ] && cmp -s "$tmp/one/monte_carlo.summary" "$tmp/merged/monte_carlo.summary" &&
+# (the summaries differ in their overrides line only: the merge's says where it came from)
+if [ $rc -eq 0 ] && grep -q '^overrides: (merged from 4 shards)$' "$tmp/merged/monte_carlo.summary" &&
+    [ "$(grep -v '^overrides:' "$tmp/one/monte_carlo.summary")" = "$(grep -v '^overrides:' "$tmp/merged/monte_carlo.summary")" ] &&
     cmp -s "$tmp/one/monte_carlo_runs.csv" "$tmp/merged/monte_carlo_runs.csv" && grep -q '^mc_runs: 12$' "$tmp/merge.out"; then
     ok merge-equals-one-process; else
     bad merge-equals-one-process "exit $rc: $(cat "$tmp/err") $(diff "$tmp/one/monte_carlo.summary" "$tmp/merged/monte_carlo.summary" | head -n 6)"; fi
