@@ -62,7 +62,8 @@ def public_api(header_dir):
     for h in sorted(glob.glob(os.path.join(header_dir, "*.h"))):
         src = strip_comments(open(h, encoding="utf-8").read())
         funcs += re.findall(r"^[A-Za-z_][\w \t\*]*?\b(adcs_\w+)\s*\(", src, flags=re.M)
-        structs += re.findall(r"typedef\s+struct\s*(?:\w+\s*)?\{[^{}]*\}\s*(\w+)\s*;", src)
+        # (a struct with one level of nested braces too: adcs_t holds a union)
+        structs += re.findall(r"typedef\s+struct\s*(?:\w+\s*)?\{(?:[^{}]|\{[^{}]*\})*\}\s*(\w+)\s*;", src)
     return sorted(set(funcs)), structs
 
 
