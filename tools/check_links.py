@@ -2,7 +2,7 @@
 """The repository's references to itself, checked: every Markdown link that is not a URL (relative
 to the file that holds it), and every path into the tree named in the docs or in a source comment
 (inc/, src/, sim/, test/, tools/, doc/, relative to the top; any *.md name) must exist. Build and
-run output (build/, out/) and patterns with wildcards are not checked.
+run output (build/, out/), absolute paths (outside the tree) and patterns with wildcards are not checked.
 Usage: tools/check_links.py [FILE...]   (default: README.md, every *.md, and the sources)
 Prints one line per broken reference and exits 1 when there is any."""
 import os
@@ -46,7 +46,7 @@ def check(rel):
             # a bare *.md name: any file of the tree by that name (a table of a folder's contents)
             refs += [(m, False) for m in MD.findall(line) if "/" in m or m not in NAMES]
             for ref, is_link in dict.fromkeys(refs):
-                if WILD.search(ref) or ref.startswith(("build/", "out/")) or "/build/" in ref:
+                if WILD.search(ref) or ref.startswith(("build/", "out/", "/")) or "/build/" in ref:
                     continue
                 if is_link:
                     ok = os.path.exists(os.path.join(TOP, base, ref.split("#", 1)[0]))
