@@ -27,7 +27,7 @@ tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
 ok() { echo "pass  readme-walk $1"; }
 bad() { echo "FAIL  readme-walk $1: $2"; }
-readme=$PWD/README.md
+readme="${PWD}/README.md"
 
 git clone -q "$(pwd)" "$tmp/clone" 2> "$tmp/clone.err" || { bad clone "$(cat "$tmp/clone.err")"; exit 0; }
 cd "$tmp/clone" || exit 0
