@@ -487,6 +487,12 @@ static void test_set_mag_bias_takes_the_more_certain(void **state)
     /* less certain than the filter's own (5000 nT a priori, less after one update): not taken */
     assert_status(adcs_mekf_set_mag_bias(&f, b, adcs_mat3_scale(adcs_mat3_identity(), 1e8)), ADCS_OK);
     assert_memory_equal(&f, &before, sizeof(f));
+    /* nor one far more certain on two axes and far less on the third: certainty is the whole trace */
+    {
+        adcs_mat3_t lopsided = {{{1.0, 0.0, 0.0}, {0.0, 2e8, 0.0}, {0.0, 0.0, 1.0}}};
+        assert_status(adcs_mekf_set_mag_bias(&f, b, lopsided), ADCS_OK);
+        assert_memory_equal(&f, &before, sizeof(f));
+    }
     assert_status(adcs_mekf_set_mag_bias(&f, b, pb), ADCS_OK);
     for (size_t i = 0U; i < 3U; i++) {
         assert_close(f.bias_mag_nT.v[i], b.v[i], 0.0);

@@ -189,6 +189,14 @@ static void test_rotvec_and_axis_angle_examples(void **state)
     assert_quat_close(q, adcs_quat(1e-10, 0.0, -2e-10, 1.0), 1e-24);
     assert_vec3_close(adcs_quat_to_rotvec(q), adcs_vec3(2e-10, 0.0, -4e-10), 1e-25);
     assert_vec3_close(adcs_quat_to_rotvec(adcs_quat_identity()), adcs_vec3(0.0, 0.0, 0.0), 0.0);
+    /* and at the series' edge (|e| just below 1e-4 q4), where its second term is 3e-9 of the whole: within
+     * 1e-15 relative of 2 atan2(|e|, q4) / |e| (a wrong sign of that term is 7e-9 off) */
+    {
+        double s = 0.99e-4;
+        adcs_quat_t edge = adcs_quat(s, 0.0, 0.0, sqrt(1.0 - (s * s)));
+        double want = 2.0 * atan2(s, edge.q[3]);
+        assert_close(adcs_quat_to_rotvec(edge).v[0], want, 1e-15 * want);
+    }
     /* axis-angle: 120 deg about (1,1,1) permutes the axes */
     assert_status(adcs_quat_from_axis_angle(adcs_vec3(1.0, 1.0, 1.0), 120.0 * DEG, &q), ADCS_OK);
     assert_quat_close(q, adcs_quat(0.5, 0.5, 0.5, 0.5), TOL);

@@ -4,11 +4,12 @@
 # them fails. The source is restored after each, and on any exit. Prints a line per mutant and
 #   mutants: N run, K killed, S survived, E equivalent (not run), X stale
 # and exits 1 when one survived, is stale or does not compile.
-# Usage: tools/mutate.sh BUILD_DIR [fast|full]   (fast: the SET "fast" only; full, the default: all)
+# Usage: tools/mutate.sh BUILD_DIR [fast|full [LIST]]   (fast: the SET "fast" only; full, the default: all;
+#        LIST another list of the same form, default test/mutants/mutants.txt)
 set -u
 build=$1/mutate
 want=${2:-full}
-list=test/mutants/mutants.txt
+list=${3:-test/mutants/mutants.txt}
 backup=$(mktemp -d)
 restore() {
     for f in "$backup"/*; do
