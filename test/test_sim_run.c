@@ -86,6 +86,11 @@ static void test_estimators(void **state)
         assert_int_equal(s.nees_att_count, 61);
         print_message("%-22s attitude NEES %.3f over %ld estimator instants\n", names[i], s.nees_att_mean,
                       s.nees_att_count);
+        /* both sides, at the spread of seeds 1-10 (SVD-aided EKF 0.40-0.56, MEKF 1.56-6.68, conventional EKF
+         * 0.10-0.25; 3 would be consistent: the Euler-angle EKFs' covariances are pessimistic, doc/validation.md):
+         * a covariance that grows or shrinks from what the filter gives now fails either way */
+        assert_true(s.nees_att_mean >= ((const double[3]){0.30, 1.0, 0.07})[i]);
+        assert_true(s.nees_att_mean <= ((const double[3]){0.70, 8.5, 0.32})[i]);
         if (i < 2U) {
             /* the injected (2000, 3000, 1000) nT bias is learnt in the loop: within 4 x the
              * 0.25 sigma = 25 nT floor of the filter per axis */
