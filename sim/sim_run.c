@@ -995,28 +995,38 @@ static void shard_layout(char *buf, size_t n)
     (void)snprintf(buf, n, "layout %u %016llx", (unsigned)sizeof(sim_summary_t), (unsigned long long)bits);
 }
 
-/** The scenario text without the lines a shard may differ in (its runs, its first run, its processes). */
-static void shard_config_key(const char *text, char *out, size_t n)
+/** Whether two shards' scenario texts are of one campaign: equal but for the lines a shard may differ in
+ *  (its runs, its first run, its processes). */
+static bool same_campaign(const char *a, const char *b)
 {
     static const char *const OWN[3] = {"monte_carlo_runs = ", "mc_first_run = ", "mc_jobs = "};
-    size_t used = 0U;
-    const char *line = text;
+    const char *text[2] = {a, b};
+    size_t len[2] = {0U, 0U};
+    bool same = true;
 
-    out[0] = '\0';
-    while ((line != NULL) && (*line != '\0')) {
-        const char *end = strchr(line, '\n');
-        size_t len = (end != NULL) ? (size_t)(end - line + 1) : strlen(line);
-        bool own = false;
-        for (size_t k = 0U; k < 3U; k++) {
-            own = own || (strncmp(line, OWN[k], strlen(OWN[k])) == 0);
+    while (same && ((*text[0] != '\0') || (*text[1] != '\0'))) {
+        for (size_t t = 0U; t < 2U; t++) { /* the next line of each that is not a shard's own */
+            bool own = true;
+            while (own && (*text[t] != '\0')) {
+                const char *end = strchr(text[t], '\n');
+                len[t] = (end != NULL) ? (size_t)(end - text[t] + 1) : strlen(text[t]);
+                own = false;
+                for (size_t k = 0U; k < 3U; k++) {
+                    own = own || (strncmp(text[t], OWN[k], strlen(OWN[k])) == 0);
+                }
+                if (own) {
+                    text[t] += len[t];
+                    len[t] = 0U;
+                }
+            }
         }
-        if (!own && ((used + len) < n)) {
-            (void)memcpy(out + used, line, len);
-            used += len;
-            out[used] = '\0';
-        }
-        line = (end != NULL) ? (end + 1) : NULL;
+        same = (len[0] == len[1]) && (memcmp(text[0], text[1], len[0]) == 0);
+        text[0] += len[0];
+        text[1] += len[1];
+        len[0] = 0U;
+        len[1] = 0U;
     }
+    return same;
 }
 
 int sim_run_shard(const sim_scenario_t *sc, const char *path, char *err, size_t err_len)
@@ -1149,10 +1159,8 @@ int sim_mc_merge(const char *const *paths, size_t n_paths, sim_scenario_t *sc, s
                  size_t err_len)
 {
     shard_t *s = calloc((n_paths > 0U) ? n_paths : 1U, sizeof(*s));
-    char *key0 = malloc(1000001U);
-    char *key = malloc(1000001U);
     uint64_t total = 0U;
-    int rc = ((s != NULL) && (key0 != NULL) && (key != NULL)) ? 0 : -1;
+    int rc = (s != NULL) ? 0 : -1;
 
     *all_out = NULL;
     if (rc != 0) {
@@ -1168,10 +1176,8 @@ int sim_mc_merge(const char *const *paths, size_t n_paths, sim_scenario_t *sc, s
     }
     if (rc == 0) {
         qsort(s, n_paths, sizeof(*s), cmp_shard);
-        shard_config_key(s[0].config, key0, 1000001U);
         for (size_t i = 0U; (rc == 0) && (i < n_paths); i++) {
-            shard_config_key(s[i].config, key, 1000001U);
-            if (strcmp(key, key0) != 0) {
+            if (!same_campaign(s[0].config, s[i].config)) {
                 (void)snprintf(err, err_len, "%s and %s: shards of different campaigns (their scenarios differ)",
                                s[0].path, s[i].path);
                 rc = -1;
@@ -1220,7 +1226,5 @@ int sim_mc_merge(const char *const *paths, size_t n_paths, sim_scenario_t *sc, s
         free(s[i].runs);
     }
     free(s);
-    free(key0);
-    free(key);
     return rc;
 }

@@ -504,16 +504,13 @@ int sim_scenario_set(sim_scenario_t *sc, const char *key, const char *value, cha
         }
     }
     if (k == NULL) {
-        const char *near = NULL;
-        size_t best = SIZE_MAX;
+        const char *names[N_KEYS];
+        const char *near;
         for (i = 0U; i < N_KEYS; i++) {
-            size_t d = sim_edit_distance(key, KEYS[i].key);
-            if (d < best) {
-                best = d;
-                near = KEYS[i].key;
-            }
+            names[i] = KEYS[i].key;
         }
-        if ((near != NULL) && sim_is_near(key, near, best)) {
+        near = sim_closest(key, names, N_KEYS);
+        if (near != NULL) {
             (void)snprintf(why, sizeof(why), "unknown key; did you mean %s? (adcs-sim --help lists them)", near);
             fail(err, err_len, key, why);
         } else {
@@ -878,16 +875,14 @@ int sim_cli_parse(int argc, char **argv, const sim_cli_option_t *opts, const cha
             o++;
         }
         if (o->name == NULL) {
-            const char *near = NULL;
-            size_t best = SIZE_MAX;
-            for (const sim_cli_option_t *c = opts; c->name != NULL; c++) {
-                size_t d = sim_edit_distance(a, c->name);
-                if (d < best) {
-                    best = d;
-                    near = c->name;
-                }
+            const char *names[32];
+            size_t n = 0U;
+            const char *near;
+            for (const sim_cli_option_t *c = opts; (c->name != NULL) && (n < 32U); c++) {
+                names[n++] = c->name;
             }
-            if ((near != NULL) && sim_is_near(a, near, best)) {
+            near = sim_closest(a, names, n);
+            if (near != NULL) {
                 (void)fprintf(stderr, "%s: unknown option %s; did you mean %s? (--help)\n", prog, a, near);
             } else {
                 (void)fprintf(stderr, "%s: unknown option %s (--help)\n", prog, a);
@@ -962,7 +957,8 @@ void sim_event_label(const sim_event_t *e, char *buf, size_t n)
     }
 }
 
-size_t sim_edit_distance(const char *a, const char *b)
+/** The edit (Levenshtein) distance of two words of at most 63 characters (SIZE_MAX beyond). */
+static size_t edit_distance(const char *a, const char *b)
 {
     /* Levenshtein over at most 63 characters of each (longer words are never "near") */
     size_t row[64];
@@ -992,7 +988,8 @@ size_t sim_edit_distance(const char *a, const char *b)
     return row[lb];
 }
 
-bool sim_is_near(const char *word, const char *candidate, size_t distance)
+/** Whether candidate, at edit distance `distance` from word, is near enough to suggest. */
+static bool is_near(const char *word, const char *candidate, size_t distance)
 {
     size_t lw = strlen(word);
     size_t lc = strlen(candidate);
@@ -1008,13 +1005,13 @@ const char *sim_closest(const char *word, const char *const *words, size_t n)
     size_t best = SIZE_MAX;
 
     for (size_t i = 0U; i < n; i++) {
-        size_t d = sim_edit_distance(word, words[i]);
+        size_t d = edit_distance(word, words[i]);
         if (d < best) {
             best = d;
             near = words[i];
         }
     }
-    return ((near != NULL) && sim_is_near(word, near, best)) ? near : NULL;
+    return ((near != NULL) && is_near(word, near, best)) ? near : NULL;
 }
 
 /** A double as the files write it: the fewest significant digits (15 to 17) that read back to x exactly. */

@@ -84,15 +84,7 @@ typedef struct {
  */
 void sim_event_label(const sim_event_t *e, char *buf, size_t n);
 
-/**
- * @brief The edit (Levenshtein) distance between two words of at most 63 characters (SIZE_MAX beyond).
- */
-size_t sim_edit_distance(const char *a, const char *b);
-
-/** Whether candidate, at edit distance `distance` from word, is near enough to suggest ("did you mean"). */
-bool sim_is_near(const char *word, const char *candidate, size_t distance);
-
-/** The one of words[0..n) near word to suggest, or NULL. */
+/** The one of words[0..n) near word to suggest ("did you mean": a typo or two, by edit distance), or NULL. */
 const char *sim_closest(const char *word, const char *const *words, size_t n);
 
 /**

@@ -8,6 +8,7 @@
 #include "test_util.h"
 
 #include <math.h>
+#include <stdio.h>
 #include <string.h>
 
 #include "adcs/adcs.h"
@@ -479,6 +480,12 @@ static void test_names(void **state)
     }
     assert_string_equal(adcs_status_name((adcs_status_t)7), "?");
     assert_string_equal(adcs_version(), ADCS_VERSION);
+    {
+        /* MAJOR.MINOR.PATCH, nothing else (the Makefile's VERSION and pkg-config read it) */
+        unsigned int v[3];
+        char tail = '\0';
+        assert_int_equal(sscanf(adcs_version(), "%u.%u.%u%c", &v[0], &v[1], &v[2], &tail), 3);
+    }
 }
 
 /* a tachometer sample no wheel can have made (one wheel 9,000 RPM from 500 in a step, twice the motors'

@@ -8,16 +8,9 @@
 # Usage: tools/lcm_bench.sh BUILD_DIR
 set -eu
 build=$1
-if [ "${2:-}" != "--inside" ]; then
-    if ! unshare -n true 2> /dev/null; then
-        echo "lcm: not measured: unshare -n is not permitted here"
-        exit 0
-    fi
-    exec unshare -n sh "$0" "$build" --inside
-fi
-ip link set lo up
-ip link set lo multicast on
-ip route add 224.0.0.0/4 dev lo
+NETNS_SKIP="lcm: not measured: unshare -n is not permitted here"
+NETNS_FAIL="lcm: not measured: loopback multicast could not be set up"
+. tools/netns.sh
 tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
 for i in 1 2 3 4 5; do

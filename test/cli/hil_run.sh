@@ -15,17 +15,9 @@
 # Usage: test/cli/hil_run.sh BUILD_DIR
 set -u
 build=$1
-if [ "${2:-}" != "--inside" ]; then
-    if ! unshare -n true 2> /dev/null; then
-        echo "skip  hil-run: unshare -n is not permitted here; the multi-process LCM tests did not run"
-        exit 0
-    fi
-    exec unshare -n sh "$0" "$build" --inside
-fi
-ip link set lo up && ip link set lo multicast on && ip route add 224.0.0.0/4 dev lo || {
-    echo "FAIL  hil-run netns: loopback multicast could not be set up"
-    exit 1
-}
+NETNS_SKIP="skip  hil-run: unshare -n is not permitted here; the multi-process LCM tests did not run"
+NETNS_FAIL="FAIL  hil-run netns: loopback multicast could not be set up"
+. tools/netns.sh
 url='udpm://239.255.76.67:7667?ttl=0'
 export LCM_DEFAULT_URL="$url" # inside the namespace only
 bin=$build/bin

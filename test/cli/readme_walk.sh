@@ -12,17 +12,9 @@
 # of the gate).
 # Usage: test/cli/readme_walk.sh BUILD_DIR  (BUILD_DIR unused: the clone builds its own)
 set -u
-if [ "${2:-}" != "--inside" ]; then
-    if ! unshare -n true 2> /dev/null; then
-        echo "skip  readme-walk: unshare -n is not permitted here; the README's lockstep block cannot run"
-        exit 0
-    fi
-    exec unshare -n sh "$0" "${1:-build}" --inside
-fi
-ip link set lo up && ip link set lo multicast on && ip route add 224.0.0.0/4 dev lo || {
-    echo "FAIL  readme-walk netns: loopback multicast could not be set up"
-    exit 1
-}
+NETNS_SKIP="skip  readme-walk: unshare -n is not permitted here; the README's lockstep block cannot run"
+NETNS_FAIL="FAIL  readme-walk netns: loopback multicast could not be set up"
+. tools/netns.sh
 tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
 ok() { echo "pass  readme-walk $1"; }
