@@ -299,17 +299,28 @@ docs-check: $(BUILD)/bin/adcs-sim
 
 # ---- reports ------------------------------------------------------------------
 
-.PHONY: bench size sim
+.PHONY: bench bench-check size sim
 # instructions per call (callgrind, deterministic) and ns per call (this machine),
 # and the simulator's speed over a simulated hour
+# (glibc's libm and string functions pinned to their baseline x86-64 code, so that an instruction count
+# is the same on every x86-64 machine: its FMA and AVX variants take other paths); bench-check (make
+# test) measures the deterministic figures again and fails when doc/performance.md or the README differs
+BENCH_ENV := GLIBC_TUNABLES=glibc.cpu.hwcaps=-AVX,-AVX2,-FMA,-FMA4,-AVX512F,-AVX512VL,-AVX512BW,-AVX512DQ,-ERMS,-FSRM,-BMI1,-BMI2,-LZCNT,-MOVBE,-SSE4_1,-SSE4_2,-SSSE3,-POPCNT,-AVX_Fast_Unaligned_Load,-Fast_Unaligned_Load,-Fast_Unaligned_Copy
 bench: $(BUILD)/bin/adcs-bench $(BUILD)/bin/adcs-sim $(LCM_PROGS:%=$(BUILD)/bin/%) cross
 	@mkdir -p $(BUILD)/bench
-	@$(BUILD)/bin/adcs-bench | tee $(BUILD)/bench/bench.log
-	@tools/sim_bench.sh $(BUILD) | tee $(BUILD)/bench/sim.log
+	@$(BENCH_ENV) $(BUILD)/bin/adcs-bench | tee $(BUILD)/bench/bench.log
+	@$(BENCH_ENV) tools/sim_bench.sh $(BUILD) | tee $(BUILD)/bench/sim.log
 	@tools/lcm_bench.sh $(BUILD) | tee $(BUILD)/bench/lcm.log
 	@$(MAKE) -s size > $(BUILD)/bench/size.log
 	@$(PYTHON) tools/perf_report.py $(BUILD)/bench/bench.log $(BUILD)/bench/sim.log $(BUILD)/bench/size.log \
-	    doc/performance.md $(BUILD)/bench/lcm.log
+	    $(BUILD)/bench/lcm.log doc/performance.md README.md
+bench-check: $(BUILD)/bin/adcs-bench $(BUILD)/bin/adcs-sim cross
+	@mkdir -p $(BUILD)/bench-check
+	@$(BENCH_ENV) $(BUILD)/bin/adcs-bench --instructions > $(BUILD)/bench-check/bench.log
+	@$(BENCH_ENV) tools/sim_bench.sh $(BUILD) --instructions > $(BUILD)/bench-check/sim.log
+	@$(MAKE) -s size > $(BUILD)/bench-check/size.log
+	@$(PYTHON) tools/perf_report.py --check $(BUILD)/bench-check/bench.log $(BUILD)/bench-check/sim.log \
+	    $(BUILD)/bench-check/size.log doc/performance.md README.md
 
 # the simulator's scenario suite: CSV logs, summaries, plots and a table under out/
 # (what is missing installed first; then every program the README uses after make sim, then the scenarios)
@@ -383,6 +394,8 @@ help:
 	@echo "                 simulator's speed (a simulated hour of the maneuver), the LCM lockstep"
 	@echo "                 round trip (in a private network namespace), and the summary"
 	@echo "                 table of doc/performance.md rewritten with every figure"
+	@echo "make bench-check the deterministic figures (instructions, bytes) measured again and compared"
+	@echo "                 with doc/performance.md's table and the README's sentences (in make test)"
 	@echo "make lint        cppcheck with the MISRA C:2012 addon, and clang-tidy-14"
 	@echo "make coverage    the flight library's line and branch coverage under the host tests (gcovr):"
 	@echo "                 build/cov/coverage.txt, per file; fails below the floors in tools/coverage.sh"

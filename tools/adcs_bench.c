@@ -13,7 +13,10 @@
  * measured loop.
  *
  * Usage: adcs-bench [--iterations N]   all benchmarks
+ *        adcs-bench --instructions      the instruction counts alone (no timed loop: the gate's check)
  *        adcs-bench --run NAME N        one loop of N calls (used under callgrind)
+ * `make bench` runs it with glibc's libm and string functions pinned to their baseline x86-64 code
+ * (GLIBC_TUNABLES, set in the Makefile), so that a count does not depend on the CPU's FMA or AVX.
  */
 #define _POSIX_C_SOURCE 200809L /* clock_gettime, popen */
 
@@ -419,6 +422,7 @@ int main(int argc, char **argv)
     int status = 0;
     size_t i;
     int have_valgrind;
+    int timed = 1;
 
     make_inputs();
     if ((argc == 4) && (strcmp(argv[1], "--run") == 0)) {
@@ -434,22 +438,33 @@ int main(int argc, char **argv)
     }
     if ((argc == 3) && (strcmp(argv[1], "--iterations") == 0)) {
         iterations = strtol(argv[2], NULL, 10);
+    } else if ((argc == 2) && (strcmp(argv[1], "--instructions") == 0)) {
+        timed = 0;
     } else if (argc != 1) {
-        (void)fprintf(stderr, "usage: adcs-bench [--iterations N]\n       adcs-bench --run NAME N\n");
+        (void)fprintf(stderr, "usage: adcs-bench [--iterations N]\n       adcs-bench --instructions\n"
+                              "       adcs-bench --run NAME N\n");
         return 2;
     }
     if (iterations < 1) {
         iterations = 1;
     }
     have_valgrind = (system("valgrind --version > /dev/null 2>&1") == 0);
+    if ((timed == 0) && (have_valgrind == 0)) {
+        (void)fprintf(stderr, "adcs-bench: --instructions needs valgrind\n");
+        return 1;
+    }
     for (i = 0U; i < N_BENCHES; i++) {
         double t0;
-        double ns;
+        double ns = 0.0;
         failures = 0;
-        BENCHES[i].loop(iterations / 10); /* warm up */
-        t0 = now_s();
-        BENCHES[i].loop(iterations);
-        ns = 1e9 * (now_s() - t0) / (double)iterations;
+        if (timed != 0) {
+            BENCHES[i].loop(iterations / 10); /* warm up */
+            t0 = now_s();
+            BENCHES[i].loop(iterations);
+            ns = 1e9 * (now_s() - t0) / (double)iterations;
+        } else {
+            BENCHES[i].loop(16); /* every benchmark's calls still checked for failure */
+        }
         if (failures > 0) {
             (void)fprintf(stderr, "adcs-bench: %s: %ld calls failed; its figures are not valid\n",
                           BENCHES[i].name, failures);
@@ -457,9 +472,12 @@ int main(int argc, char **argv)
         }
         if (have_valgrind) {
             double ir = callgrind_per_call(argv[0], &BENCHES[i], 4096);
-            if (ir < 0.0) {
+            if ((ir >= 0.0) && (timed == 0)) {
+                (void)printf("%s: %.0f instructions/call\n", BENCHES[i].name, ir);
+            } else if (ir < 0.0) {
                 (void)printf("%s: (callgrind failed) instructions/call, %.0f ns/call\n",
                              BENCHES[i].name, ns);
+                status = 1;
             } else {
                 (void)printf("%s: %.0f instructions/call, %.0f ns/call\n", BENCHES[i].name, ir, ns);
             }

@@ -146,9 +146,10 @@ check api-reference "$MAKE" -s doc
 check links "$MAKE" -s links
 check docs-current "$MAKE" -s docs-check
 
-stage "cross build (Cortex-M7, Cortex-M4F: library, OBC link image, stack bounds)"
+stage "cross build (Cortex-M7, Cortex-M4F: library, OBC link image, stack bounds; the documented figures)"
 check cross-build "$MAKE" -s -j"$JOBS" cross
 check size-and-stack "$MAKE" -s size
+check performance-figures-current "$MAKE" -s bench-check # doc/performance.md's counts and sizes, measured again
 
 stage "target tests (QEMU mps2-an500 Cortex-M7, mps2-an386 Cortex-M4)"
 counted target-test "^check .* pass$|^target .*: pass$" "^check .* fail$|^target .*: FAIL" "$MAKE" -s target-test
