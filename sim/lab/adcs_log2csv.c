@@ -9,6 +9,7 @@
  */
 #define _POSIX_C_SOURCE 200809L
 
+#include <errno.h>
 #include <lcm/eventlog.h>
 #include <stdio.h>
 #include <string.h>
@@ -83,11 +84,11 @@ int main(int argc, char **argv)
     }
     log = lcm_eventlog_create(in_path, "r");
     if (log == NULL) {
-        (void)fprintf(stderr, "adcs-log2csv: cannot read %s\n", in_path);
+        (void)fprintf(stderr, "adcs-log2csv: cannot read %s: %s\n", in_path, strerror(errno));
         return 1;
     }
     if ((out_path != NULL) && ((out = fopen(out_path, "w")) == NULL)) {
-        (void)fprintf(stderr, "adcs-log2csv: cannot write %s\n", out_path);
+        (void)fprintf(stderr, "adcs-log2csv: cannot write %s: %s\n", out_path, strerror(errno));
         lcm_eventlog_destroy(log);
         return 1;
     }

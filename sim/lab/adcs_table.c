@@ -46,7 +46,10 @@ static void usage(FILE *f)
                   "                    (lcm-logplayer reads it; adcs-log2csv turns it into the CSV)\n"
                   "  --help            this text\n"
                   "\n"
-                  "Exit status: 0 the run completed; 1 it failed (no OBC, a lost message in lockstep, LCM, an\n"
+                  "SIGINT (Ctrl-C) or SIGTERM ends the run at the next step: the CSV and the summary cover the\n"
+                  "steps flown, and the summary says node_stopped.\n"
+                  "\n"
+                  "Exit status: 0 the run completed, or was stopped by a signal; 1 it failed (no OBC, a lost message in lockstep, LCM, an\n"
                   "unwritable file); 2 bad command line or scenario.\n");
 }
 
@@ -136,7 +139,7 @@ int main(int argc, char **argv)
         (void)snprintf(path, sizeof(path), "%s/%s.csv", out_dir, sc.name);
         csv = fopen(path, "w");
         if (csv == NULL) {
-            (void)fprintf(stderr, "adcs-table: cannot write %s\n", path);
+            (void)fprintf(stderr, "adcs-table: cannot write %s: %s\n", path, strerror(errno));
             return 1;
         }
         sim_csv_header(csv);
@@ -145,7 +148,7 @@ int main(int argc, char **argv)
         (void)snprintf(path, sizeof(path), "file://%s?mode=w", log_path);
         o.log = lcm_create(path);
         if (o.log == NULL) {
-            (void)fprintf(stderr, "adcs-table: cannot write the log %s\n", log_path);
+            (void)fprintf(stderr, "adcs-table: cannot write the log %s (LCM's file provider)\n", log_path);
             return 1;
         }
     }
@@ -154,6 +157,7 @@ int main(int argc, char **argv)
         (void)fprintf(stderr, "adcs-table: LCM: cannot open %s\n", (url != NULL) ? url : "the default provider");
         return 1;
     }
+    sim_node_stop_on_signals();
     if (sim_table_node_run(lcm, &sc, csv, &o, &sum, &stats, err, sizeof(err)) != 0) {
         (void)fprintf(stderr, "adcs-table: %s: %s\n", sc.name, err);
         rc = 1;
@@ -163,7 +167,7 @@ int main(int argc, char **argv)
         lcm_destroy(o.log);
     }
     if ((csv != NULL) && (fclose(csv) != 0)) {
-        (void)fprintf(stderr, "adcs-table: write failed: %s/%s.csv\n", out_dir, sc.name);
+        (void)fprintf(stderr, "adcs-table: write failed: %s/%s.csv: %s\n", out_dir, sc.name, strerror(errno));
         rc = 1;
     }
     if (rc == 0) {
@@ -172,11 +176,15 @@ int main(int argc, char **argv)
         (void)snprintf(path, sizeof(path), "%s/%s.summary", out_dir, sc.name);
         f = fopen(path, "w");
         if (f == NULL) {
-            (void)fprintf(stderr, "adcs-table: cannot write %s\n", path);
+            (void)fprintf(stderr, "adcs-table: cannot write %s: %s\n", path, strerror(errno));
             return 1;
         }
         sim_summary_print(f, &sc, &sum);
+        if (stats.stopped) {
+            (void)fprintf(f, "node_stopped: by a signal before the scenario's end\n");
+        }
         if (fclose(f) != 0) {
+            (void)fprintf(stderr, "adcs-table: write failed: %s: %s\n", path, strerror(errno));
             rc = 1;
         }
     }

@@ -589,7 +589,7 @@ int sim_node_handle_until(lcm_t *lcm, const bool *done, double deadline)
             return 0;
         }
         if (lcm_handle_timeout(lcm, (int)ceil(left_ms)) < 0) {
-            return -1;
+            return sim_node_stop_requested() ? 0 : -1; /* a stop signal interrupts the wait: not a failure */
         }
     }
     return 1;
@@ -665,6 +665,10 @@ int sim_table_node_run(lcm_t *lcm, const sim_scenario_t *sc, FILE *csv, const si
         adcs_output_t out;
         adcs_status_t st = ADCS_OK;
         double t0;
+        if (sim_node_stop_requested()) { /* Ctrl-C: the run ends here, its log and summary kept */
+            stats->stopped = true;
+            break;
+        }
         t->want_seq = k;
         t->got_act = false;
         t->got_tel = false;
@@ -677,6 +681,10 @@ int sim_table_node_run(lcm_t *lcm, const sim_scenario_t *sc, FILE *csv, const si
         }
         if (o->lockstep) {
             int h = sim_node_handle_until(lcm, &t->answered, t0 + o->timeout_s);
+            if (sim_node_stop_requested()) {
+                stats->stopped = true;
+                break;
+            }
             if (h != 1) {
                 (void)snprintf(err, err_len, "%s at step %lld (t = %.2f s): %s%s", (h < 0) ? "LCM failed" : "no answer",
                                (long long)k, t->tab.plant.t_s,
@@ -692,6 +700,10 @@ int sim_table_node_run(lcm_t *lcm, const sim_scenario_t *sc, FILE *csv, const si
             if (sim_node_handle_until(lcm, NULL, next_wall) < 0) {
                 (void)snprintf(err, err_len, "LCM failed at step %lld", (long long)k);
                 rc = -1;
+                break;
+            }
+            if (sim_node_stop_requested()) {
+                stats->stopped = true;
                 break;
             }
             if (!t->got_act) {
@@ -735,6 +747,9 @@ int sim_table_node_run(lcm_t *lcm, const sim_scenario_t *sc, FILE *csv, const si
 void sim_node_stats_print(FILE *f, const sim_node_stats_t *s, bool lockstep)
 {
     (void)fprintf(f, "node_steps: %llu\n", (unsigned long long)s->steps);
+    if (s->stopped) {
+        (void)fprintf(f, "node_stopped: by a signal before the scenario's end\n");
+    }
     (void)fprintf(f, "node_wall_s: %.3f\n", s->wall_s);
     if (lockstep) {
         (void)fprintf(f, "lockstep_rtt_us_p50_p90_max: %.1f %.1f %.1f\n", s->rtt_us[0], s->rtt_us[1], s->rtt_us[2]);

@@ -75,7 +75,8 @@ bool sim_node_stop_requested(void);
 /**
  * @brief Handle messages until *done (done NULL: never) or the deadline.
  * @param[in] deadline [s] on sim_node_now_s()'s clock
- * @return 1 done, 0 the deadline came first, -1 LCM failed
+ * @return 1 done, 0 the deadline came first (or SIGINT/SIGTERM interrupted the wait: sim_node_stop_on_signals),
+ *         -1 LCM failed
  */
 int sim_node_handle_until(lcm_t *lcm, const bool *done, double deadline);
 
@@ -143,6 +144,8 @@ typedef struct {
     uint32_t actuators_refused; /**< actuator commands refused (sim_table_actuator_ok) */
     uint32_t refused_unverified; /**< actuator commands, telemetry and acknowledgements whose tag does not verify */
     uint32_t refused_session;    /**< those that verify but belong to another table run */
+    bool stopped;                /**< the run was ended by SIGINT or SIGTERM before the scenario's end
+                                      (sim_node_stop_on_signals): its figures cover the steps flown */
 } sim_node_stats_t;
 
 /**
