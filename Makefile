@@ -92,6 +92,10 @@ $$(LCM_TESTS:%=$(1)/test/%): $(1)/test/test_%: $(1)/obj/test/test_%.o $$(SUPPORT
 	@mkdir -p $$(@D)
 	$$(HOST_CC) $(2) $$^ $$(CMOCKA_LIBS) $$(LCM_LIBS) -lm -o $$@
 
+# the PIL protocol's test links the protocol and its generated field tables
+$(1)/test/test_pil_frame: $(1)/obj/doc/examples/pil_frame.o $(1)/obj/$(BUILD)/pil_fields.o
+$(1)/obj/test/test_pil_frame.o $(1)/obj/doc/examples/pil_frame.o $(1)/obj/$(BUILD)/pil_fields.o: TEST_INC += -Idoc/examples
+
 $(1)/test/selfcheck: $(1)/obj/$(TARGET_DIR)/main_host.o $$(SELFCHECK_SRC:%.c=$(1)/obj/%.o) \
                      $(1)/obj/$(BUILD)/replay_data.o $(1)/lib/libadcs.a
 	@mkdir -p $$(@D)
@@ -137,6 +141,18 @@ $(foreach p,$(LCM_PROGS),$(eval $(BUILD)/bin/$(p): $(call LCM_PROG_OBJ,$(p)) $(S
 $(LCM_PROGS:%=$(BUILD)/bin/%):
 	@mkdir -p $(@D)
 	$(HOST_CC) $^ $(LCM_LIBS) -lm -o $@
+# processor in the loop: build/bin/adcs-pil (sim/pil) flies the simulated table with the M7 image
+# build/m7/pil.elf (doc/examples/obc_main.c over the UART HAL hal_mps2_uart.c) under QEMU
+# (the protocol's field tables, build/pil_fields.c, written from the public headers by tools/pil_fields.py)
+PIL_SRC := doc/examples/pil_frame.c $(BUILD)/pil_fields.c
+$(BUILD)/pil_fields.c: tools/pil_fields.py $(LIB_HDR)
+	@mkdir -p $(@D)
+	$(PYTHON) tools/pil_fields.py $@ $(LIB_HDR)
+$(BUILD)/obj/sim/pil/adcs_pil.o: TEST_INC += -Idoc/examples -DADCS_PIL_IMAGE=\"$(CURDIR)/$(BUILD)/m7/pil.elf\"
+$(BUILD)/bin/adcs-pil: $(BUILD)/obj/sim/pil/adcs_pil.o $(PIL_SRC:%.c=$(BUILD)/obj/%.o) $(SIM_SRC:%.c=$(BUILD)/obj/%.o) \
+                       $(BUILD)/lib/libadcs.a
+	@mkdir -p $(@D)
+	$(HOST_CC) $^ -lm -o $@
 $(eval $(call host_variant,$(BUILD)/asan,$(ASAN)))
 # the coverage build (make coverage): -O0, so that a line and a branch are the source's
 $(eval $(call host_variant,$(BUILD)/cov,--coverage -O0))
@@ -146,6 +162,7 @@ ASAN_TESTS := $(TESTS:%=$(BUILD)/asan/test/%)
 
 .PHONY: all lib tests asan-tests
 all: $(BUILD)/lib/libadcs.a $(HOST_PROGS:%=$(BUILD)/bin/%) $(LCM_PROGS:%=$(BUILD)/bin/%) $(HOST_TESTS) \
+     $(BUILD)/bin/adcs-pil \
      $(BUILD)/test/selfcheck \
      $(BUILD)/bin/example-replay-csv
 lib: $(BUILD)/lib/libadcs.a
@@ -180,6 +197,14 @@ $(BUILD)/$(1)/example_obc.elf: $$(addprefix $(BUILD)/$(1)/obj/,$(TARGET_DIR)/sta
                                doc/examples/hal_stub.o) $(BUILD)/$(1)/lib/libadcs.a $(TARGET_DIR)/mps2.ld
 	$$(CROSS_CC) $(2) $$(CROSS_LD) -Wl,--gc-sections $$(filter-out %.ld,$$^) -lm -o $$@
 
+# the same loop over the UART HAL of the emulated board: the image adcs-pil flies
+$(BUILD)/$(1)/obj/$(BUILD)/pil_fields.o: INC += -Idoc/examples
+$(BUILD)/$(1)/pil.elf: $$(addprefix $(BUILD)/$(1)/obj/,$(TARGET_DIR)/startup.o $(TARGET_DIR)/semihost.o \
+                       doc/examples/obc_main.o doc/examples/hal_mps2_uart.o doc/examples/pil_frame.o \
+                       $(BUILD)/pil_fields.o) \
+                       $(BUILD)/$(1)/lib/libadcs.a $(TARGET_DIR)/mps2.ld
+	$$(CROSS_CC) $(2) $$(CROSS_LD) -Wl,--gc-sections $$(filter-out %.ld,$$^) -lm -o $$@
+
 $(BUILD)/$(1)/selfcheck.elf: $$(addprefix $(BUILD)/$(1)/obj/$(TARGET_DIR)/,startup.o semihost.o main_target.o) \
                              $$(SELFCHECK_SRC:%.c=$(BUILD)/$(1)/obj/%.o) $(BUILD)/$(1)/obj/$(BUILD)/replay_data.o \
                              $(BUILD)/$(1)/lib/libadcs.a $(TARGET_DIR)/mps2.ld
@@ -190,7 +215,8 @@ $(eval $(call cross_variant,m7,$(M7_ARCH)))
 $(eval $(call cross_variant,m4,$(M4_ARCH)))
 
 CROSS_OUT := $(foreach t,m7 m4,$(BUILD)/$(t)/lib/libadcs.a $(BUILD)/$(t)/obc.elf \
-                $(BUILD)/$(t)/selfcheck.elf $(BUILD)/$(t)/igrf_table_full.o $(BUILD)/$(t)/example_obc.elf)
+                $(BUILD)/$(t)/selfcheck.elf $(BUILD)/$(t)/igrf_table_full.o $(BUILD)/$(t)/example_obc.elf) \
+             $(BUILD)/m7/pil.elf
 
 .PHONY: cross
 cross: $(CROSS_OUT)
@@ -299,7 +325,10 @@ docs-check: $(BUILD)/bin/adcs-sim
 
 # ---- reports ------------------------------------------------------------------
 
-.PHONY: bench bench-check size sim
+.PHONY: bench bench-check size sim pil
+# processor in the loop, the whole maneuver and faults runs (make test runs shortened ones)
+pil: $(BUILD)/bin/adcs-pil $(BUILD)/bin/adcs-sim $(BUILD)/m7/pil.elf
+	@sh test/cli/pil.sh $(BUILD) full
 # instructions per call (callgrind, deterministic) and ns per call (this machine),
 # and the simulator's speed over a simulated hour
 # (glibc's libm and string functions pinned to their baseline x86-64 code, so that an instruction count
@@ -394,6 +423,8 @@ help:
 	@echo "                 simulator's speed (a simulated hour of the maneuver), the LCM lockstep"
 	@echo "                 round trip (in a private network namespace), and the summary"
 	@echo "                 table of doc/performance.md rewritten with every figure"
+	@echo "make pil         the M7 OBC image in the loop under QEMU (adcs-pil), the whole maneuver and"
+	@echo "                 faults runs against the in-process ones (make test runs shortened ones)"
 	@echo "make bench-check the deterministic figures (instructions, bytes) measured again and compared"
 	@echo "                 with doc/performance.md's table and the README's sentences (in make test)"
 	@echo "make lint        cppcheck with the MISRA C:2012 addon, and clang-tidy-14"

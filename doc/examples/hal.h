@@ -8,6 +8,12 @@
 
 #include "adcs/adcs.h"
 
+/**
+ * The configuration to fly: the board's stored table, or one loaded from the ground or the test
+ * bench. cfg holds adcs_config_defaults() on entry; return true with cfg filled, or false to fly it as is.
+ */
+bool hal_read_config(adcs_config_t *cfg);
+
 /** Block until the next 10 Hz control tick; return the UTC time [s since J2000] of the tick. */
 double hal_wait_for_tick(void);
 

@@ -9,6 +9,12 @@
 
 static double g_t_s = 7.7e8; /* 2024-05-25 in UTC seconds since J2000 */
 
+bool hal_read_config(adcs_config_t *cfg)
+{
+    (void)cfg;
+    return false; /* the defaults */
+}
+
 double hal_wait_for_tick(void)
 {
     g_t_s += 0.1;

@@ -21,6 +21,7 @@ int main(void)
     unsigned refused = 0U;
 
     adcs_config_defaults(&cfg); /* the paper's table at ITU; adjust the site, J, wheels here */
+    (void)hal_read_config(&cfg); /* or the board's own table */
     if (adcs_init(&g_adcs, &cfg, &bad) != ADCS_OK) {
         /* a configuration error is a build-time mistake: never fly it; `bad` names the field */
         hal_write_wheels(zero);

@@ -47,14 +47,17 @@ fi
 
 # make install as written, staged (the README's comment: DESTDIR=... for staging), and the cc line
 stage=$tmp/stage
-run make-install "$(line 'make install PREFIX=/opt/adcs') DESTDIR=$stage"
+install_line="$(line 'make install PREFIX=/opt/adcs') DESTDIR=$stage"
+if sh -c "$install_line" > "$tmp/install.out" 2>&1 && [ -f "$stage/opt/adcs/lib/pkgconfig/adcs.pc" ]; then ok make-install; else
+    bad make-install "$install_line: $(tail -n 5 "$tmp/install.out")"; fi
 cp doc/examples/replay_csv.c my_obc.c
 cc_line=$(line 'cc my_obc.c $(PKG_CONFIG_PATH=/opt/adcs/lib/pkgconfig pkg-config' |
     sed "s|PKG_CONFIG_PATH=/opt/adcs|PKG_CONFIG_SYSROOT_DIR=$stage PKG_CONFIG_PATH=$stage/opt/adcs|")
 if sh -c "$cc_line" > "$tmp/cc.out" 2>&1 && ./my_obc < doc/examples/level_table.csv > "$tmp/my_obc.csv" 2>&1 &&
     [ "$(wc -l < "$tmp/my_obc.csv")" -eq 301 ]; then ok cc-against-the-installed-tree; else
     bad cc-against-the-installed-tree "$cc_line: $(tail -n 3 "$tmp/cc.out")"; fi
-if make -s uninstall PREFIX=/opt/adcs DESTDIR="$stage" > "$tmp/uninstall.out" 2>&1 && [ -z "$(find "$stage" -type f)" ]; then
+if [ -d "$stage/opt/adcs" ] && make -s uninstall PREFIX=/opt/adcs DESTDIR="$stage" > "$tmp/uninstall.out" 2>&1 &&
+    [ -z "$(find "$stage" -type f)" ]; then
     ok uninstall-leaves-nothing; else bad uninstall-leaves-nothing "$(find "$stage" -type f | head -n 3)"; fi
 
 # the by-hand block: each terminal a background job, ended by Ctrl-C
