@@ -69,18 +69,24 @@ static void send(pil_type_t type, const void *payload, size_t n)
     }
 }
 
-/* the next good frame of an expected length (a STOP ends the image; anything else is skipped) */
-static void receive(pil_type_t want, size_t len)
+/* the next good frame of an expected length (a STOP ends the image; a HELLO, the host asking who is
+ * there, is answered with hello when that is given; anything else is counted and skipped) */
+static void receive(pil_type_t want, size_t len, const uint8_t *hello)
 {
     for (;;) {
         if (pil_rx_byte(&g_rx, uart_get()) != 0) {
-            if (pil_rx_type(&g_rx) == PIL_STOP) {
+            pil_type_t t = pil_rx_type(&g_rx);
+            if (t == PIL_STOP) {
                 semihost_exit(0);
             }
-            if ((pil_rx_type(&g_rx) == want) && (pil_rx_len(&g_rx) == len)) {
+            if ((t == want) && (pil_rx_len(&g_rx) == len)) {
                 return;
             }
-            g_rx.dropped++; /* well formed, but not what comes now */
+            if ((t == PIL_HELLO) && (hello != NULL)) {
+                send(PIL_HELLO, hello, PIL_HELLO_BYTES);
+            } else {
+                g_rx.dropped++; /* well formed, but not what comes now */
+            }
         }
     }
 }
@@ -115,8 +121,8 @@ bool hal_read_config(adcs_config_t *cfg)
     pil_put_u32(&hello[8], (uint32_t)pil_wire_size(&PIL_FIELDS_INPUT));
     pil_put_u32(&hello[12], (uint32_t)pil_wire_size(&PIL_FIELDS_OUTPUT));
     pil_put_u32(&hello[16], pil_fields_fingerprint());
-    send(PIL_HELLO, hello, sizeof(hello));
-    receive(PIL_CONFIG, pil_wire_size(&PIL_FIELDS_CONFIG));
+    send(PIL_HELLO, hello, sizeof(hello)); /* at boot; again whenever the host asks, until it configures */
+    receive(PIL_CONFIG, pil_wire_size(&PIL_FIELDS_CONFIG), hello);
     pil_decode(cfg, pil_rx_payload(&g_rx), &PIL_FIELDS_CONFIG);
     return true;
 }
@@ -124,7 +130,7 @@ bool hal_read_config(adcs_config_t *cfg)
 double hal_wait_for_tick(void)
 {
     send(PIL_READY, NULL, 0U); /* the last step's answer is complete */
-    receive(PIL_SENSORS, pil_wire_size(&PIL_FIELDS_INPUT));
+    receive(PIL_SENSORS, pil_wire_size(&PIL_FIELDS_INPUT), NULL);
     pil_decode(&g_in, pil_rx_payload(&g_rx), &PIL_FIELDS_INPUT);
     return g_in.t_s;
 }

@@ -37,7 +37,11 @@
 #define PIL_PAYLOAD_MAX 8192U      /**< [B] the longest payload either side accepts */
 #define PIL_PROTOCOL_VERSION 1U    /**< HELLO's first word */
 
-/** What a frame carries. Host to image: CONFIG, SENSORS, STOP; image to host: HELLO, READY, WHEELS, TELEMETRY. */
+/** What a frame carries. Host to image: HELLO (empty: who is there?), CONFIG, SENSORS, STOP; image to host:
+ *  HELLO, READY, WHEELS, TELEMETRY. A run: the image says HELLO at boot and again to each empty HELLO until
+ *  it is configured; the host sends CONFIG; the image answers READY; then each control step SENSORS from the
+ *  host, WHEELS (always) and TELEMETRY (when adcs_step returned ADCS_OK) from the image, then its READY;
+ *  STOP at the end. */
 typedef enum {
     PIL_HELLO = 1,     /**< image: u32 version, the wire lengths of CONFIG, SENSORS and TELEMETRY, u32 the tables'
                             fingerprint (pil_fields_fingerprint) */

@@ -15,6 +15,7 @@
 #define _POSIX_C_SOURCE 200809L /* fork, pipe, poll, kill, waitpid */
 
 #include <errno.h>
+#include <fcntl.h>
 #include <math.h>
 #include <poll.h>
 #include <signal.h>
@@ -22,6 +23,7 @@
 #include <stdlib.h>
 #include <string.h>
 #include <sys/wait.h>
+#include <termios.h>
 #include <time.h>
 #include <unistd.h>
 
@@ -37,7 +39,8 @@ static void usage(FILE *f)
 {
     (void)fprintf(f,
                   "usage: adcs-pil --scenario FILE|NAME [--out DIR] [--no-csv] [--seed N] [--duration S]\n"
-                  "                [--set key=value ...] [--image ELF] [--qemu PROGRAM] [--timeout S]\n"
+                  "                [--set key=value ...] [--image ELF] [--qemu PROGRAM] [--timeout S] [--compare]\n"
+                  "       adcs-pil --serial DEVICE [--baud N] --scenario ... (a board on a serial line)\n"
                   "\n"
                   "Processor in the loop: runs the OBC image (doc/examples/obc_main.c over the UART HAL of\n"
                   "doc/examples/hal_mps2_uart.c, built for the Cortex-M7) on QEMU's mps2-an500 board, with no\n"
@@ -62,6 +65,13 @@ static void usage(FILE *f)
                   "                        figure's range (pil_vs_in_process_*, in_process_vs_one_ulp_*: the\n"
                   "                        loop's own sensitivity), over the true attitude, rates, wheel speeds\n"
                   "                        and the output's estimate, rate, torques, biases, CoM and sigma\n"
+                  "  --serial DEVICE       no emulator: the image runs on a board (or an emulator started by\n"
+                  "                        hand) whose UART is DEVICE, a serial line such as a USB adapter's\n"
+                  "                        /dev/ttyUSB0 or a pseudo-terminal; set raw, 8N1, no flow control.\n"
+                  "                        The board's instruction counts are its cycles if its core does\n"
+                  "                        not retire the calibration loop at one instruction a cycle\n"
+                  "  --baud N              the serial line's speed: 9600, 19200, 38400, 57600, 115200, 230400,\n"
+                  "                        460800 or 921600 (default 115200; a pseudo-terminal ignores it)\n"
                   "  --help                this text\n"
                   "\n"
                   "Exit status: 0 the run completed; 1 it failed (the image did not start or stopped answering,\n"
@@ -117,6 +127,56 @@ static int start_qemu(pil_link_t *l, const char *qemu, const char *image)
     (void)close(out[1]);
     l->to_image = in[1];
     l->from_image = out[0];
+    pil_rx_init(&l->rx);
+    return 0;
+}
+
+static int open_serial(pil_link_t *l, const char *device, const char *baud_s)
+{
+    static const struct {
+        const char *name;
+        speed_t speed;
+    } bauds[] = {{"9600", B9600},     {"19200", B19200},   {"38400", B38400},   {"57600", B57600},
+                 {"115200", B115200}, {"230400", B230400}, {"460800", B460800}, {"921600", B921600}};
+    struct termios t;
+    speed_t speed = B0;
+    size_t i;
+    int fd;
+
+    for (i = 0U; i < (sizeof(bauds) / sizeof(bauds[0])); i++) {
+        if (strcmp(baud_s, bauds[i].name) == 0) {
+            speed = bauds[i].speed;
+        }
+    }
+    if (speed == B0) {
+        errno = EINVAL;
+        return -2;
+    }
+    fd = open(device, O_RDWR | O_NOCTTY);
+    if (fd < 0) {
+        return -1;
+    }
+    if (tcgetattr(fd, &t) != 0) {
+        (void)close(fd);
+        return -1;
+    }
+    /* raw: no line editing, no translation of CR or NL, no flow control, 8 bits, no parity */
+    t.c_iflag &= ~(tcflag_t)(IGNBRK | BRKINT | PARMRK | ISTRIP | INLCR | IGNCR | ICRNL | IXON | IXOFF);
+    t.c_oflag &= ~(tcflag_t)OPOST;
+    t.c_lflag &= ~(tcflag_t)(ECHO | ECHONL | ICANON | ISIG | IEXTEN);
+    t.c_cflag &= ~(tcflag_t)(CSIZE | PARENB | CSTOPB);
+    t.c_cflag |= (tcflag_t)(CS8 | CLOCAL | CREAD);
+    t.c_cc[VMIN] = 1;
+    t.c_cc[VTIME] = 0;
+    if ((cfsetispeed(&t, speed) != 0) || (cfsetospeed(&t, speed) != 0) || (tcsetattr(fd, TCSANOW, &t) != 0)) {
+        (void)close(fd);
+        return -1;
+    }
+    (void)tcflush(fd, TCIOFLUSH);
+    l->pid = -1;
+    l->qemu_err = NULL;
+    l->to_image = fd;
+    l->from_image = fd;
     pil_rx_init(&l->rx);
     return 0;
 }
@@ -179,6 +239,10 @@ static int stop_qemu(pil_link_t *l, bool kill_it)
     double deadline = now_s() + 5.0;
     pid_t w;
 
+    if (l->pid < 0) { /* a serial line: nothing to wait for */
+        (void)close(l->to_image);
+        return 0;
+    }
     if (kill_it) {
         (void)kill(l->pid, SIGTERM);
     }
@@ -343,6 +407,11 @@ static int fly(pil_link_t *l, const sim_scenario_t *sc, FILE *csv, sim_summary_t
     if (sim_table_init(&tab, sc, csv, err, err_len) != 0) {
         return -1;
     }
+    /* who is there? (a board that booted before the line was open said HELLO to no one) */
+    if (send_frame(l, PIL_HELLO, NULL, 0U) != 0) {
+        (void)snprintf(err, err_len, "cannot write to the image: %s", strerror(errno));
+        return -1;
+    }
     got = next_frame(l);
     if ((got != 1) || (pil_rx_type(&l->rx) != PIL_HELLO) || (pil_rx_len(&l->rx) != PIL_HELLO_BYTES)) {
         (void)snprintf(err, err_len, "the image did not say HELLO within %.1f s%s", l->timeout_s,
@@ -365,8 +434,11 @@ static int fly(pil_link_t *l, const sim_scenario_t *sc, FILE *csv, sim_summary_t
             return -1;
         }
     }
-    if ((send_frame(l, PIL_CONFIG, wire, pil_encode(wire, &cfg, &PIL_FIELDS_CONFIG)) != 0) || (next_frame(l) != 1) ||
-        (pil_rx_type(&l->rx) != PIL_READY)) {
+    got = (send_frame(l, PIL_CONFIG, wire, pil_encode(wire, &cfg, &PIL_FIELDS_CONFIG)) == 0) ? next_frame(l) : -1;
+    while ((got == 1) && (pil_rx_type(&l->rx) == PIL_HELLO)) {
+        got = next_frame(l); /* the answer to our question, when the boot's HELLO came first */
+    }
+    if ((got != 1) || (pil_rx_type(&l->rx) != PIL_READY)) {
         (void)snprintf(err, err_len, "the image did not take the configuration (did adcs_init refuse it?)");
         return -1;
     }
@@ -465,6 +537,8 @@ int main(int argc, char **argv)
     const char *image = ADCS_PIL_IMAGE;
     const char *qemu = "qemu-system-arm";
     const char *timeout_s = NULL;
+    const char *serial = NULL;
+    const char *baud = "115200";
     bool no_csv = false;
     bool compare_run = false;
     char err[640];
@@ -484,7 +558,8 @@ int main(int argc, char **argv)
     const sim_cli_option_t opts[] = {{"--out", &out_dir, NULL},      {"--scenario", &scenario, NULL},
                                      {"--image", &image, NULL},      {"--qemu", &qemu, NULL},
                                      {"--timeout", &timeout_s, NULL}, {"--no-csv", NULL, &no_csv},
-                                     {"--compare", NULL, &compare_run},
+                                     {"--compare", NULL, &compare_run}, {"--serial", &serial, NULL},
+                                     {"--baud", &baud, NULL},
                                      {"--set", NULL, NULL},          {"--seed", NULL, NULL},
                                      {"--duration", NULL, NULL},     {NULL, NULL, NULL}};
     int parsed = sim_cli_parse(argc, argv, opts, "adcs-pil", NULL);
@@ -505,6 +580,12 @@ int main(int argc, char **argv)
             return 2;
         }
     }
+    if ((strcmp(baud, "9600") != 0) && (strcmp(baud, "19200") != 0) && (strcmp(baud, "38400") != 0) &&
+        (strcmp(baud, "57600") != 0) && (strcmp(baud, "115200") != 0) && (strcmp(baud, "230400") != 0) &&
+        (strcmp(baud, "460800") != 0) && (strcmp(baud, "921600") != 0)) {
+        (void)fprintf(stderr, "adcs-pil: --baud %s: not one of the speeds --help lists\n", baud);
+        return 2;
+    }
     if (scenario == NULL) {
         (void)fprintf(stderr, "adcs-pil: --scenario FILE is required (--help)\n");
         return 2;
@@ -517,7 +598,7 @@ int main(int argc, char **argv)
         (void)fprintf(stderr, "adcs-pil: a Monte Carlo scenario runs in adcs-sim only (monte_carlo_runs = 0 here)\n");
         return 2;
     }
-    if (access(image, R_OK) != 0) {
+    if ((serial == NULL) && (access(image, R_OK) != 0)) {
         (void)fprintf(stderr, "adcs-pil: the image %s: %s (make cross builds it)\n", image, strerror(errno));
         return 1;
     }
@@ -546,7 +627,13 @@ int main(int argc, char **argv)
         return 1;
     }
     (void)signal(SIGPIPE, SIG_IGN); /* a QEMU that ended is a failed write, reported */
-    if (start_qemu(&link, qemu, image) != 0) {
+    if (serial != NULL) {
+        int o = open_serial(&link, serial, baud);
+        if (o != 0) {
+            (void)fprintf(stderr, "adcs-pil: %s: %s\n", serial, strerror(errno));
+            return 1;
+        }
+    } else if (start_qemu(&link, qemu, image) != 0) {
         (void)fprintf(stderr, "adcs-pil: cannot start %s: %s\n", qemu, strerror(errno));
         return 1;
     }

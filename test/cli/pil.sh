@@ -1,12 +1,13 @@
 #!/bin/sh
-# cases: 10 (the gate fails the stage on fewer: tools/gate.sh)
+# cases: 12 (the gate fails the stage on fewer: tools/gate.sh)
 # Processor in the loop: adcs-pil flies the simulated table with the Cortex-M7 image (build/m7/pil.elf,
 # doc/examples/obc_main.c over the UART HAL) under QEMU, and is compared with the in-process run.
 #   fast (make test): 30 s of the maneuver, 60 s of faults and 40 s of auto_balance (its first mass move
 #     and the masses' commands through the image): every step's figures within 1e-9 of the in-process
 #     run's (relative to each figure's range), the CSV equal to adcs-sim's to its printed digits, no frame
-#     dropped, the M7's instructions per step reported; a missing image, one that does not speak the
-#     protocol, and a missing emulator, each refused with its reason
+#     dropped, the M7's instructions per step reported; the same image over a serial line (--serial, a
+#     pseudo-terminal of an emulator started by hand); a missing image, one that does not speak the
+#     protocol, a missing emulator and a bad --baud, each refused with its reason
 #   full (make pil): the whole maneuver and faults; the first 600 steps within 1e-9, and the largest
 #     difference no more than 100 times the in-process run's own under a one-ulp change of its initial
 #     wheel speed (doc/pil.md: the closed loop amplifies any difference, the image's libm's included)
@@ -78,6 +79,24 @@ med=$(sed -n 's/^pil_m7_instructions_per_step_median_max: \([0-9]*\) \([0-9]*\)$
 max=$(sed -n 's/^pil_m7_instructions_per_step_median_max: \([0-9]*\) \([0-9]*\)$/\2/p' "$tmp/maneuver.out")
 if [ -n "$med" ] && [ -n "$max" ] && [ "$med" -gt 1000 ] && [ "$max" -gt $((med * 5)) ] && [ "$max" -lt 5000000 ]; then
     ok "m7-instructions-per-step-$med-median-$max-worst"; else bad m7-instructions-per-step "median $med, worst $max"; fi
+
+# a board on a serial line: the same image under an emulator started by hand with its UART on a
+# pseudo-terminal, driven through --serial; the STOP at the end ends the emulator with status 0
+timeout 120 qemu-system-arm -M mps2-an500 -display none -monitor none -nic none -serial pty -icount shift=0 \
+    -semihosting-config enable=on,target=native -kernel "$image" > "$tmp/qemu.out" 2> "$tmp/qemu.err" &
+qpid=$!
+pts=
+for i in 1 2 3 4 5 6 7 8 9 10; do
+    pts=$(sed -n 's/.*redirected to \(\/dev\/pts\/[0-9]*\).*/\1/p' "$tmp/qemu.out" "$tmp/qemu.err" | head -n 1)
+    [ -n "$pts" ] && break
+    sleep 0.5
+done
+if [ -n "$pts" ] && $pil --serial "$pts" --scenario maneuver --duration 10 --compare --out "$tmp/serial" > "$tmp/serial.out" 2>&1 &&
+    wait $qpid && [ "$(field "$tmp/serial.out" pil_vs_in_process_first_step_beyond_1e-9)" = "-1" ]; then
+    ok serial-line-pty; else kill $qpid 2>/dev/null; bad serial-line-pty "pty '$pts': $(tail -n 3 "$tmp/serial.out")"; fi
+$pil --serial /dev/null --baud 12345 --scenario maneuver > /dev/null 2> "$tmp/err"
+rc=$?
+if [ $rc -eq 2 ] && grep -q -- '--baud 12345: not one of the speeds' "$tmp/err"; then ok bad-baud; else bad bad-baud "exit $rc: $(cat "$tmp/err")"; fi
 
 # refusals, each with its reason
 $pil --scenario maneuver --duration 1 --image "$tmp/none.elf" --out "$tmp/x" > /dev/null 2> "$tmp/err"
