@@ -312,7 +312,7 @@ mutate-fast:
 	@sh tools/mutate.sh $(BUILD) fast
 
 # every path into the tree that the docs and the source comments name, and every relative link, exists
-.PHONY: links docs docs-check
+.PHONY: links docs docs-check figures figures-check
 links:
 	@$(PYTHON) tools/check_links.py
 
@@ -322,6 +322,12 @@ docs: $(BUILD)/bin/adcs-sim
 	@sh tools/gen_docs.sh $(BUILD)
 docs-check: $(BUILD)/bin/adcs-sim
 	@sh tools/gen_docs.sh $(BUILD) --check
+# the figures the docs quote (test/doc_figures.txt) against the commands that produce them: figures-check
+# (make test) every one but the 1,000-run campaigns', figures all (about half an hour on 2 cores)
+figures-check: $(BUILD)/bin/adcs-sim $(BUILD)/bin/adcs-pil $(BUILD)/m7/pil.elf
+	@$(PYTHON) tools/doc_figures.py $(BUILD) test/doc_figures.txt
+figures: $(BUILD)/bin/adcs-sim $(BUILD)/bin/adcs-pil $(BUILD)/m7/pil.elf
+	@$(PYTHON) tools/doc_figures.py $(BUILD) test/doc_figures.txt --all --list
 
 # ---- reports ------------------------------------------------------------------
 
@@ -439,6 +445,8 @@ help:
 	@echo "make doc         the API reference (doxygen) in build/doc/html; warnings are errors"
 	@echo "make links       every path the docs and source comments name, and every relative link, exists"
 	@echo "make mutate      every mutant of test/mutants/mutants.txt must be killed by its tests (mutate-fast: the gate's set)"
+	@echo "make figures     every figure the docs quote (test/doc_figures.txt) measured again by its"
+	@echo "                 command, the 1,000-run campaigns included; make figures-check: the rest"
 	@echo "make docs        rewrite the docs' generated parts (doc/scenarios.md's keys); make docs-check: stale?"
 	@echo "make soak        the soak test for 24 simulated hours (make test runs one hour)"
 	@echo "make fuzz        each libFuzzer harness (test/fuzz) for FUZZ_SECONDS (60); fails on a finding"

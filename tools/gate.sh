@@ -145,6 +145,7 @@ check clang-tidy "$MAKE" -s tidy
 check api-reference "$MAKE" -s doc
 check links "$MAKE" -s links
 check docs-current "$MAKE" -s docs-check
+check doc-figures-current "$MAKE" -s figures-check # test/doc_figures.txt: each figure measured again
 
 stage "cross build (Cortex-M7, Cortex-M4F: library, OBC link image, stack bounds; the documented figures)"
 check cross-build "$MAKE" -s -j"$JOBS" cross

@@ -327,11 +327,12 @@ static int fly_in_process(const sim_scenario_t *sc_in, bool ulp_up, double *trac
 
 /* Two traces, step by step: each figure's difference relative to the largest magnitude the reference's
  * figure reaches. Prints NAME_max_rel (the largest, its figure and step) and NAME_first_step_beyond_1e-9
- * (-1: none). */
+ * (-1: none), and NAME_step0_rel, the first step's largest. */
 static void compare(FILE *f, const char *name, const double *a, const double *ref, long n)
 {
     double scale[PIL_TRACE_N];
     double worst = 0.0;
+    double first_step_worst = 0.0;
     long worst_k = 0;
     long first_k = -1;
     size_t worst_j = 0U;
@@ -362,7 +363,11 @@ static void compare(FILE *f, const char *name, const double *a, const double *re
         if ((first_k < 0) && !(step_worst <= 1e-9)) {
             first_k = k;
         }
+        if (k == 0) {
+            first_step_worst = step_worst;
+        }
     }
+    (void)fprintf(f, "%s_step0_rel: %.3g\n", name, first_step_worst);
     (void)fprintf(f, "%s_max_rel: %.3g (%s, step %ld)\n", name, worst, TRACE_NAMES[worst_j], worst_k);
     (void)fprintf(f, "%s_first_step_beyond_1e-9: %ld\n", name, first_k);
 }
@@ -514,6 +519,8 @@ static void print_pil(FILE *f, const double *instr, long n, uint32_t image_dropp
         (void)fprintf(f, "pil_m7_instructions_per_step_median_max: %.0f %.0f\n", s[(size_t)n / 2U], s[(size_t)n - 1U]);
     }
     (void)fprintf(f, "pil_frames_dropped_image_host: %u %u\n", (unsigned)image_dropped, (unsigned)host_dropped);
+    (void)fprintf(f, "pil_payload_bytes_config_input_output: %u %u %u\n", (unsigned)pil_wire_size(&PIL_FIELDS_CONFIG),
+                  (unsigned)pil_wire_size(&PIL_FIELDS_INPUT), (unsigned)pil_wire_size(&PIL_FIELDS_OUTPUT));
     if (ref != NULL) {
         if (n_ref != n) {
             (void)fprintf(f, "pil_vs_in_process: %ld steps against %ld\n", n, n_ref);
