@@ -337,6 +337,24 @@ static void test_each_bad_argument_refused(void **state)
     adcs_com_skip(NULL); /* nothing to do, and no crash */
 }
 
+/* the initial covariance is sigma_r0^2 on each axis and nothing off the diagonal */
+static void test_initial_covariance(void **state)
+{
+    adcs_com_config_t c = adcs_com_config_default;
+    adcs_com_t self;
+    size_t i;
+    size_t j;
+
+    (void)state;
+    c.sigma_r0_m = 3e-4;
+    assert_status(adcs_com_init(&self, &c), ADCS_OK);
+    for (i = 0U; i < 3U; i++) {
+        for (j = 0U; j < 3U; j++) {
+            assert_close(self.P_m2.m[i][j], (i == j) ? (3e-4 * 3e-4) : 0.0, 1e-22);
+        }
+    }
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -347,6 +365,7 @@ int main(void)
         cmocka_unit_test(test_torque_known_weights_by_sigma),
         cmocka_unit_test(test_level_table_cannot_see_the_vertical_offset),
         cmocka_unit_test(test_com_statuses),
+        cmocka_unit_test(test_initial_covariance),
     };
 
     return cmocka_run_group_tests_name("com", tests, NULL, NULL);

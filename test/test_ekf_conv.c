@@ -306,6 +306,7 @@ static void test_every_config_bound_refused(void **state)
         {"sigma_accel_mps2 = -1", offsetof(adcs_ekf_conv_config_t, sigma_accel_mps2), false, -1.0, ADCS_ERR_RANGE},
         {"sigma_yaw0_rad = NaN", offsetof(adcs_ekf_conv_config_t, sigma_yaw0_rad), false, NAN, ADCS_ERR_NANINF},
         {"sigma_yaw0_rad = -1", offsetof(adcs_ekf_conv_config_t, sigma_yaw0_rad), false, -1.0, ADCS_ERR_RANGE},
+        {"sigma_yaw0_rad = 0", offsetof(adcs_ekf_conv_config_t, sigma_yaw0_rad), false, 0.0, ADCS_ERR_RANGE},
         {"r_acc_B_m.v[0] = NaN", offsetof(adcs_ekf_conv_config_t, r_acc_B_m.v[0]), false, NAN, ADCS_ERR_NANINF},
         {"yaw0_rad = NaN", offsetof(adcs_ekf_conv_config_t, yaw0_rad), false, NAN, ADCS_ERR_NANINF},
     };

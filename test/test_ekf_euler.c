@@ -288,6 +288,7 @@ static void test_each_bad_argument_refused(void **state)
     assert_status(adcs_ekf_euler_predict(&f, bad, z, 0.1), ADCS_ERR_NANINF);
     assert_status(adcs_ekf_euler_predict(&f, z, bad, 0.1), ADCS_ERR_NANINF);
     assert_status(adcs_ekf_euler_predict(&f, z, z, NAN), ADCS_ERR_NANINF);
+    assert_status(adcs_ekf_euler_predict(&f, z, z, 0.0), ADCS_ERR_RANGE); /* dt > 0 */
     assert_status(adcs_ekf_euler_update(NULL, nu, r, h, 1U), ADCS_ERR_NULL);
     assert_status(adcs_ekf_euler_update(&f, NULL, r, h, 1U), ADCS_ERR_NULL);
     assert_status(adcs_ekf_euler_update(&f, nu, NULL, h, 1U), ADCS_ERR_NULL);

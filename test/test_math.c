@@ -466,6 +466,24 @@ static void test_adcs_matn_joseph_any_gain(void **state)
     }
 }
 
+/* a non-finite element anywhere in a matrix makes it non-finite, whichever element it is */
+static void test_mat3_isfinite_every_element(void **state)
+{
+    const double bad[2] = {NAN, INFINITY};
+    size_t k;
+    size_t b;
+
+    (void)state;
+    assert_true(adcs_mat3_isfinite(adcs_mat3_identity()));
+    for (b = 0U; b < 2U; b++) {
+        for (k = 0U; k < 9U; k++) {
+            adcs_mat3_t m = adcs_mat3_identity();
+            m.m[k / 3U][k % 3U] = bad[b];
+            assert_false(adcs_mat3_isfinite(m));
+        }
+    }
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -482,6 +500,7 @@ int main(void)
         cmocka_unit_test(test_adcs_matn_errors),
         cmocka_unit_test(test_adcs_matn_kalman_gain_and_joseph),
         cmocka_unit_test(test_adcs_matn_joseph_any_gain),
+        cmocka_unit_test(test_mat3_isfinite_every_element),
     };
 
     return cmocka_run_group_tests_name("math", tests, NULL, NULL);

@@ -649,6 +649,44 @@ static void test_each_bad_argument_refused(void **state)
     assert_memory_equal(&f, &before, sizeof(f));
 }
 
+/* a restarted attitude keeps the biases and their whole covariance block as they were, with no
+ * correlation left between the new attitude and the biases */
+static void test_restart_keeps_the_bias_covariance(void **state)
+{
+    adcs_mekf_config_t cfg = adcs_mekf_config_default;
+    adcs_mekf_t f;
+    double before[81];
+    double after[81];
+    adcs_mat3_t p_att = adcs_mat3_scale(adcs_mat3_identity(), 1e-4);
+    adcs_quat_t q = adcs_quat_from_rotvec(adcs_vec3(0.1, -0.2, 0.3));
+    bool ok;
+    size_t i;
+    size_t j;
+    int k;
+
+    (void)state;
+    assert_status(adcs_mekf_init(&f, &cfg), ADCS_OK);
+    assert_status(adcs_mekf_start(&f, adcs_quat_identity(), adcs_mat3_scale(adcs_mat3_identity(), 1e-2)), ADCS_OK);
+    for (k = 0; k < 20; k++) { /* the biases' block filled by updates: rows and columns 3..8 all differ from P0 */
+        assert_status(adcs_mekf_predict(&f, adcs_vec3(0.01, 0.02, -0.01), 1.0), ADCS_OK);
+        assert_status(adcs_mekf_update_mag(&f, adcs_mat3_mul_vec(adcs_quat_to_dcm(f.q_BN), mag_n()), mag_n(), &ok),
+                      ADCS_OK);
+        assert_status(adcs_mekf_update_sun(&f, adcs_mat3_mul_vec(adcs_quat_to_dcm(f.q_BN), sun_n()), sun_n(), &ok),
+                      ADCS_OK);
+    }
+    assert_status(adcs_mekf_covariance(&f, before), ADCS_OK);
+    assert_status(adcs_mekf_restart_attitude(&f, q, p_att), ADCS_OK);
+    assert_status(adcs_mekf_covariance(&f, after), ADCS_OK);
+    for (i = 0U; i < 9U; i++) {
+        for (j = 0U; j < 9U; j++) {
+            double want = ((i >= 3U) && (j >= 3U)) ? before[(i * 9U) + j]
+                          : ((i < 3U) && (j < 3U))  ? p_att.m[i][j]
+                                                    : 0.0;
+            assert_close(after[(i * 9U) + j], want, 0.0);
+        }
+    }
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -665,6 +703,7 @@ int main(void)
         cmocka_unit_test(test_attitude_measurement_gate_and_statuses),
         cmocka_unit_test(test_set_mag_bias_takes_the_more_certain),
         cmocka_unit_test(test_mekf_statuses),
+        cmocka_unit_test(test_restart_keeps_the_bias_covariance),
     };
 
     return cmocka_run_group_tests_name("mekf", tests, NULL, NULL);

@@ -484,6 +484,42 @@ static void test_euler_angles_half_open(void **state)
     assert_true(e.yaw_rad == 0.0);
 }
 
+/* the error quaternion's DCM is A(q_BN) A(q_RN)^T, as documented, for attitudes that do not commute;
+ * its small-angle vector is the same for dq and -dq (the same rotation) */
+static void test_error_and_small_angle_conventions(void **state)
+{
+    sim_rng_t rng;
+    int k;
+
+    (void)state;
+    sim_rng_seed(&rng, 41U);
+    for (k = 0; k < 200; k++) {
+        adcs_quat_t q_BN = sim_rng_quat(&rng);
+        adcs_quat_t q_RN = sim_rng_quat(&rng);
+        adcs_quat_t dq = adcs_quat_error(q_BN, q_RN);
+        adcs_mat3_t want = adcs_mat3_mul(adcs_quat_to_dcm(q_BN), adcs_mat3_transpose(adcs_quat_to_dcm(q_RN)));
+        adcs_mat3_t got = adcs_quat_to_dcm(dq);
+        adcs_vec3_t small_dq;
+        adcs_quat_t neg;
+        size_t i;
+        size_t j;
+        assert_true(dq.q[3] >= 0.0);
+        for (i = 0U; i < 3U; i++) {
+            for (j = 0U; j < 3U; j++) {
+                assert_close(got.m[i][j], want.m[i][j], 1e-12);
+            }
+        }
+        /* a small rotation, and its negative quaternion */
+        dq = adcs_quat_from_rotvec(sim_rng_vec3(&rng, 0.01));
+        neg = adcs_quat(-dq.q[0], -dq.q[1], -dq.q[2], -dq.q[3]);
+        small_dq = adcs_quat_small_angle(dq);
+        for (i = 0U; i < 3U; i++) {
+            assert_close(adcs_quat_small_angle(neg).v[i], small_dq.v[i], 1e-15);
+            assert_close(small_dq.v[i], 2.0 * dq.q[i], 1e-15);
+        }
+    }
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -506,6 +542,7 @@ int main(void)
         cmocka_unit_test(test_property_small_steps_equal_one_large),
         cmocka_unit_test(test_property_norm_kept_over_a_million_steps),
         cmocka_unit_test(test_error_statuses),
+        cmocka_unit_test(test_error_and_small_angle_conventions),
     };
 
     return cmocka_run_group_tests_name("quat", tests, NULL, NULL);

@@ -10,6 +10,7 @@
 #include "adcs/adcs_frames.h"
 #include "adcs/adcs_sun.h"
 #include "adcs/adcs_time.h"
+#include "sim_rng.h"
 
 #define DEG (ADCS_PI / 180.0)
 
@@ -200,6 +201,29 @@ static void test_sun_errors(void **state)
                   ADCS_ERR_NULL);
 }
 
+/* below_horizon is exactly the sign of the elevation, near the horizon too: a year of random instants
+ * at the lab and at a high-latitude site (about one in thirty within 6 deg of the horizon) */
+static void test_below_horizon_is_the_elevation_sign(void **state)
+{
+    const adcs_geodetic_t sites[2] = {{41.1055 * DEG, 29.0235 * DEG, 100.0}, {78.2 * DEG, 15.6 * DEG, 10.0}};
+    double jd0 = jd_of(2024, 1, 1, 0, 0);
+    sim_rng_t rng;
+    int near = 0;
+    int k;
+
+    (void)state;
+    sim_rng_seed(&rng, 19U);
+    for (k = 0; k < 4000; k++) {
+        adcs_sun_site_t sun;
+        assert_status(adcs_sun_site(jd0 + sim_rng_range(&rng, 0.0, 366.0), sites[k % 2], &sun), ADCS_OK);
+        assert_int_equal(sun.below_horizon, sun.el_rad < 0.0);
+        if (fabs(sun.el_rad) < 0.1) {
+            near++;
+        }
+    }
+    assert_true(near > 50);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -211,6 +235,7 @@ int main(void)
         cmocka_unit_test(test_ecef_agrees_with_gcrs),
         cmocka_unit_test(test_shadow),
         cmocka_unit_test(test_sun_errors),
+        cmocka_unit_test(test_below_horizon_is_the_elevation_sign),
     };
 
     return cmocka_run_group_tests_name("sun", tests, NULL, NULL);

@@ -396,6 +396,26 @@ static void test_each_bad_argument_refused(void **state)
     assert_status(adcs_svd3(m, &u, &s, &v), ADCS_ERR_NANINF);
 }
 
+/* n is refused one above its documented limit, and taken at it */
+static void test_vector_count_limit(void **state)
+{
+    adcs_vec3_t b[ADCS_WAHBA_MAX_VECTORS + 1U];
+    adcs_vec3_t r[ADCS_WAHBA_MAX_VECTORS + 1U];
+    double sigma[ADCS_WAHBA_MAX_VECTORS + 1U];
+    adcs_wahba_result_t res;
+    size_t i;
+
+    (void)state;
+    for (i = 0U; i <= ADCS_WAHBA_MAX_VECTORS; i++) {
+        double a = 0.7 * (double)i;
+        r[i] = adcs_vec3(cos(a), sin(a), 0.3 * (double)(i % 3U) - 0.3);
+        b[i] = r[i];
+        sigma[i] = 0.01;
+    }
+    assert_status(adcs_wahba_solve(NULL, b, r, sigma, ADCS_WAHBA_MAX_VECTORS, &res), ADCS_OK);
+    assert_status(adcs_wahba_solve(NULL, b, r, sigma, ADCS_WAHBA_MAX_VECTORS + 1U, &res), ADCS_ERR_RANGE);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -407,6 +427,7 @@ int main(void)
         cmocka_unit_test(test_degenerate_geometries),
         cmocka_unit_test(test_never_a_reflection),
         cmocka_unit_test(test_wahba_errors),
+        cmocka_unit_test(test_vector_count_limit),
     };
 
     return cmocka_run_group_tests_name("wahba", tests, NULL, NULL);
