@@ -141,6 +141,14 @@ $(foreach p,$(LCM_PROGS),$(eval $(BUILD)/bin/$(p): $(call LCM_PROG_OBJ,$(p)) $(S
 $(LCM_PROGS:%=$(BUILD)/bin/%):
 	@mkdir -p $(@D)
 	$(HOST_CC) $^ $(LCM_LIBS) -lm -o $@
+# adcs-ground serve: the browser ground station (libmicrohttpd; the page embedded from sim/lab/ground_page.html)
+MHD_LIBS = $(shell pkg-config --libs libmicrohttpd 2>/dev/null || echo -lmicrohttpd) -pthread
+$(BUILD)/ground_page.c: sim/lab/ground_page.html tools/embed_text.py
+	@mkdir -p $(@D)
+	$(PYTHON) tools/embed_text.py $< $@ GROUND_PAGE_HTML
+$(BUILD)/obj/sim/lab/ground_serve.o: | $(LCM_GEN_H)
+$(BUILD)/bin/adcs-ground: $(BUILD)/obj/sim/lab/ground_serve.o $(BUILD)/obj/$(BUILD)/ground_page.o
+$(BUILD)/bin/adcs-ground: LCM_LIBS += $(MHD_LIBS)
 # processor in the loop: build/bin/adcs-pil (sim/pil) flies the simulated table with the M7 image
 # build/m7/pil.elf (doc/examples/obc_main.c over the UART HAL hal_mps2_uart.c) under QEMU
 # (the protocol's field tables, build/pil_fields.c, written from the public headers by tools/pil_fields.py)

@@ -10,8 +10,11 @@ set -eu
 # clang-14 and libclang-rt-14-dev build the libFuzzer harnesses (`make fuzz`); liblcm-dev, liblcm-bin
 # (lcm-gen) and libglib2.0-dev (which `pkg-config lcm` needs) build the LCM messages; libsodium-dev
 # authenticates the link's messages; gcovr reports the flight library's coverage (`make coverage`);
-# parallel (GNU parallel) runs a Monte Carlo campaign's shards (doc/campaigns.md, test/cli/campaign.sh).
-PKGS="libcmocka-dev pkg-config gcovr parallel cppcheck clang-tidy-14 gcc-arm-none-eabi libnewlib-arm-none-eabi qemu-system-arm python3 valgrind gnuplot-nox doxygen clang-14 libclang-rt-14-dev liblcm-dev liblcm-bin libglib2.0-dev libsodium-dev"
+# parallel (GNU parallel) runs a Monte Carlo campaign's shards (doc/campaigns.md, test/cli/campaign.sh);
+# libmicrohttpd-dev serves the browser ground station (adcs-ground serve) and libjs-chart.js its plots;
+# chromium (headless), python3-websocket (its DevTools protocol), curl and fonts-dejavu-core test it
+# (test/cli/ground_serve.sh).
+PKGS="libcmocka-dev pkg-config gcovr parallel cppcheck clang-tidy-14 gcc-arm-none-eabi libnewlib-arm-none-eabi qemu-system-arm python3 valgrind gnuplot-nox doxygen clang-14 libclang-rt-14-dev liblcm-dev liblcm-bin libglib2.0-dev libsodium-dev libmicrohttpd-dev libjs-chart.js chromium python3-websocket curl fonts-dejavu-core"
 
 missing=""
 for p in $PKGS; do

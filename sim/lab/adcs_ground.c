@@ -16,6 +16,7 @@
 #include <time.h>
 #include <unistd.h>
 
+#include "ground_serve.h"
 #include "sim_lcm.h"
 #include "sim_link.h"
 #include "sim_node.h"
@@ -44,6 +45,10 @@ static void usage(FILE *f)
                   "                                      stop); else, or with --lines, a line per message (every\n"
                   "                                      10th with --every 10); COUNT messages (exit 3 if the\n"
                   "                                      telemetry stops for --timeout first) or until Ctrl-C\n"
+                  "  serve                               the ground station in a browser: an HTTP server on --listen\n"
+                  "                                      with live plots of the telemetry and a command form whose\n"
+                  "                                      commands it signs with --key (doc: sim/lab/README.md);\n"
+                  "                                      until Ctrl-C\n"
                   "  keygen FILE                         write a new random key (mode 0600; not over a file)\n"
                   "\n"
                   "  --lcm-url URL   the LCM provider (default: $LCM_DEFAULT_URL, else LCM's default multicast)\n"
@@ -57,6 +62,9 @@ static void usage(FILE *f)
                   "  --id N          the command's id, echoed in telemetry (default: seq's low 31 bits)\n"
                   "  --every K       watch: every K-th message (default 1)\n"
                   "  --lines         watch: a line per message even on a terminal\n"
+                  "  --listen A:P    serve: the IPv4 address and port (default 127.0.0.1:8080, loopback)\n"
+                  "  --remote        serve: allow an address beyond loopback; every request then needs the\n"
+                  "                  per-run token printed at start (one without it is refused, counted, logged)\n"
                   "  --help          this text\n"
                   "\n"
                   "Only telemetry and acknowledgements signed with the key are believed (one that does not\n"
@@ -120,32 +128,6 @@ typedef struct {
 
 #define RPM_PER_RADPS (30.0 / ADCS_PI)
 
-/** The names of the health bits set in h, joined by sep, into buf. */
-static void health_names(uint32_t h, const char *sep, char *buf, size_t n)
-{
-    size_t used = 0U;
-
-    buf[0] = '\0';
-    for (uint32_t bit = 1U; (bit != 0U) && (bit <= ADCS_HEALTH_STAMP_REFUSED); bit <<= 1U) {
-        if ((h & bit) != 0U) {
-            int w = snprintf(buf + used, n - used, "%s%s", (used > 0U) ? sep : "", adcs_health_bit_name(bit));
-            used = ((w > 0) && ((size_t)w < (n - used))) ? (used + (size_t)w) : used;
-        }
-    }
-}
-
-/** UTC of telemetry time t_s (J2000 seconds) as YYYY-MM-DD HH:MM:SS.ss. */
-static void utc_text(double t_s, char *buf, size_t n)
-{
-    adcs_utc_t u;
-
-    if (adcs_time_utc_from_jd(ADCS_JD_J2000 + (t_s / 86400.0), &u) == ADCS_OK) {
-        (void)snprintf(buf, n, "%04d-%02d-%02d %02d:%02d:%05.2f", u.year, u.month, u.day, u.hour, u.minute, u.second);
-    } else {
-        (void)snprintf(buf, n, "t = %.2f s", t_s);
-    }
-}
-
 /** The pointing error: the estimate against the target [deg]. */
 static double pointing_error_deg(const adcs_telemetry_t *m)
 {
@@ -166,8 +148,8 @@ static void print_line(watch_t *w, const adcs_telemetry_t *m)
                      "elapsed_s", "utc", "mode", "est", "roll_deg", "pitch_deg", "yaw_deg", "err_deg", "sig_deg",
                      "wx_dps", "wy_dps", "wz_dps", "wx_rpm", "wy_rpm", "wz_rpm", "cmdok", "rej", "lost", "health");
     }
-    utc_text(m->t_s, utc, sizeof(utc));
-    health_names((uint32_t)m->health, ",", names, sizeof(names));
+    sim_lcm_utc_text(m->t_s, utc, sizeof(utc));
+    sim_lcm_health_names((uint32_t)m->health, ",", names, sizeof(names));
     (void)printf("%8lld %9.2f %-22s %-9s %-8s %8.3f %8.3f %8.3f %8.3f %8.4f %9.4f %9.4f %9.4f %6.0f %6.0f %6.0f %5d %5lld "
                  "%5d %s\n",
                  (long long)m->seq, m->t_s - w->first_t_s, utc, adcs_mode_name((adcs_mode_t)m->mode),
@@ -204,7 +186,7 @@ static void draw_live(const watch_t *w, const char *channel, double now_s, doubl
         (void)fflush(stdout);
         return;
     }
-    utc_text(m->t_s, utc, sizeof(utc));
+    sim_lcm_utc_text(m->t_s, utc, sizeof(utc));
     (void)printf("time      %s UTC   elapsed %.1f s   seq %lld\033[K\n", utc, m->t_s - w->first_t_s, (long long)m->seq);
     (void)printf("mode      %-10s estimator %-9s last command id %d: %s\033[K\n", adcs_mode_name((adcs_mode_t)m->mode),
                  adcs_estimator_name((adcs_estimator_t)m->estimator), (int)m->last_cmd_id,
@@ -237,7 +219,7 @@ static void draw_live(const watch_t *w, const char *channel, double now_s, doubl
                  m->com_B_m[0] * 1e6, m->com_B_m[1] * 1e6, m->com_B_m[2] * 1e6, m->com_sigma_m[0] * 1e6,
                  m->com_sigma_m[1] * 1e6, m->com_sigma_m[2] * 1e6, m->balance_mm[0], m->balance_mm[1],
                  m->balance_mm[2]);
-    health_names((uint32_t)m->health, " ", names, sizeof(names));
+    sim_lcm_health_names((uint32_t)m->health, " ", names, sizeof(names));
     (void)printf("health    %s\033[K\n", names);
     (void)printf("link      commands passed %d, refused %lld; samples lost %d, late %d, bad tag %d; telemetry refused "
                  "%ld\033[K\n",
@@ -391,6 +373,8 @@ int main(int argc, char **argv)
     double id_d = -1.0;
     double every = 1.0;
     bool lines = false;
+    bool remote = false;
+    const char *listen = "127.0.0.1:8080";
     bool live;
     sim_channels_t ch;
     char err[640];
@@ -406,6 +390,7 @@ int main(int argc, char **argv)
                                          {"--prefix", &prefix, NULL},   {"--timeout", &num_s[0], NULL},
                                          {"--seq", &num_s[1], NULL},    {"--id", &num_s[2], NULL},
                                          {"--every", &num_s[3], NULL},  {"--lines", NULL, &lines},
+                                         {"--listen", &listen, NULL},   {"--remote", NULL, &remote},
                                          {NULL, NULL, NULL}};
         int parsed = sim_cli_parse(argc, argv, opts, "adcs-ground", &i);
         size_t k;
@@ -445,14 +430,14 @@ int main(int argc, char **argv)
         }
     }
     {
-        static const char *const COMMANDS[8] = {"mode",   "target", "quat",  "slew",
-                                                "estimator", "masses", "watch", "keygen"};
+        static const char *const COMMANDS[9] = {"mode",   "target", "quat",  "slew",  "estimator",
+                                                "masses", "watch",  "serve", "keygen"};
         bool known = false;
-        for (size_t k = 0U; k < 8U; k++) {
+        for (size_t k = 0U; k < 9U; k++) {
             known = known || (strcmp(argv[i], COMMANDS[k]) == 0);
         }
         if (!known) {
-            const char *near = sim_closest(argv[i], COMMANDS, 8U);
+            const char *near = sim_closest(argv[i], COMMANDS, 9U);
             if (near != NULL) {
                 (void)fprintf(stderr, "adcs-ground: unknown command %s; did you mean %s? (--help)\n", argv[i], near);
             } else {
@@ -476,6 +461,39 @@ int main(int argc, char **argv)
     if (sim_channels_init(&ch, prefix) != 0) {
         (void)fprintf(stderr, "adcs-ground: bad channel prefix '%s'\n", prefix);
         return 2;
+    }
+    if (strcmp(argv[i], "serve") == 0) {
+        ground_serve_opts_t o = {listen, NULL, key, timeout_s, 0.0};
+        char token[33];
+        int rc;
+        if ((argc - i) != 1) {
+            (void)fprintf(stderr, "adcs-ground: serve takes no words (the options before it: --listen, --remote)\n");
+            return 2;
+        }
+        if (load_key(key_path, key) != 0) {
+            return 2;
+        }
+        if (strncmp(listen, "127.", 4U) != 0) { /* beyond loopback: only when asked, and with a token */
+            if (!remote) {
+                (void)fprintf(stderr, "adcs-ground: --listen %s is not a loopback address: anyone who reaches it could "
+                                      "command the table; add --remote to mean it (a token is then required)\n",
+                              listen);
+                return 2;
+            }
+            if (sim_link_random_hex(token, sizeof(token)) != 0) {
+                (void)fprintf(stderr, "adcs-ground: no random token\n");
+                return 3;
+            }
+            o.token = token;
+        }
+        lcm = lcm_create(url);
+        if (lcm == NULL) {
+            (void)fprintf(stderr, "adcs-ground: LCM: cannot open %s\n", (url != NULL) ? url : "the default");
+            return 3;
+        }
+        rc = ground_serve(lcm, &ch, &o);
+        lcm_destroy(lcm);
+        return (rc == 0) ? 0 : 3;
     }
     if (strcmp(argv[i], "watch") == 0) {
         watch_t w;

@@ -4,6 +4,7 @@
  */
 #include "sim_lcm.h"
 
+#include <stdio.h>
 #include <string.h>
 
 static void put3(double *dst, adcs_vec3_t v)
@@ -278,4 +279,30 @@ long long sim_lcm_refused_commands(const adcs_telemetry_t *msg)
 {
     return (long long)msg->link_cmd_session + (long long)msg->link_cmd_bad_tag + (long long)msg->link_cmd_replayed +
            (long long)msg->link_cmd_malformed + (long long)msg->link_cmd_busy + (long long)msg->counters[5];
+}
+
+/** The names of the health bits set in h, joined by sep, into buf. */
+void sim_lcm_health_names(uint32_t h, const char *sep, char *buf, size_t n)
+{
+    size_t used = 0U;
+
+    buf[0] = '\0';
+    for (uint32_t bit = 1U; (bit != 0U) && (bit <= ADCS_HEALTH_STAMP_REFUSED); bit <<= 1U) {
+        if ((h & bit) != 0U) {
+            int w = snprintf(buf + used, n - used, "%s%s", (used > 0U) ? sep : "", adcs_health_bit_name(bit));
+            used = ((w > 0) && ((size_t)w < (n - used))) ? (used + (size_t)w) : used;
+        }
+    }
+}
+
+/** UTC of telemetry time t_s (J2000 seconds) as YYYY-MM-DD HH:MM:SS.ss. */
+void sim_lcm_utc_text(double t_s, char *buf, size_t n)
+{
+    adcs_utc_t u;
+
+    if (adcs_time_utc_from_jd(ADCS_JD_J2000 + (t_s / 86400.0), &u) == ADCS_OK) {
+        (void)snprintf(buf, n, "%04d-%02d-%02d %02d:%02d:%05.2f", u.year, u.month, u.day, u.hour, u.minute, u.second);
+    } else {
+        (void)snprintf(buf, n, "t = %.2f s", t_s);
+    }
 }

@@ -14,6 +14,7 @@
 #ifndef SIM_LCM_H
 #define SIM_LCM_H
 
+#include <stddef.h>
 #include <stdint.h>
 
 #include "adcs/adcs.h"
@@ -52,6 +53,12 @@ void sim_lcm_to_output(const adcs_telemetry_t *msg, adcs_output_t *out);
  *        bits (six int32 counters from the wire, each up to INT32_MAX).
  */
 long long sim_lcm_refused_commands(const adcs_telemetry_t *msg);
+
+/** The names of the health bits set in h (adcs_health_bit_name), joined by sep, into buf (n bytes). */
+void sim_lcm_health_names(uint32_t h, const char *sep, char *buf, size_t n);
+
+/** UTC of a telemetry time t_s (UTC seconds since J2000) as YYYY-MM-DD HH:MM:SS.ss, into buf (n bytes). */
+void sim_lcm_utc_text(double t_s, char *buf, size_t n);
 
 /** The table's truth as a message. */
 void sim_lcm_from_truth(const sim_truth_t *truth, int64_t seq, adcs_table_truth_t *msg);

@@ -170,6 +170,23 @@ static int seal_into(uint8_t *buf, int len, const uint8_t key[SIM_LINK_KEY_BYTES
     return 0;
 }
 
+int sim_link_random_hex(char *out, size_t n)
+{
+    uint8_t r[32];
+    size_t i;
+
+    if ((n < 3U) || (((n - 1U) / 2U) > sizeof(r)) || (sodium_init() < 0)) {
+        return -1;
+    }
+    randombytes_buf(r, (n - 1U) / 2U);
+    for (i = 0U; i < ((n - 1U) / 2U); i++) {
+        (void)snprintf(&out[2U * i], 3U, "%02x", r[i]);
+    }
+    out[2U * ((n - 1U) / 2U)] = '\0';
+    sodium_memzero(r, sizeof(r));
+    return 0;
+}
+
 int64_t sim_link_new_session(void)
 {
     uint64_t r = 0U;

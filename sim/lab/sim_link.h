@@ -95,6 +95,10 @@ int sim_link_key_load(const char *path, uint8_t key[SIM_LINK_KEY_BYTES], char *e
 /** Write a new random key to path (mode 0600; an existing file is not overwritten). @return 0, or -1 */
 int sim_link_key_generate(const char *path, char *err, size_t err_len);
 
+/** Random hex digits from the kernel's generator: (n - 1) / 2 bytes' worth, NUL-terminated, into out
+ *  (n bytes, 3..65): adcs-ground serve's per-run access token. @return 0, or -1 */
+int sim_link_random_hex(char *out, size_t n);
+
 /**
  * @brief Sign an encoding in place: buf[0, len) is a message's LCM encoding, whose last field is
  *        its tag; the tag's bytes are set to crypto_auth over the encoding with them all zero.

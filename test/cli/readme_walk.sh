@@ -1,5 +1,5 @@
 #!/bin/sh
-# cases: 15 (the gate fails the stage on fewer: tools/gate.sh)
+# cases: 16 (the gate fails the stage on fewer: tools/gate.sh)
 # The README's commands, in its order, as written, on a fresh clone of this repository's HEAD (git clone
 # into a temporary directory; the working tree's uncommitted changes are not in it), inside a network
 # namespace with loopback alone (unshare -n):
@@ -7,8 +7,8 @@
 #   `make install PREFIX=/opt/adcs`, staged with the DESTDIR its comment names, the cc line against the
 #   staged tree (pkg-config's PKG_CONFIG_SYSROOT_DIR; doc/examples/replay_csv.c as my_obc.c), and make
 #   uninstall leaving nothing; the by-hand LCM block, its terminals as background jobs: the OBC, the
-#   table at real time, the ground's target (accepted) and watch, each ended by Ctrl-C (SIGINT) as a
-#   user would, the table's log and summary kept; adcs-ground keygen lab.key; the lockstep block
+#   table at real time, the ground's target (accepted), watch and serve (its status over HTTP), each
+#   ended by Ctrl-C (SIGINT) as a user would, the table's log and summary kept; adcs-ground keygen lab.key; the lockstep block
 #   (hil-run with --key lab.key --log, the cmp against make sim's out/maneuver.csv, adcs-log2csv of the
 #   log); the simulator's "one run by hand"; the adcs-env example.
 # Not walked, and why: `make test` (this is part of it), `make cross` and `make size` (stages of the
@@ -79,6 +79,12 @@ timeout --preserve-status -s INT 3 sh -c "exec $watch" > "$tmp/watch.out" 2>&1
 rc=$?
 if [ $rc -eq 0 ] && [ "$(grep -c -i -E 'standby|rate_damp|point' "$tmp/watch.out")" -ge 3 ]; then ok by-hand-watch-until-ctrl-c; else
     bad by-hand-watch-until-ctrl-c "exit $rc: $(tail -n 3 "$tmp/watch.out")"; fi
+serve=$(line 'build/bin/adcs-ground --key lab.key serve')
+sh -c "exec $serve" > "$tmp/serve.out" 2>&1 &
+serve_pid=$!
+sleep 2
+if curl -s http://127.0.0.1:8080/status | grep -q '"samples":[1-9]' && kill -INT "$serve_pid" && wait "$serve_pid"; then
+    ok by-hand-serve-until-ctrl-c; else kill "$serve_pid" 2>/dev/null; bad by-hand-serve-until-ctrl-c "$(tail -n 3 "$tmp/serve.out")"; fi
 kill -INT "$table_pid"
 wait "$table_pid"
 rc=$?
