@@ -12,13 +12,13 @@ ok() { echo "pass  doc-figures $1"; }
 bad() { echo "FAIL  doc-figures $1: $2"; }
 cmd='$BUILD/bin/adcs-sim --scenario maneuver --duration 20 --no-csv --out $OUT'
 rms=$("$build/bin/adcs-sim" --scenario maneuver --duration 20 --no-csv --out "$tmp/run" | sed -n 's/^rms_att_err_est_deg: //p')
-printf 'The run holds\nits estimate to %.2f°\nRMS.\n' "$rms" > "$tmp/good.md"
-printf 'The run holds its estimate to 9.99° RMS.\n' > "$tmp/stale.md"
+printf 'The run holds\nits estimate to %.2f°\nRMS.\n' "$rms" > "$tmp/good.page"
+printf 'The run holds its estimate to 9.99° RMS.\n' > "$tmp/stale.page"
 for d in good stale; do
-    printf '%s || its estimate to {}° RMS || %s || rms_att_err_est_deg || {:.2f}\n' "$tmp/$d.md" "$cmd" > "$tmp/$d.txt"
+    printf '%s || its estimate to {}° RMS || %s || rms_att_err_est_deg || {:.2f}\n' "$tmp/$d.page" "$cmd" > "$tmp/$d.txt"
 done
-printf '%s || its estimate to {}° RMS || %s || no_such_key || {:.2f}\n' "$tmp/good.md" "$cmd" > "$tmp/nokey.txt"
-printf '%s || holds it to {}° || %s || rms_att_err_est_deg || {:.2f}\n' "$tmp/good.md" "$cmd" > "$tmp/gone.txt"
+printf '%s || its estimate to {}° RMS || %s || no_such_key || {:.2f}\n' "$tmp/good.page" "$cmd" > "$tmp/nokey.txt"
+printf '%s || holds it to {}° || %s || rms_att_err_est_deg || {:.2f}\n' "$tmp/good.page" "$cmd" > "$tmp/gone.txt"
 
 if python3 tools/doc_figures.py "$build" "$tmp/good.txt" > "$tmp/out" 2>&1; then ok current; else bad current "$(cat "$tmp/out")"; fi
 python3 tools/doc_figures.py "$build" "$tmp/stale.txt" > "$tmp/out" 2>&1
