@@ -44,7 +44,7 @@ static void usage(FILE *f)
                   "\n"
                   "Processor in the loop: runs the OBC image (doc/examples/obc_main.c over the UART HAL of\n"
                   "doc/examples/hal_mps2_uart.c, built for the Cortex-M7) on QEMU's mps2-an500 board, with no\n"
-                  "network (-nic none) and deterministic instruction counting (-icount shift=0), and flies the\n"
+                  "network (-nic none) and deterministic instruction counting (-icount shift=6), and flies the\n"
                   "scenario's simulated table with it over the board's UART0 (QEMU's stdio), in lockstep: each\n"
                   "control step's sensor frame out, the image's wheel and telemetry frames back. The protocol:\n"
                   "doc/examples/pil_frame.h. Writes DIR/NAME.csv (adcs-sim's columns) and DIR/NAME.summary\n"
@@ -118,7 +118,7 @@ static int start_qemu(pil_link_t *l, const char *qemu, const char *image)
         (void)close(out[0]);
         (void)close(out[1]);
         (void)execlp(qemu, qemu, "-M", "mps2-an500", "-display", "none", "-monitor", "none", "-nic", "none",
-                     "-serial", "stdio", "-icount", "shift=0", "-semihosting-config", "enable=on,target=native",
+                     "-serial", "stdio", "-icount", "shift=6", "-semihosting-config", "enable=on,target=native",
                      "-kernel", image, (char *)NULL);
         (void)fprintf(stderr, "adcs-pil: cannot run %s: %s\n", qemu, strerror(errno));
         _exit(127);
@@ -272,19 +272,18 @@ static const char *const TRACE_NAMES[PIL_TRACE_N] = {
     "mag_bias_B_nT z", "com_B_m x", "com_B_m y", "com_B_m z", "att_sigma_rad x", "att_sigma_rad y",
     "att_sigma_rad z"};
 
-static void trace_row(double *row, const sim_table_t *tab, const adcs_output_t *o)
+/* a step's trace row: the plant at the step's sample (before the step's torques act) and the output */
+static void trace_row(double *row, const sim_plant_t *plant, const adcs_output_t *o)
 {
-    sim_truth_t tr;
     size_t i;
 
-    sim_truth_of(&tab->plant, &tab->sens, &tr);
     for (i = 0U; i < 4U; i++) {
-        row[i] = tr.q_BN.q[i];
+        row[i] = plant->q_BN.q[i];
         row[10U + i] = o->q_BN.q[i];
     }
     for (i = 0U; i < 3U; i++) {
-        row[4U + i] = tr.omega_BN_B_radps.v[i];
-        row[7U + i] = tr.wheel_radps[i];
+        row[4U + i] = plant->omega_BN_B_radps.v[i];
+        row[7U + i] = plant->wheel_radps[i];
         row[14U + i] = o->omega_B_radps.v[i];
         row[17U + i] = o->wheel_torque_Nm[i];
         row[20U + i] = o->mag_bias_B_nT.v[i];
@@ -293,36 +292,39 @@ static void trace_row(double *row, const sim_table_t *tab, const adcs_output_t *
     }
 }
 
-/** The same run flown in-process (adcs-sim's loop), its trace kept: 0, or -1. ulp_up: the initial wheel
- *  speed one unit in the last place higher (the loop's own sensitivity, for comparison). */
-static int fly_in_process(const sim_scenario_t *sc_in, bool ulp_up, double *trace, long *n_steps, char *err,
-                          size_t err_len)
+typedef struct {
+    double *trace; /* PIL_TRACE_N per step */
+    long n;        /* steps so far */
+    long max;      /* rows the trace holds */
+} trace_t;
+
+/* sim_run_observed's observer: each step's row */
+static int trace_step(void *ctx, const sim_plant_t *plant, const adcs_t *adcs, const adcs_output_t *out)
+{
+    trace_t *t = ctx;
+
+    (void)adcs;
+    if (t->n >= t->max) {
+        return -1;
+    }
+    trace_row(&t->trace[(size_t)t->n * PIL_TRACE_N], plant, out);
+    t->n++;
+    return 0;
+}
+
+/** The same run flown in-process (adcs-sim's loop, sim_run_observed), its trace kept: 0, or -1. ulp_up: the
+ *  initial wheel speed one unit in the last place higher (the loop's own sensitivity, for comparison). */
+static int fly_in_process(const sim_scenario_t *sc_in, bool ulp_up, trace_t *t, char *err, size_t err_len)
 {
     static sim_scenario_t sc;
-    static sim_table_t tab;
-    static sim_obc_t obc;
-    adcs_config_t cfg;
-    adcs_config_field_t bad = ADCS_CFG_OK;
-    adcs_input_t in;
-    int rc = 0;
-    long k = 0;
+    sim_summary_t sum;
 
     sc = *sc_in;
     if (ulp_up) {
         sc.initial_wheel_radps = nextafter(sc.initial_wheel_radps, HUGE_VAL);
     }
-    sim_flight_config(&sc, &cfg);
-    if ((sim_table_init(&tab, &sc, NULL, err, err_len) != 0) || (sim_obc_init(&obc, &cfg, &bad) != 0)) {
-        return -1;
-    }
-    while ((rc == 0) && (sim_table_sample(&tab, &in) == 0)) {
-        adcs_status_t st = sim_obc_step(&obc, &in);
-        rc = sim_table_apply(&tab, st, &obc.out, err, err_len);
-        trace_row(&trace[(size_t)k * PIL_TRACE_N], &tab, &obc.out);
-        k++;
-    }
-    *n_steps = k;
-    return (rc < 0) ? -1 : 0;
+    t->n = 0;
+    return sim_run_observed(&sc, NULL, &sum, trace_step, t, err, err_len);
 }
 
 /* Two traces, step by step: each figure's difference relative to the largest magnitude the reference's
@@ -494,9 +496,9 @@ static int fly(pil_link_t *l, const sim_scenario_t *sc, FILE *csv, sim_summary_t
                            (unsigned)l->rx.dropped, (unsigned)*image_dropped);
             return -1;
         }
-        rc = sim_table_apply(&tab, have_tel ? ADCS_OK : ADCS_ERR_RANGE, &out, err, err_len);
-        trace_row(&trace[(size_t)k * PIL_TRACE_N], &tab, &out);
+        trace_row(&trace[(size_t)k * PIL_TRACE_N], &tab.plant, &out);
         k++;
+        rc = sim_table_apply(&tab, have_tel ? ADCS_OK : ADCS_ERR_RANGE, &out, err, err_len);
     }
     *n_steps = k;
     if (rc < 0) {
@@ -554,11 +556,9 @@ int main(int argc, char **argv)
     FILE *f;
     double *instr;
     double *trace;
-    double *ref = NULL;
-    double *ulp = NULL;
+    trace_t ref = {NULL, 0, 0};
+    trace_t ulp = {NULL, 0, 0};
     long n_steps = 0;
-    long n_ref = 0;
-    long n_ulp = 0;
     size_t max_steps;
     uint32_t image_dropped = 0U;
     int rc = 0;
@@ -626,10 +626,12 @@ int main(int argc, char **argv)
     instr = calloc(max_steps, sizeof(double));
     trace = calloc(max_steps * PIL_TRACE_N, sizeof(double));
     if (compare_run) {
-        ref = calloc(max_steps * PIL_TRACE_N, sizeof(double));
-        ulp = calloc(max_steps * PIL_TRACE_N, sizeof(double));
+        ref.trace = calloc(max_steps * PIL_TRACE_N, sizeof(double));
+        ulp.trace = calloc(max_steps * PIL_TRACE_N, sizeof(double));
+        ref.max = (long)max_steps;
+        ulp.max = (long)max_steps;
     }
-    if ((instr == NULL) || (trace == NULL) || (compare_run && ((ref == NULL) || (ulp == NULL)))) {
+    if ((instr == NULL) || (trace == NULL) || (compare_run && ((ref.trace == NULL) || (ulp.trace == NULL)))) {
         (void)fprintf(stderr, "adcs-pil: out of memory\n");
         return 1;
     }
@@ -662,14 +664,14 @@ int main(int argc, char **argv)
         rc = 1;
     }
     if ((rc == 0) && compare_run &&
-        ((fly_in_process(&sc, false, ref, &n_ref, err, sizeof(err)) != 0) ||
-         (fly_in_process(&sc, true, ulp, &n_ulp, err, sizeof(err)) != 0) || (n_ulp != n_ref))) {
+        ((fly_in_process(&sc, false, &ref, err, sizeof(err)) != 0) ||
+         (fly_in_process(&sc, true, &ulp, err, sizeof(err)) != 0) || (ulp.n != ref.n))) {
         (void)fprintf(stderr, "adcs-pil: %s: the in-process run failed: %s\n", sc.name, err);
         rc = 1;
     }
     if (rc == 0) {
         sim_summary_print(stdout, &sc, &sum);
-        print_pil(stdout, instr, n_steps, image_dropped, link.rx.dropped, trace, ref, ulp, n_ref);
+        print_pil(stdout, instr, n_steps, image_dropped, link.rx.dropped, trace, ref.trace, ulp.trace, ref.n);
         (void)snprintf(path, sizeof(path), "%s/%s.summary", out_dir, sc.name);
         f = fopen(path, "w");
         if (f == NULL) {
@@ -678,7 +680,7 @@ int main(int argc, char **argv)
         }
         if (f != NULL) {
             sim_summary_print(f, &sc, &sum);
-            print_pil(f, instr, n_steps, image_dropped, link.rx.dropped, trace, ref, ulp, n_ref);
+            print_pil(f, instr, n_steps, image_dropped, link.rx.dropped, trace, ref.trace, ulp.trace, ref.n);
             if (fclose(f) != 0) {
                 (void)fprintf(stderr, "adcs-pil: write failed: %s: %s\n", path, strerror(errno));
                 rc = 1;
@@ -687,7 +689,7 @@ int main(int argc, char **argv)
     }
     free(instr);
     free(trace);
-    free(ref);
-    free(ulp);
+    free(ref.trace);
+    free(ulp.trace);
     return rc;
 }
