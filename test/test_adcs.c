@@ -408,6 +408,12 @@ static void test_time_rules(void **state)
     (void)state;
     world_init(&w, adcs_vec3(0.0, 0.0, 0.0), 1U);
     assert_status(adcs_init(&a, NULL, NULL), ADCS_OK);
+    /* the configuration check initialised both Euler-angle EKFs in their shared storage, the
+     * conventional one last: init leaves the SVD-aided one there, the default estimator's */
+    assert_true(a.ekf.svd.core.ready);
+    assert_close(a.ekf.svd.sigma_gyro_radps, a.config.ekf_svd.sigma_gyro_radps, 0.0);
+    assert_int_equal(a.ekf.svd.r_att_is_p_svd, a.config.ekf_svd.r_att_is_p_svd);
+    assert_close(a.ekf.svd.core.config.max_dt_s, a.config.ekf_svd.core.max_dt_s, 0.0);
     (void)loop_step(&w, &a, NULL);
     before = a;
     sense(&w, &in);
@@ -427,8 +433,11 @@ static void test_time_rules(void **state)
         (void)memset(&fresh, 0, sizeof(fresh));
         assert_status(adcs_resync_time(&fresh), ADCS_ERR_NOT_INIT);
     }
+    assert_true(before.gyro_prev_ok);
     assert_status(adcs_resync_time(&a), ADCS_OK);
     assert_false(a.estimate_ok);
+    assert_false(a.have_time);
+    assert_false(a.gyro_prev_ok); /* nothing of the old time base in the next step's gyro integration */
     assert_int_equal(a.counters.estimator_resets, before.counters.estimator_resets + 1U);
     assert_memory_equal(&a.biaskf, &before.biaskf, sizeof(a.biaskf));
     assert_memory_equal(&a.com, &before.com, sizeof(a.com));
