@@ -10,7 +10,8 @@ REGISTRY (test/doc_figures.txt) has one figure per line, fields separated by ' |
 DOC is a file of the repository; TEXT a piece of it with {} where the figure stands; COMMAND a command
 line run from the repository's root with `$BUILD` for the build directory and `$OUT` for a fresh
 directory (each distinct command runs once); KEY the summary line the figure is read from ("key" for its
-first value, "key.N" for its N-th, from 0); FORMAT the Python format the doc prints it with ("{:.2f}",
+first value, "key.N" for its N-th, from 0), or "re:REGEX", a regular expression whose one group is the
+figure in the command's output (a test program's measured line); FORMAT the Python format the doc prints it with ("{:.2f}",
 "{:,.0f}", "{:.4f}"). A line marked `campaign` is a long Monte Carlo: it is checked only with --all
 (`make figures`), the others in `make test`.
 
@@ -55,6 +56,7 @@ def run(cmd, build, cache, timings):
         m = re.match(r"^([A-Za-z0-9_.\-]+): (.*)$", l)
         if m and m.group(1) not in values:
             values[m.group(1)] = m.group(2).split()
+    values["\0stdout"] = res.stdout  # for a KEY that is a regular expression
     cache[cmd] = (res.returncode, values, res.stderr.strip().splitlines()[-1:] if res.stderr.strip() else [])
     return cache[cmd]
 
@@ -77,14 +79,20 @@ def main():
         pattern = re.escape(" ".join(e["text"].split())).replace(re.escape("{}"), r"(\S+?)")
         said = re.search(pattern + r"(?=[\s,;:.)°*|]|$)", docs[e["doc"]])
         rc, values, err = run(e["cmd"], build, cache, timings)
-        key, _, idx = e["key"].partition(".")
         where = f"{e['doc']} ({registry}:{e['line']})"
-        if rc != 0 or key not in values or int(idx or 0) >= len(values[key]):
+        if e["key"].startswith("re:"):
+            m = re.search(e["key"][3:], values["\0stdout"], re.M) if rc == 0 else None
+            figure = m.group(1) if m else None
+        else:
+            key, _, idx = e["key"].partition(".")
+            ok = rc == 0 and key in values and int(idx or 0) < len(values[key])
+            figure = values[key][int(idx or 0)] if ok else None
+        if figure is None:
             print(f"doc_figures: {where}: '{e['cmd']}' gave no {e['key']} (exit {rc}) {' '.join(err)}")
             bad += 1
             continue
         # as the docs write an exponent: 1.43e-8, not 1.43e-08
-        measured = re.sub(r"e([+-])0*(\d)", r"e\1\2", e["fmt"].format(float(values[key][int(idx or 0)])))
+        measured = re.sub(r"e([+-])0*(\d)", r"e\1\2", e["fmt"].format(float(figure)))
         checked += 1
         if said is None:
             print(f"doc_figures: {where}: the doc no longer has '{e['text']}'")
