@@ -47,6 +47,9 @@ static void test_table1_reproduced_with_the_papers_ratios(void **state)
      * seen from an estimate of 0 gives -400; the table's z is positive, so +400) */
     run_noise_free(&cfg, adcs_vec3(2000.0, 3000.0, -400.0), err_z400);
     for (i = 0; i < 6; i++) {
+        /* doc/validation.md's Table 1 columns "here" (test/doc_figures.txt reads this line) */
+        print_message("table 1 at %d s: x %.4f y %.4f z(+400) %.4f z(1000) %.4f\n", 10 * (i + 1), err[i].v[0],
+                      err[i].v[1], err_z400[i].v[2], err[i].v[2]);
         assert_close(err[i].v[0], TABLE1_X[i], 0.01 * fabs(TABLE1_X[i]));
         assert_close(err[i].v[1], TABLE1_Y[i], 0.01 * fabs(TABLE1_Y[i]));
         assert_close(err_z400[i].v[2], TABLE1_Z[i], 0.01 * fabs(TABLE1_Z[i]));
