@@ -331,7 +331,7 @@ docs: $(BUILD)/bin/adcs-sim
 docs-check: $(BUILD)/bin/adcs-sim
 	@sh tools/gen_docs.sh $(BUILD) --check
 # the figures the docs quote (test/doc_figures.txt) against the commands that produce them: figures-check
-# (make test) every one but the 1,000-run campaigns', figures all (about half an hour on 2 cores)
+# (make test) every one but the 1,000-run campaigns', figures all (about 20 minutes on 2 cores)
 figures-check: $(BUILD)/bin/adcs-sim $(BUILD)/bin/adcs-pil $(BUILD)/m7/pil.elf
 	@$(PYTHON) tools/doc_figures.py $(BUILD) test/doc_figures.txt
 figures: $(BUILD)/bin/adcs-sim $(BUILD)/bin/adcs-pil $(BUILD)/m7/pil.elf
