@@ -56,8 +56,7 @@ def run(cmd, build, cache, timings):
         m = re.match(r"^([A-Za-z0-9_.\-]+): (.*)$", l)
         if m and m.group(1) not in values:
             values[m.group(1)] = m.group(2).split()
-    values["\0stdout"] = res.stdout  # for a KEY that is a regular expression
-    cache[cmd] = (res.returncode, values, res.stderr.strip().splitlines()[-1:] if res.stderr.strip() else [])
+    cache[cmd] = (res.returncode, values, res.stdout, res.stderr.strip().splitlines()[-1:] if res.stderr.strip() else [])
     return cache[cmd]
 
 
@@ -78,10 +77,10 @@ def main():
         # the doc's text (its lines joined, runs of blanks as one) with any figure where {} stands
         pattern = re.escape(" ".join(e["text"].split())).replace(re.escape("{}"), r"(\S+?)")
         said = re.search(pattern + r"(?=[\s,;:.)°*|]|$)", docs[e["doc"]])
-        rc, values, err = run(e["cmd"], build, cache, timings)
+        rc, values, stdout, err = run(e["cmd"], build, cache, timings)
         where = f"{e['doc']} ({registry}:{e['line']})"
         if e["key"].startswith("re:"):
-            m = re.search(e["key"][3:], values["\0stdout"], re.M) if rc == 0 else None
+            m = re.search(e["key"][3:], stdout, re.M) if rc == 0 else None
             figure = m.group(1) if m else None
         else:
             key, _, idx = e["key"].partition(".")

@@ -564,7 +564,6 @@ int main(int argc, char **argv)
         adcs_ground_cmd_t msg;
         ack_wait_t w;
         watch_t tel;
-        struct timespec ts;
         int rc = 3;
 
         if ((build_command(argc - i, &argv[i], &c) != 0) || (load_key(key_path, key) != 0)) {
@@ -594,11 +593,7 @@ int main(int argc, char **argv)
             lcm_destroy(lcm);
             return 3;
         }
-        (void)clock_gettime(CLOCK_REALTIME, &ts);
-        w.seq = ((int64_t)ts.tv_sec * 1000000) + (ts.tv_nsec / 1000);
-        if ((tel.last_seq >= w.seq) && (tel.last_seq < INT64_MAX)) {
-            w.seq = tel.last_seq + 1; /* one passed before is newer than this clock: above it */
-        }
+        w.seq = sim_link_command_seq(tel.last_seq);
         w.seq = (seq_d >= 1.0) ? (int64_t)seq_d : w.seq;
         w.session = tel.session;
         c.id = (id_d >= 0.0) ? (uint32_t)id_d : (uint32_t)(w.seq & 0x7FFFFFFF);

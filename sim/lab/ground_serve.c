@@ -222,7 +222,6 @@ static void on_ack(const lcm_recv_buf_t *rbuf, const char *channel, void *user)
 static void send_pending(srv_t *s)
 {
     adcs_ground_cmd_t msg;
-    struct timespec ts;
 
     if (!s->have_tel || (s->session == 0)) {
         (void)snprintf(s->cmd_result, sizeof(s->cmd_result), "no-ack");
@@ -231,11 +230,7 @@ static void send_pending(srv_t *s)
         s->cmd_state = CMD_DONE;
         return;
     }
-    (void)clock_gettime(CLOCK_REALTIME, &ts);
-    s->cmd_seq = ((int64_t)ts.tv_sec * 1000000) + (ts.tv_nsec / 1000);
-    if ((s->last_seq >= s->cmd_seq) && (s->last_seq < INT64_MAX)) {
-        s->cmd_seq = s->last_seq + 1;
-    }
+    s->cmd_seq = sim_link_command_seq(s->last_seq);
     s->cmd_session = s->session;
     s->cmd.id = (uint32_t)(s->cmd_seq & 0x7FFFFFFF);
     sim_lcm_from_command(&s->cmd, s->cmd_seq, &msg);

@@ -12,6 +12,7 @@
 #include <stdio.h>
 #include <string.h>
 #include <sys/stat.h>
+#include <time.h>
 #include <unistd.h>
 
 /* the largest encoding of a tagged message: adcs_ground_cmd_t (fixed size), adcs_cmd_ack_t with a
@@ -185,6 +186,19 @@ int sim_link_random_hex(char *out, size_t n)
     out[2U * ((n - 1U) / 2U)] = '\0';
     sodium_memzero(r, sizeof(r));
     return 0;
+}
+
+int64_t sim_link_command_seq(int64_t last_seq)
+{
+    struct timespec ts;
+    int64_t seq;
+
+    (void)clock_gettime(CLOCK_REALTIME, &ts);
+    seq = ((int64_t)ts.tv_sec * 1000000) + (ts.tv_nsec / 1000);
+    if ((last_seq >= seq) && (last_seq < INT64_MAX)) {
+        seq = last_seq + 1; /* one passed before is newer than this clock: above it */
+    }
+    return seq;
 }
 
 int64_t sim_link_new_session(void)

@@ -95,6 +95,10 @@ int sim_link_key_load(const char *path, uint8_t key[SIM_LINK_KEY_BYTES], char *e
 /** Write a new random key to path (mode 0600; an existing file is not overwritten). @return 0, or -1 */
 int sim_link_key_generate(const char *path, char *err, size_t err_len);
 
+/** A ground command's sequence number: microseconds since 1970, or one above last_seq (the last one the OBC
+ *  passed in the run, from its telemetry) when that is greater; the OBC refuses one not above its last. */
+int64_t sim_link_command_seq(int64_t last_seq);
+
 /** Random hex digits from the kernel's generator: (n - 1) / 2 bytes' worth, NUL-terminated, into out
  *  (n bytes, 3..65): adcs-ground serve's per-run access token. @return 0, or -1 */
 int sim_link_random_hex(char *out, size_t n);

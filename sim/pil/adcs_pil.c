@@ -131,27 +131,30 @@ static int start_qemu(pil_link_t *l, const char *qemu, const char *image)
     return 0;
 }
 
-static int open_serial(pil_link_t *l, const char *device, const char *baud_s)
+/** The termios speed of a --baud word: 0, or -1 when it is not one of the speeds --help lists. */
+static int baud_speed(const char *baud_s, speed_t *speed)
 {
     static const struct {
         const char *name;
         speed_t speed;
     } bauds[] = {{"9600", B9600},     {"19200", B19200},   {"38400", B38400},   {"57600", B57600},
                  {"115200", B115200}, {"230400", B230400}, {"460800", B460800}, {"921600", B921600}};
-    struct termios t;
-    speed_t speed = B0;
     size_t i;
-    int fd;
 
     for (i = 0U; i < (sizeof(bauds) / sizeof(bauds[0])); i++) {
         if (strcmp(baud_s, bauds[i].name) == 0) {
-            speed = bauds[i].speed;
+            *speed = bauds[i].speed;
+            return 0;
         }
     }
-    if (speed == B0) {
-        errno = EINVAL;
-        return -2;
-    }
+    return -1;
+}
+
+static int open_serial(pil_link_t *l, const char *device, speed_t speed)
+{
+    struct termios t;
+    int fd;
+
     fd = open(device, O_RDWR | O_NOCTTY);
     if (fd < 0) {
         return -1;
@@ -511,14 +514,14 @@ static int fly(pil_link_t *l, const sim_scenario_t *sc, FILE *csv, sim_summary_t
 static void print_pil(FILE *f, const double *instr, long n, uint32_t image_dropped, uint32_t host_dropped,
                       const double *trace, const double *ref, const double *ulp, long n_ref)
 {
-    static double sorted[1];
-    double *s = (n > 0) ? malloc((size_t)n * sizeof(double)) : sorted;
+    double *s = (n > 0) ? malloc((size_t)n * sizeof(double)) : NULL;
 
-    if ((s != NULL) && (n > 0)) {
+    if (s != NULL) {
         (void)memcpy(s, instr, (size_t)n * sizeof(double));
         qsort(s, (size_t)n, sizeof(double), cmp_double);
         (void)fprintf(f, "pil_steps: %ld\n", n);
         (void)fprintf(f, "pil_m7_instructions_per_step_median_max: %.0f %.0f\n", s[(size_t)n / 2U], s[(size_t)n - 1U]);
+        free(s);
     }
     (void)fprintf(f, "pil_frames_dropped_image_host: %u %u\n", (unsigned)image_dropped, (unsigned)host_dropped);
     (void)fprintf(f, "pil_payload_bytes_config_input_output: %u %u %u\n", (unsigned)pil_wire_size(&PIL_FIELDS_CONFIG),
@@ -530,9 +533,6 @@ static void print_pil(FILE *f, const double *instr, long n, uint32_t image_dropp
             compare(f, "pil_vs_in_process", trace, ref, n);
             compare(f, "in_process_vs_one_ulp", ulp, ref, n);
         }
-    }
-    if (s != sorted) {
-        free(s);
     }
 }
 
@@ -548,6 +548,7 @@ int main(int argc, char **argv)
     const char *timeout_s = NULL;
     const char *serial = NULL;
     const char *baud = "115200";
+    speed_t speed = B115200;
     bool no_csv = false;
     bool compare_run = false;
     char err[640];
@@ -587,9 +588,7 @@ int main(int argc, char **argv)
             return 2;
         }
     }
-    if ((strcmp(baud, "9600") != 0) && (strcmp(baud, "19200") != 0) && (strcmp(baud, "38400") != 0) &&
-        (strcmp(baud, "57600") != 0) && (strcmp(baud, "115200") != 0) && (strcmp(baud, "230400") != 0) &&
-        (strcmp(baud, "460800") != 0) && (strcmp(baud, "921600") != 0)) {
+    if (baud_speed(baud, &speed) != 0) {
         (void)fprintf(stderr, "adcs-pil: --baud %s: not one of the speeds --help lists\n", baud);
         return 2;
     }
@@ -637,8 +636,7 @@ int main(int argc, char **argv)
     }
     (void)signal(SIGPIPE, SIG_IGN); /* a QEMU that ended is a failed write, reported */
     if (serial != NULL) {
-        int o = open_serial(&link, serial, baud);
-        if (o != 0) {
+        if (open_serial(&link, serial, speed) != 0) {
             (void)fprintf(stderr, "adcs-pil: %s: %s\n", serial, strerror(errno));
             return 1;
         }
@@ -670,21 +668,32 @@ int main(int argc, char **argv)
         rc = 1;
     }
     if (rc == 0) {
-        sim_summary_print(stdout, &sc, &sum);
-        print_pil(stdout, instr, n_steps, image_dropped, link.rx.dropped, trace, ref.trace, ulp.trace, ref.n);
-        (void)snprintf(path, sizeof(path), "%s/%s.summary", out_dir, sc.name);
-        f = fopen(path, "w");
-        if (f == NULL) {
-            (void)fprintf(stderr, "adcs-pil: cannot write %s: %s\n", path, strerror(errno));
+        /* the image's figures computed once (the comparisons are whole passes over the traces), printed twice */
+        char *pil_text = NULL;
+        size_t pil_len = 0U;
+        FILE *m = open_memstream(&pil_text, &pil_len);
+        if (m == NULL) {
+            (void)fprintf(stderr, "adcs-pil: out of memory\n");
             rc = 1;
-        }
-        if (f != NULL) {
-            sim_summary_print(f, &sc, &sum);
-            print_pil(f, instr, n_steps, image_dropped, link.rx.dropped, trace, ref.trace, ulp.trace, ref.n);
-            if (fclose(f) != 0) {
-                (void)fprintf(stderr, "adcs-pil: write failed: %s: %s\n", path, strerror(errno));
+        } else {
+            print_pil(m, instr, n_steps, image_dropped, link.rx.dropped, trace, ref.trace, ulp.trace, ref.n);
+            (void)fclose(m);
+            sim_summary_print(stdout, &sc, &sum);
+            (void)fputs(pil_text, stdout);
+            (void)snprintf(path, sizeof(path), "%s/%s.summary", out_dir, sc.name);
+            f = fopen(path, "w");
+            if (f == NULL) {
+                (void)fprintf(stderr, "adcs-pil: cannot write %s: %s\n", path, strerror(errno));
                 rc = 1;
+            } else {
+                sim_summary_print(f, &sc, &sum);
+                (void)fputs(pil_text, f);
+                if (fclose(f) != 0) {
+                    (void)fprintf(stderr, "adcs-pil: write failed: %s: %s\n", path, strerror(errno));
+                    rc = 1;
+                }
             }
+            free(pil_text);
         }
     }
     free(instr);

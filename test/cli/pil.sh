@@ -109,5 +109,7 @@ if [ $rc -eq 1 ] && grep -q 'did not say HELLO' "$tmp/err"; then ok image-withou
 $pil --scenario maneuver --duration 1 --qemu "$tmp/no-qemu" --out "$tmp/x" > /dev/null 2> "$tmp/err"
 rc=$?
 if [ $rc -eq 1 ] && grep -q 'cannot run .*no-qemu' "$tmp/err"; then ok missing-emulator; else bad missing-emulator "exit $rc: $(cat "$tmp/err")"; fi
-if $pil --help | grep -q -- '--compare' && $pil --bogus > /dev/null 2>&1; [ $? -eq 2 ]; then ok help-and-bad-option; else
-    bad help-and-bad-option "no --compare in --help, or a bad option not refused with 2"; fi
+$pil --bogus > /dev/null 2>&1
+rc=$?
+if $pil --help | grep -q -- '--compare' && [ $rc -eq 2 ]; then ok help-and-bad-option; else
+    bad help-and-bad-option "no --compare in --help, or --bogus not refused with 2 (exit $rc)"; fi
