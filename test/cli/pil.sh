@@ -22,7 +22,7 @@ bad() { echo "FAIL  pil $1: $2"; }
 image=$build/m7/pil.elf
 pil="$build/bin/adcs-pil --image $image"
 
-if make -s BUILD="$build" "$build/bin/adcs-pil" "$image" > "$tmp/make.log" 2>&1; then ok built; else
+if make -s BUILD="$build" "$build/bin/adcs-pil" "$image" "$build/m7/selfcheck.elf" > "$tmp/make.log" 2>&1; then ok built; else
     bad built "$(tail -n 5 "$tmp/make.log")"; exit 0; fi
 
 field() { sed -n "s/^$2: \([^ ]*\).*/\1/p" "$1"; }
