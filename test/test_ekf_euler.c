@@ -123,6 +123,28 @@ static void test_gravity_torque_pendulum(void **state)
     assert_close(xdot[4], 0.0, 1e-18);
 }
 
+static void test_model_torque_and_wheel_momentum(void **state)
+{
+    /* level, the CoM on the vertical (no gravity torque), spinning about z at 0.1 rad/s with 0.01 N m s of
+     * wheel momentum on x: J w_dot = tau - w x (J w + h_w), and w x (J w + h_w) = (0, 0.1 h_x, 0) */
+    adcs_ekf_euler_t f;
+    adcs_ekf_euler_config_t cfg = adcs_ekf_euler_config_default;
+    const double x[6] = {0.0, 0.0, 0.0, 0.0, 0.0, 0.1};
+    double xdot[6];
+    (void)state;
+    cfg.J_B_kgm2 = adcs_mat3_scale(adcs_mat3_identity(), 0.7);
+    cfg.J_B_kgm2.m[1][1] = 0.8;
+    cfg.J_B_kgm2.m[2][2] = 1.2;
+    cfg.r_cm_B_m = adcs_vec3(0.0, 0.0, 1e-4);
+    assert_status(adcs_ekf_euler_init(&f, &cfg), ADCS_OK);
+    assert_status(adcs_ekf_euler_model(&f, x, adcs_vec3(1e-3, 2e-3, 3e-3), adcs_vec3(0.01, 0.0, 0.0), xdot, NULL),
+                  ADCS_OK);
+    assert_close(xdot[2], 0.1, 1e-15); /* yaw rate at level */
+    assert_close(xdot[3], 1e-3 / 0.7, 1e-15);
+    assert_close(xdot[4], (2e-3 - (0.1 * 0.01)) / 0.8, 1e-15);
+    assert_close(xdot[5], 3e-3 / 1.2, 1e-15);
+}
+
 static void test_propagation_matches_quaternion_kinematics(void **state)
 {
     /* torque-free about a principal axis of a diagonal inertia: the rate is
@@ -361,6 +383,7 @@ int main(void)
         cmocka_unit_test(test_jacobian_matches_finite_differences),
         cmocka_unit_test(test_euler_rate_matrix),
         cmocka_unit_test(test_gravity_torque_pendulum),
+        cmocka_unit_test(test_model_torque_and_wheel_momentum),
         cmocka_unit_test(test_propagation_matches_quaternion_kinematics),
         cmocka_unit_test(test_start_update_and_statuses),
     };

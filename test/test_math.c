@@ -31,6 +31,8 @@ static void test_adcs_isfinite(void **state)
     assert_true(adcs_array_isfinite(NULL, 0U));
     assert_true(adcs_vec3_isfinite(adcs_vec3(1.0, 2.0, 3.0)));
     assert_false(adcs_vec3_isfinite(adcs_vec3(1.0, INFINITY, 3.0)));
+    assert_false(adcs_vec3_isfinite(adcs_vec3(NAN, 2.0, 3.0)));
+    assert_false(adcs_vec3_isfinite(adcs_vec3(1.0, 2.0, -INFINITY)));
     assert_true(adcs_mat3_isfinite(adcs_mat3_identity()));
 }
 

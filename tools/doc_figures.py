@@ -61,6 +61,9 @@ def run(cmd, build, cache, timings):
 
 
 def main():
+    if len(sys.argv) < 3 or sys.argv[1] in ("-h", "--help"):
+        print(__doc__.strip())
+        return 0 if sys.argv[1:2] in (["-h"], ["--help"]) else 2
     build, registry = sys.argv[1], sys.argv[2]
     everything = "--all" in sys.argv[3:]
     entries = read_registry(registry)

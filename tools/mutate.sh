@@ -3,7 +3,8 @@
 # names rebuilt (under BUILD/mutate), those tests run (each within 600 s); a mutant is killed when one of
 # them fails. The source is restored after each, and on any exit. Prints a line per mutant and
 #   mutants: N run, K killed, S survived, E equivalent (not run), X stale
-# and exits 1 when one survived, is stale or does not compile.
+# and exits 1 when one survived, is stale or does not compile, or (the project's list) when a public function
+# of src/ has no mutant in it.
 # Usage: tools/mutate.sh BUILD_DIR [fast|full [LIST]]   (fast: the SET "fast" only; full, the default: all;
 #        LIST another list of the same form, default test/mutants/mutants.txt)
 set -u
@@ -25,6 +26,14 @@ survived=0
 equivalent=0
 stale=0
 broken=0
+
+# every public function has a mutant in the project's list (tools/mutant_coverage.py): a new one needs its own
+if [ "$list" = test/mutants/mutants.txt ]; then
+    if ! python3 tools/mutant_coverage.py "$list" > "$backup/.coverage"; then
+        sed 's/^no mutant/mutate: no mutant/' "$backup/.coverage"; exit 1
+    fi
+    head -n 1 "$backup/.coverage"
+fi
 
 # the unmutated tree first: its tests must pass, or nothing below means anything
 tests_all=$(grep -v '^#' "$list" | awk -F' [|] ' 'NF >= 6 && $5 !~ /^equivalent/ { print $5 }' | tr ' ' '\n' | sort -u)
@@ -52,7 +61,7 @@ while IFS= read -r line; do
     if ! printf '%s' "$line" | python3 -c '
 import sys
 f = sys.stdin.read().split(" | ")
-path, orig, repl = f[1], f[2], f[3]
+path, orig, repl = f[1], f[2].replace("\\n", "\n"), f[3].replace("\\n", "\n")
 s = open(path).read()
 if s.count(orig) != 1:
     sys.exit(1)
