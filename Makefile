@@ -233,6 +233,8 @@ cross: $(CROSS_OUT)
 
 FUZZ_CC      ?= clang-14
 FUZZ_SECONDS ?= 60
+# the doc whose fuzzing table a run without a finding rewrites with its counts (empty: none; the gate's)
+FUZZ_DOC     ?= doc/reliability.md
 FUZZERS      := $(patsubst test/fuzz/%.c,%,$(sort $(wildcard test/fuzz/fuzz_*.c)))
 FUZZ_FLAGS   := -std=c99 -g -O1 -ffp-contract=off -fsanitize=fuzzer,address,undefined -fno-sanitize-recover=all
 # the configuration harness writes raw bytes over the struct, bools included: a bool that is
@@ -270,7 +272,7 @@ soak: $(BUILD)/test/test_sim_soak
 .PHONY: fuzz
 # every harness for FUZZ_SECONDS each; non-zero on any finding
 fuzz: $(FUZZERS:%=$(BUILD)/fuzz/%)
-	@tools/fuzz.sh $(BUILD) $(FUZZ_SECONDS)
+	@tools/fuzz.sh $(BUILD) $(FUZZ_SECONDS) $(FUZZ_DOC)
 
 # ---- install, API reference ---------------------------------------------------
 
@@ -457,7 +459,8 @@ help:
 	@echo "                 command, the 1,000-run campaigns included; make figures-check: the rest"
 	@echo "make docs        rewrite the docs' generated parts (doc/scenarios.md's keys); make docs-check: stale?"
 	@echo "make soak        the soak test for 24 simulated hours (make test runs one hour)"
-	@echo "make fuzz        each libFuzzer harness (test/fuzz) for FUZZ_SECONDS (60); fails on a finding"
+	@echo "make fuzz        each libFuzzer harness (test/fuzz) for FUZZ_SECONDS (60); fails on a finding,"
+	@echo "                 else writes the counts into doc/reliability.md's table (FUZZ_DOC=: not)"
 	@echo "make clean       remove build/ and out/"
 
 -include $(shell find $(BUILD) -name '*.d' 2>/dev/null)

@@ -37,7 +37,7 @@ below() { # "P% ..." FLOOR: whether P < FLOOR
 }
 # doc/reliability.md names every line with an untaken branch, and no other
 if ! python3 tools/coverage_doc.py "$build"; then
-    echo "FAIL  coverage: doc/reliability.md's list of the untaken branches is not this revision's"
+    echo "FAIL  coverage: doc/reliability.md's list of the untaken branches, or the coverage it or the README quotes, is not this revision's"
     status=1
 fi
 if below "$lines" "$LINE_FLOOR" || below "$branches" "$BRANCH_FLOOR"; then

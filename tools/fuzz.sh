@@ -4,11 +4,16 @@
 # committed corpus (test/fuzz/corpus/NAME, read only) into a working corpus under BUILD/fuzz.
 # Prints "pass  fuzz NAME: N runs" or "FAIL  fuzz NAME: ..." and exits 1 on any finding;
 # a finding's input is kept as BUILD/fuzz/artifacts/NAME-crash-*: add it to the regressions.
-# Usage: tools/fuzz.sh BUILD_DIR SECONDS
+# With DOC (make fuzz: doc/reliability.md), a run without a finding writes each harness's count into
+# DOC's fuzzing table (tools/fuzz_table.py): the counts vary with the machine and with what a call costs.
+# Usage: tools/fuzz.sh BUILD_DIR SECONDS [DOC]
 set -u
 build=$1
 seconds=$2
+doc=${3:-}
 status=0
+counts=$(mktemp)
+trap 'rm -f "$counts"' EXIT
 mkdir -p "$build/fuzz/artifacts"
 for bin in "$build"/fuzz/fuzz_*; do
     [ -x "$bin" ] || continue
@@ -27,10 +32,14 @@ for bin in "$build"/fuzz/fuzz_*; do
         -artifact_prefix="$build/fuzz/artifacts/$name-" "$work" "test/fuzz/corpus/$name" > "$log" 2>&1; then
         runs=$(sed -n 's/^stat::number_of_executed_units: *//p' "$log")
         echo "pass  fuzz $name: ${runs:-?} runs in ${seconds} s, no finding"
+        echo "$name ${runs:-0}" >> "$counts"
     else
         echo "FAIL  fuzz $name: finding (see $log and $build/fuzz/artifacts/)"
         grep -m 5 -E 'ERROR|SUMMARY|runtime error|deadly signal' "$log" | sed 's/^/      /'
         status=1
     fi
 done
+if [ $status -eq 0 ] && [ -n "$doc" ]; then
+    python3 tools/fuzz_table.py "$doc" "$seconds" "$counts" || status=1
+fi
 exit $status

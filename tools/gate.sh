@@ -137,7 +137,7 @@ check coverage "$MAKE" -s -j"$JOBS" coverage
 grep '^coverage ' "$LOG/coverage.log" | sed 's/^/      /'
 
 # the libFuzzer harnesses, briefly (make fuzz runs them for longer)
-counted fuzz "^pass  fuzz " "^FAIL  fuzz " "$MAKE" -s fuzz FUZZ_SECONDS=6
+counted fuzz "^pass  fuzz " "^FAIL  fuzz " "$MAKE" -s fuzz FUZZ_SECONDS=6 FUZZ_DOC=
 
 stage "static analysis (cppcheck MISRA C:2012, clang-tidy-14, the API reference with doxygen, the links)"
 check cppcheck-misra "$MAKE" -s cppcheck

@@ -102,5 +102,7 @@ run cmp-lockstep-equals-make-sim 'cmp out/hil/maneuver.csv out/maneuver.csv'
 run log-to-csv 'build/bin/adcs-log2csv --key lab.key out/hil/run.lcmlog out/hil/from_log.csv'
 run one-run-by-hand 'build/bin/adcs-sim --scenario sim/scenarios/maneuver.scn --out out --seed 3'
 cmd=$(line 'build/bin/adcs-env igrf')
-if out=$(sh -c "$cmd" 2>&1) && [ "$(echo "$out" | head -n 1)" = "$(line 'year,lat_deg,lon_deg,alt_km,x_nT,y_nT,z_nT')" ]; then
+# the README shows the output whole: the header and the field at the site, every digit
+shown=$(sed -n '/^    year,lat_deg,lon_deg,alt_km,x_nT,y_nT,z_nT$/{s/^    //;p;n;s/^    //;p;}' "$readme")
+if out=$(sh -c "$cmd" 2>&1) && [ -n "$shown" ] && [ "$out" = "$shown" ]; then
     ok adcs-env-example; else bad adcs-env-example "$cmd: $out"; fi
