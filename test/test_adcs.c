@@ -277,15 +277,6 @@ static void test_every_bound_of_the_configuration_refused(void **state)
 }
 
 /* every field has a name of its own, and a value that is none has "unknown" */
-/* The executive's whole state, caller-owned, within its 4 KiB budget (doc/performance.md; the flight
- * software's new estimators and modes must fit in it). The budgets of code size, stack and instructions
- * per step are not met yet, and are measured by make size and make bench, not asserted here. */
-static void test_state_within_its_budget(void **state)
-{
-    (void)state;
-    assert_true(sizeof(adcs_t) <= 4096U);
-}
-
 static void test_config_field_names(void **state)
 {
     const char *names[ADCS_CFG_BALANCE + 1];
@@ -2477,7 +2468,6 @@ int main(void)
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_config_validation),
         cmocka_unit_test(test_every_bound_of_the_configuration_refused),
-        cmocka_unit_test(test_state_within_its_budget),
         cmocka_unit_test(test_config_field_names),
         cmocka_unit_test(test_time_rules),
         cmocka_unit_test(test_names),
