@@ -184,6 +184,31 @@ static void axpy6(const double *x, double s, const double *k, double *out)
     }
 }
 
+/**
+ * C = A B (b_transposed false) or A B^T (true), 6 x 6, into c, which may alias a or b: each element
+ * summed over k in order from 0.0, adcs_matn_mul()'s and adcs_matn_mul_bt()'s arithmetic without their
+ * checks (the prediction checks its result once).
+ */
+static void mul6(const double *a, const double *b, bool b_transposed, double *c)
+{
+    double tmp[NX2];
+
+    /* element (k, j) of the right factor at b[k * sk + j * sj] */
+    const size_t sk = b_transposed ? 1U : NX;
+    const size_t sj = b_transposed ? NX : 1U;
+
+    for (size_t i = 0U; i < NX; i++) {
+        for (size_t j = 0U; j < NX; j++) {
+            double s = 0.0;
+            for (size_t k = 0U; k < NX; k++) {
+                s += a[(i * NX) + k] * b[(k * sk) + (j * sj)];
+            }
+            tmp[(i * NX) + j] = s;
+        }
+    }
+    (void)memcpy(c, tmp, sizeof(tmp));
+}
+
 /** One RK4 substep of length h from x into x_next, and its transition I + F h + (F h)^2 / 2. */
 static adcs_status_t rk4_step(const adcs_ekf_euler_t *self, const double *x, adcs_vec3_t torque,
                               adcs_vec3_t h_w, double h, double *x_next, double *phi)
@@ -215,9 +240,7 @@ static adcs_status_t rk4_step(const adcs_ekf_euler_t *self, const double *x, adc
         for (size_t i = 0U; i < NX2; i++) {
             fh[i] *= h;
         }
-        st = adcs_matn_mul(fh, fh, NX, NX, NX, phi); /* (F h)^2 */
-    }
-    if (st == ADCS_OK) {
+        mul6(fh, fh, false, phi); /* (F h)^2 */
         for (size_t i = 0U; i < NX2; i++) {
             phi[i] = fh[i] + (0.5 * phi[i]);
         }
@@ -245,20 +268,16 @@ static adcs_status_t propagate(const adcs_ekf_euler_t *self, adcs_vec3_t torque,
     for (uint32_t k = 0U; (k < self->config.substeps) && (st == ADCS_OK); k++) {
         st = rk4_step(self, x_out, torque, h_w, h, x_out, step);
         if (st == ADCS_OK) {
-            st = adcs_matn_mul(step, phi, NX, NX, NX, phi);
+            mul6(step, phi, false, phi);
         }
     }
     if (st == ADCS_OK) {
-        st = adcs_matn_mul(phi, self->P, NX, NX, NX, p_out);
-    }
-    if (st == ADCS_OK) {
-        st = adcs_matn_mul_bt(p_out, phi, NX, NX, NX, p_out); /* Phi P Phi^T */
-    }
-    if (st == ADCS_OK) {
+        mul6(phi, self->P, false, p_out);
+        mul6(p_out, phi, true, p_out); /* Phi P Phi^T */
         for (size_t i = 0U; i < NX; i++) {
             p_out[(i * NX) + i] += self->config.q_per_s * dt_s;
         }
-        st = adcs_matn_symmetrise(p_out, NX);
+        st = adcs_matn_symmetrise(p_out, NX); /* refuses a P that is no longer finite */
     }
     if ((st == ADCS_OK) && !adcs_array_isfinite(x_out, NX)) {
         st = ADCS_ERR_NANINF; /* GCOVR_EXCL_LINE defensive: the state overflows only for inputs near 1e308,

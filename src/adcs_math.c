@@ -533,35 +533,81 @@ adcs_status_t adcs_matn_spd_inverse(const double *a, size_t n, double *ainv)
     return st;
 }
 
+/*
+ * The Kalman kernels' products, without the generic functions' checks and copies (the caller has
+ * checked the arguments, and checks the result once): each element summed over k in order from 0.0,
+ * the generic adcs_matn_mul()'s and adcs_matn_mul_bt()'s arithmetic, so the results are theirs bit for bit.
+ */
+
+/** C = A B into c (n x p; A n x m, B m x p). */
+static void mul_into(const double *a, const double *b, size_t n, size_t m, size_t p, double *c)
+{
+    for (size_t i = 0U; i < n; i++) {
+        for (size_t j = 0U; j < p; j++) {
+            double s = 0.0;
+            for (size_t k = 0U; k < m; k++) {
+                s += a[(i * m) + k] * b[(k * p) + j];
+            }
+            c[(i * p) + j] = s;
+        }
+    }
+}
+
+/** C = A B^T into c (n x p; A n x m, B p x m). */
+static void mul_bt_into(const double *a, const double *b, size_t n, size_t m, size_t p, double *c)
+{
+    for (size_t i = 0U; i < n; i++) {
+        for (size_t j = 0U; j < p; j++) {
+            double s = 0.0;
+            for (size_t k = 0U; k < m; k++) {
+                s += a[(i * m) + k] * b[(j * m) + k];
+            }
+            c[(i * p) + j] = s;
+        }
+    }
+}
+
 adcs_status_t adcs_matn_kalman_gain(const double *p, const double *h, const double *r, size_t n,
                                     size_t m, double *k, double *l_s)
 {
     /* zero-initialised for the analyser, which cannot follow the dimensions */
-    double ph_t[MATN_CAP] = {0}; /* P H^T, n x m */
+    double ph_t[MATN_CAP] = {0}; /* P H^T, n x m; then K, n x m */
     double s[MATN_CAP] = {0};    /* H P H^T + R, m x m */
-    double l[MATN_CAP] = {0};
-    adcs_status_t st = ((k == NULL) || (r == NULL)) ? ADCS_ERR_NULL
-                                                    : adcs_matn_mul_bt(p, h, n, n, m, ph_t);
+    double l[MATN_CAP] = {0};    /* its Cholesky factor */
+    adcs_status_t st = ((k == NULL) || (r == NULL)) ? ADCS_ERR_NULL : check_args(p, h, k, n, n, m, n * n, m * n);
 
-    if (st == ADCS_OK) {
-        st = adcs_matn_mul(h, ph_t, m, n, m, s);
+    if ((st == ADCS_OK) && !adcs_array_isfinite(r, m * m)) {
+        st = ADCS_ERR_NANINF;
     }
     if (st == ADCS_OK) {
-        st = adcs_matn_add_scaled(s, r, 1.0, m, m, s);
-    }
-    if (st == ADCS_OK) {
-        st = adcs_matn_cholesky(s, m, l);
-    }
-    if (st == ADCS_OK) {
-        double k_t[MATN_CAP] = {0};
-        /* K^T = S^-1 H P, with H P = (P H^T)^T since P is symmetric */
-        st = adcs_matn_transpose(ph_t, n, m, k_t);
-        if (st == ADCS_OK) {
-            st = adcs_matn_cholesky_solve(l, k_t, m, n, k_t);
+        mul_bt_into(p, h, n, n, m, ph_t);
+        mul_into(h, ph_t, m, n, m, s);
+        for (size_t i = 0U; i < (m * m); i++) {
+            s[i] = s[i] + r[i];
         }
-        if (st == ADCS_OK) {
-            st = adcs_matn_transpose(k_t, m, n, k);
+        st = adcs_array_isfinite(s, m * m) ? cholesky_into(s, m, l) : ADCS_ERR_NANINF;
+    }
+    if (st == ADCS_OK) {
+        /* each row of K solves S K^T = H P = (P H^T)^T (P symmetric), in place in P H^T's row */
+        for (size_t c = 0U; c < n; c++) {
+            double *x = &ph_t[c * m];
+            for (size_t i = 0U; i < m; i++) { /* L y = b */
+                double v = x[i];
+                for (size_t j = 0U; j < i; j++) {
+                    v -= l[(i * m) + j] * x[j];
+                }
+                x[i] = v / l[(i * m) + i];
+            }
+            for (size_t i = m; i > 0U; i--) { /* L^T x = y */
+                size_t q = i - 1U;
+                double v = x[q];
+                for (size_t j = q + 1U; j < m; j++) {
+                    v -= l[(j * m) + q] * x[j];
+                }
+                x[q] = v / l[(q * m) + q];
+            }
         }
+        st = commit(ph_t, n * m, k);
     }
     if ((st == ADCS_OK) && (l_s != NULL)) {
         (void)memcpy(l_s, l, m * m * sizeof(double));
@@ -572,37 +618,35 @@ adcs_status_t adcs_matn_kalman_gain(const double *p, const double *h, const doub
 adcs_status_t adcs_matn_joseph(const double *p, const double *k, const double *h, const double *r,
                                size_t n, size_t m, double *p_out)
 {
-    double ikh[MATN_CAP] = {0}; /* zero-initialised for the analyser */
-    double tmp[MATN_CAP] = {0};
-    double out[MATN_CAP] = {0};
-    adcs_status_t st = (p_out == NULL) ? ADCS_ERR_NULL : adcs_matn_mul(k, h, n, m, n, ikh);
+    double ikh[MATN_CAP] = {0}; /* I - K H, then K R K^T, then the result; zero-initialised for the analyser */
+    double tmp[MATN_CAP] = {0}; /* (I - K H) P, then K R */
+    double out[MATN_CAP] = {0}; /* (I - K H) P (I - K H)^T + K R K^T */
+    adcs_status_t st = ((p == NULL) || (r == NULL)) ? ADCS_ERR_NULL : check_args(k, h, p_out, n, m, n, n * m, m * n);
 
+    if ((st == ADCS_OK) && (!adcs_array_isfinite(p, n * n) || !adcs_array_isfinite(r, m * m))) {
+        st = ADCS_ERR_NANINF;
+    }
     if (st == ADCS_OK) {
+        mul_into(k, h, n, m, n, ikh);
         for (size_t i = 0U; i < (n * n); i++) {
             ikh[i] = -ikh[i];
         }
         for (size_t i = 0U; i < n; i++) {
             ikh[(i * n) + i] += 1.0;
         }
-        st = adcs_matn_mul(ikh, p, n, n, n, tmp);
-    }
-    if (st == ADCS_OK) {
-        st = adcs_matn_mul_bt(tmp, ikh, n, n, n, out); /* (I - K H) P (I - K H)^T */
-    }
-    if (st == ADCS_OK) {
-        st = adcs_matn_mul(k, r, n, m, m, tmp);
-    }
-    if (st == ADCS_OK) {
-        st = adcs_matn_mul_bt(tmp, k, n, m, n, ikh); /* K R K^T */
-    }
-    if (st == ADCS_OK) {
-        st = adcs_matn_add_scaled(out, ikh, 1.0, n, n, out);
-    }
-    if (st == ADCS_OK) {
-        st = adcs_matn_symmetrise(out, n);
-    }
-    if (st == ADCS_OK) {
-        (void)memcpy(p_out, out, n * n * sizeof(double));
+        mul_into(ikh, p, n, n, n, tmp);
+        mul_bt_into(tmp, ikh, n, n, n, out); /* (I - K H) P (I - K H)^T */
+        mul_into(k, r, n, m, m, tmp);
+        mul_bt_into(tmp, k, n, m, n, ikh); /* K R K^T */
+        for (size_t i = 0U; i < (n * n); i++) {
+            out[i] = out[i] + ikh[i];
+        }
+        for (size_t i = 0U; i < n; i++) {
+            for (size_t j = 0U; j < n; j++) {
+                ikh[(i * n) + j] = 0.5 * (out[(i * n) + j] + out[(j * n) + i]);
+            }
+        }
+        st = commit(ikh, n * n, p_out);
     }
     return st;
 }

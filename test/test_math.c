@@ -388,6 +388,17 @@ static void test_adcs_matn_kalman_gain_and_joseph(void **state)
         assert_status(adcs_matn_joseph(p2, k2, h2, &r2, 2U, 1U, NULL), ADCS_ERR_NULL);
         assert_status(adcs_matn_joseph(nan_p, k2, h2, &r2, 2U, 1U, sentinel), ADCS_ERR_NANINF);
         assert_status(adcs_matn_joseph(p2, k2, h2, &r2, 10U, 1U, sentinel), ADCS_ERR_RANGE);
+        /* a non-finite R, a missing P or R, and an S that overflows: refused, nothing written */
+        {
+            const double nan_r = NAN;
+            const double big_p[4] = {1e300, 0.0, 0.0, 1e300};
+            const double big_h[2] = {1e10, 0.0};
+            assert_status(adcs_matn_kalman_gain(p2, h2, &nan_r, 2U, 1U, sentinel, NULL), ADCS_ERR_NANINF);
+            assert_status(adcs_matn_kalman_gain(big_p, big_h, &r2, 2U, 1U, sentinel, NULL), ADCS_ERR_NANINF);
+            assert_status(adcs_matn_joseph(p2, k2, h2, &nan_r, 2U, 1U, sentinel), ADCS_ERR_NANINF);
+            assert_status(adcs_matn_joseph(NULL, k2, h2, &r2, 2U, 1U, sentinel), ADCS_ERR_NULL);
+            assert_status(adcs_matn_joseph(p2, k2, h2, NULL, 2U, 1U, sentinel), ADCS_ERR_NULL);
+        }
         assert_close(sentinel[0], -7.0, 0.0);
         assert_close(sentinel[3], -7.0, 0.0);
     }

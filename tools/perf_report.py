@@ -52,11 +52,12 @@ def measured_rows(bench, simb, size, lcmb):
         if m:
             best = float(m.group(1))
             rows.append(("simulator, 1 h of the maneuver with CSV (best of 5; median)",
-                         f"{best:.3f} s = {int(m.group(2)):,}× real time; median {m.group(3)} s", "< 0.18 s",
-                         "yes" if best < 0.18 else "**no**"))
+                         f"{best:.3f} s = {int(m.group(2)):,}× real time; median {m.group(3)} s", "", ""))
         m = re.match(r"adcs-sim maneuver, 3600 s simulated: ([\d.e+]+) instructions", line)
         if m:
-            rows.append(("simulator, 1 h of the maneuver (callgrind)", f"{float(m.group(1)):.3g} instructions", "", ""))
+            v = float(m.group(1))
+            rows.append(("simulator, 1 h of the maneuver (callgrind)", f"{v:.3g} instructions", "≤ 1.0e9 instructions",
+                         "yes" if v <= 1.0e9 else f"**no** ({v / 1.0e9:.1f}×)"))
     lcm_rows = []
     for line in (open(lcmb, encoding="utf-8") if lcmb else []):
         m = re.match(r"lcm lockstep round trip over udpm loopback: median of 5 runs p50 ([\d.]+) us, p90 ([\d.]+) us", line)
@@ -80,17 +81,17 @@ def measured_rows(bench, simb, size, lcmb):
         m = re.match(r"(M7|M4) image: flash (\d+) B .*RAM (\d+) B", line)
         if m:
             flash = int(m.group(2))
-            b, met = ("≤ 64 KiB", "yes" if flash <= 65536 else "**no**") if m.group(1) == "M7" else ("", "")
+            b, met = ("≤ 48 KiB", "yes" if flash <= 49152 else f"**no** ({flash / 49152:.1f}×)") if m.group(1) == "M7" else ("", "")
             rows.append((f"{m.group(1)} whole-library image: flash, static RAM", f"{flash:,} B, {int(m.group(3)):,} B", b, met))
         m = re.match(r"(M7|M4) sizeof adcs_t: (\d+) B", line)
         if m:
             v = int(m.group(2))
             rows.append((f"{m.group(1)} `sizeof(adcs_t)`", f"{v:,} B", "≤ 4,096 B", "yes" if v <= 4096 else "**no**"))
-        m = re.match(r"(M7|M4) stack adcs_step: (\d+) B", line)
+        m = re.match(r"(M7|M4) stack (adcs_step|adcs_init): (\d+) B", line)
         if m:
-            v = int(m.group(2))
+            v = int(m.group(3))
             b, met = ("≤ 2,048 B", "yes" if v <= 2048 else f"**no** ({v / 2048:.1f}×)") if m.group(1) == "M7" else ("", "")
-            rows.append((f"{m.group(1)} worst-case stack of `adcs_step`", f"{v:,} B", b, met))
+            rows.append((f"{m.group(1)} worst-case stack of `{m.group(2)}`", f"{v:,} B", b, met))
     return rows
 
 
