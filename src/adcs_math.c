@@ -407,8 +407,8 @@ adcs_status_t adcs_matn_symmetrise(double *a, size_t n)
 }
 
 /**
- * Cholesky factorisation into a caller's n x n buffer (no argument checks).
- * Reads only the lower triangle of a; l must not alias a.
+ * Cholesky factorisation into a caller's n x n buffer (no argument checks), its upper triangle zero.
+ * Reads only the lower triangle of a, each element before it writes that place: l may be a itself.
  */
 static adcs_status_t cholesky_into(const double *a, size_t n, double *l)
 {
@@ -417,7 +417,6 @@ static adcs_status_t cholesky_into(const double *a, size_t n, double *l)
     size_t j;
     size_t k;
 
-    (void)memset(l, 0, n * n * sizeof(double));
     for (j = 0U; (j < n) && (st == ADCS_OK); j++) {
         double d = a[(j * n) + j];
         for (k = 0U; k < j; k++) {
@@ -427,6 +426,9 @@ static adcs_status_t cholesky_into(const double *a, size_t n, double *l)
             st = ADCS_ERR_SINGULAR;
         } else {
             double ljj = sqrt(d);
+            for (k = 0U; k < j; k++) {
+                l[(k * n) + j] = 0.0; /* above the diagonal */
+            }
             l[(j * n) + j] = ljj;
             for (i = j + 1U; i < n; i++) {
                 double s = a[(i * n) + j];
@@ -572,8 +574,7 @@ adcs_status_t adcs_matn_kalman_gain(const double *p, const double *h, const doub
 {
     /* zero-initialised for the analyser, which cannot follow the dimensions */
     double ph_t[MATN_CAP] = {0}; /* P H^T, n x m; then K, n x m */
-    double s[MATN_CAP] = {0};    /* H P H^T + R, m x m */
-    double l[MATN_CAP] = {0};    /* its Cholesky factor */
+    double s[MATN_CAP] = {0};    /* H P H^T + R, m x m; then its Cholesky factor L */
     adcs_status_t st = ((k == NULL) || (r == NULL)) ? ADCS_ERR_NULL : check_args(p, h, k, n, n, m, n * n, m * n);
 
     if ((st == ADCS_OK) && !adcs_array_isfinite(r, m * m)) {
@@ -585,7 +586,7 @@ adcs_status_t adcs_matn_kalman_gain(const double *p, const double *h, const doub
         for (size_t i = 0U; i < (m * m); i++) {
             s[i] = s[i] + r[i];
         }
-        st = adcs_array_isfinite(s, m * m) ? cholesky_into(s, m, l) : ADCS_ERR_NANINF;
+        st = adcs_array_isfinite(s, m * m) ? cholesky_into(s, m, s) : ADCS_ERR_NANINF;
     }
     if (st == ADCS_OK) {
         /* each row of K solves S K^T = H P = (P H^T)^T (P symmetric), in place in P H^T's row */
@@ -594,23 +595,23 @@ adcs_status_t adcs_matn_kalman_gain(const double *p, const double *h, const doub
             for (size_t i = 0U; i < m; i++) { /* L y = b */
                 double v = x[i];
                 for (size_t j = 0U; j < i; j++) {
-                    v -= l[(i * m) + j] * x[j];
+                    v -= s[(i * m) + j] * x[j];
                 }
-                x[i] = v / l[(i * m) + i];
+                x[i] = v / s[(i * m) + i];
             }
             for (size_t i = m; i > 0U; i--) { /* L^T x = y */
                 size_t q = i - 1U;
                 double v = x[q];
                 for (size_t j = q + 1U; j < m; j++) {
-                    v -= l[(j * m) + q] * x[j];
+                    v -= s[(j * m) + q] * x[j];
                 }
-                x[q] = v / l[(q * m) + q];
+                x[q] = v / s[(q * m) + q];
             }
         }
         st = commit(ph_t, n * m, k);
     }
     if ((st == ADCS_OK) && (l_s != NULL)) {
-        (void)memcpy(l_s, l, m * m * sizeof(double));
+        (void)memcpy(l_s, s, m * m * sizeof(double));
     }
     return st;
 }

@@ -307,10 +307,9 @@ static adcs_status_t gated_update(adcs_mekf_t *self, const double *nu, const dou
         *accepted = (d2 <= self->config.gate_chi2);
     }
     if ((st == ADCS_OK) && *accepted) {
-        double p[NX2];
-        st = adcs_matn_joseph(p_now, k, h, r, NX, 3U, p);
+        st = adcs_matn_joseph(p_now, k, h, r, NX, 3U, p_now); /* in place: written only on success */
         if (st == ADCS_OK) {
-            st = apply_correction(self, k, nu, p);
+            st = apply_correction(self, k, nu, p_now);
         }
     }
     return st;
