@@ -26,31 +26,34 @@ adcs_status_t adcs_init(adcs_t *self, const adcs_config_t *config, adcs_config_f
     if (self == NULL) {
         st = ADCS_ERR_NULL;
     } else {
-        /* build the new state beside the old one: nothing changes on failure */
-        adcs_t next;
-        (void)memset(&next, 0, sizeof(next));
+        /* the configuration validated first, no second state built: nothing changes on failure */
+        adcs_config_t cfg;
         if (config != NULL) {
-            next.config = *config;
+            cfg = *config;
         } else {
-            adcs_config_defaults(&next.config);
+            adcs_config_defaults(&cfg);
         }
-        st = adcs_config_check(&next, &bad);
+        st = adcs_config_check(&cfg, NULL, &bad);
         if (st == ADCS_OK) {
-            next.ready = true;
-            next.mode = ADCS_MODE_STANDBY;
-            next.estimator = next.config.estimator;
-            if (next.estimator == ADCS_EST_SVD_EKF) {
+            adcs_config_field_t again = ADCS_CFG_OK;
+            (void)memset(self, 0, sizeof(*self));
+            self->config = cfg;
+            /* the same configuration again, now into the state's own modules: it cannot fail */
+            (void)adcs_config_check(&self->config, self, &again);
+            self->ready = true;
+            self->mode = ADCS_MODE_STANDBY;
+            self->estimator = self->config.estimator;
+            if (self->estimator == ADCS_EST_SVD_EKF) {
                 /* both EKFs were checked in one storage, the conventional last: the SVD-aided one again */
-                (void)adcs_ekf_svd_init(&next.ekf.svd, &next.config.ekf_svd);
+                (void)adcs_ekf_svd_init(&self->ekf.svd, &self->config.ekf_svd);
             }
-            next.slew_rate_radps = next.config.slew_rate_radps;
-            next.q_target_RN = adcs_quat_identity();
-            next.q_cmd_RN = adcs_quat_identity();
-            next.q_est_BN = adcs_quat_identity();
-            next.dq_gyro = adcs_quat_identity();
-            next.igrf_year = -1.0;
-            next.last_cmd_result = ADCS_CMD_ACCEPTED;
-            *self = next;
+            self->slew_rate_radps = self->config.slew_rate_radps;
+            self->q_target_RN = adcs_quat_identity();
+            self->q_cmd_RN = adcs_quat_identity();
+            self->q_est_BN = adcs_quat_identity();
+            self->dq_gyro = adcs_quat_identity();
+            self->igrf_year = -1.0;
+            self->last_cmd_result = ADCS_CMD_ACCEPTED;
         }
     }
     if (bad_field != NULL) {

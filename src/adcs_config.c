@@ -183,35 +183,52 @@ static adcs_status_t noted(adcs_status_t st, adcs_config_field_t field, adcs_con
     return st;
 }
 
-/** The estimation modules' configurations, validated by initialising them into `next`. */
-static adcs_status_t init_estimation(adcs_t *next, adcs_config_field_t *bad)
+/**
+ * Where the modules are initialised: the state's own (into != NULL), or one scratch object that each
+ * initialisation overwrites (validation only, so that no second state is built on the stack).
+ */
+typedef union {
+    adcs_biaskf_t biaskf;
+    adcs_ekf_svd_t ekf_svd;
+    adcs_ekf_conv_t ekf_conv;
+    adcs_mekf_t mekf;
+    adcs_com_t com;
+    adcs_dob_t dob;
+    adcs_wheels_t wheels;
+} scratch_t;
+
+/** The estimation modules' configurations in c, validated by initialising them (into `into`'s or the scratch). */
+static adcs_status_t init_estimation(const adcs_config_t *c, adcs_t *into, scratch_t *scratch,
+                                     adcs_config_field_t *bad)
 {
     adcs_wahba_result_t probe;
     const adcs_vec3_t b[2] = {{{1.0, 0.0, 0.0}}, {{0.0, 1.0, 0.0}}};
     const double sig[2] = {1.0, 1.0};
-    adcs_status_t st = noted(adcs_wahba_solve(&next->config.wahba, b, b, sig, 2U, &probe), ADCS_CFG_WAHBA, bad);
+    adcs_status_t st = noted(adcs_wahba_solve(&c->wahba, b, b, sig, 2U, &probe), ADCS_CFG_WAHBA, bad);
 
     if (st == ADCS_OK) {
-        st = noted(adcs_biaskf_init(&next->biaskf, &next->config.biaskf), ADCS_CFG_BIASKF, bad);
+        st = noted(adcs_biaskf_init((into != NULL) ? &into->biaskf : &scratch->biaskf, &c->biaskf), ADCS_CFG_BIASKF,
+                   bad);
     }
     if (st == ADCS_OK) {
-        st = noted(adcs_ekf_svd_init(&next->ekf.svd, &next->config.ekf_svd), ADCS_CFG_EKF_SVD, bad);
+        st = noted(adcs_ekf_svd_init((into != NULL) ? &into->ekf.svd : &scratch->ekf_svd, &c->ekf_svd),
+                   ADCS_CFG_EKF_SVD, bad);
     }
     if (st == ADCS_OK) {
-        st = noted(adcs_ekf_conv_init(&next->ekf.conv, &next->config.ekf_conv), ADCS_CFG_EKF_CONV, bad);
+        st = noted(adcs_ekf_conv_init((into != NULL) ? &into->ekf.conv : &scratch->ekf_conv, &c->ekf_conv),
+                   ADCS_CFG_EKF_CONV, bad);
     }
     if (st == ADCS_OK) {
-        st = noted(adcs_mekf_init(&next->mekf, &next->config.mekf), ADCS_CFG_MEKF, bad);
+        st = noted(adcs_mekf_init((into != NULL) ? &into->mekf : &scratch->mekf, &c->mekf), ADCS_CFG_MEKF, bad);
     }
     if (st == ADCS_OK) {
-        st = noted(adcs_com_init(&next->com, &next->config.com), ADCS_CFG_COM, bad);
+        st = noted(adcs_com_init((into != NULL) ? &into->com : &scratch->com, &c->com), ADCS_CFG_COM, bad);
     }
     if (st == ADCS_OK) {
-        st = noted(adcs_dob_init(&next->dob, &next->config.dob), ADCS_CFG_DOB, bad);
+        st = noted(adcs_dob_init((into != NULL) ? &into->dob : &scratch->dob, &c->dob), ADCS_CFG_DOB, bad);
     }
-    if ((st == ADCS_OK) && !((next->config.earth_rate_radps >= 0.0) && (next->config.earth_rate_radps < 1e-3))) {
-        st = noted(adcs_isfinite(next->config.earth_rate_radps) ? ADCS_ERR_RANGE : ADCS_ERR_NANINF,
-                   ADCS_CFG_EARTH_RATE, bad);
+    if ((st == ADCS_OK) && !((c->earth_rate_radps >= 0.0) && (c->earth_rate_radps < 1e-3))) {
+        st = noted(adcs_isfinite(c->earth_rate_radps) ? ADCS_ERR_RANGE : ADCS_ERR_NANINF, ADCS_CFG_EARTH_RATE, bad);
     }
     return st;
 }
@@ -237,44 +254,46 @@ static bool symmetric(adcs_mat3_t a)
 }
 
 /** Validate every module's configuration by initialising it into `next`. */
-static adcs_status_t init_modules(adcs_t *next, adcs_config_field_t *bad)
+static adcs_status_t init_modules(adcs_config_t *c, adcs_t *into, adcs_config_field_t *bad)
 {
     adcs_status_t st = ADCS_OK;
     double l[9];
+    scratch_t scratch;
 
-    if (!adcs_mat3_isfinite(next->config.J_B_kgm2)) {
+    if (!adcs_mat3_isfinite(c->J_B_kgm2)) {
         st = ADCS_ERR_NANINF;
         *bad = ADCS_CFG_INERTIA;
-    } else if (adcs_matn_cholesky(&next->config.J_B_kgm2.m[0][0], 3U, l) != ADCS_OK) {
+    } else if (adcs_matn_cholesky(&c->J_B_kgm2.m[0][0], 3U, l) != ADCS_OK) {
         st = ADCS_ERR_SINGULAR;
         *bad = ADCS_CFG_INERTIA;
-    } else if (!symmetric(next->config.J_B_kgm2)) {
+    } else if (!symmetric(c->J_B_kgm2)) {
         st = ADCS_ERR_RANGE; /* the factorisation reads one triangle: the other would be ignored */
         *bad = ADCS_CFG_INERTIA;
     } else {
         /* valid */
     }
     /* the one inertia into the estimators */
-    next->config.ekf_svd.core.J_B_kgm2 = next->config.J_B_kgm2;
-    next->config.ekf_conv.core.J_B_kgm2 = next->config.J_B_kgm2;
+    c->ekf_svd.core.J_B_kgm2 = c->J_B_kgm2;
+    c->ekf_conv.core.J_B_kgm2 = c->J_B_kgm2;
     if (st == ADCS_OK) {
-        st = init_estimation(next, bad);
+        st = init_estimation(c, into, &scratch, bad);
     }
     if (st == ADCS_OK) {
-        st = noted(pd_ok(&next->config.pd) ? ADCS_OK : ADCS_ERR_RANGE, ADCS_CFG_PD, bad);
+        st = noted(pd_ok(&c->pd) ? ADCS_OK : ADCS_ERR_RANGE, ADCS_CFG_PD, bad);
     }
     if (st == ADCS_OK) {
-        st = noted(adcs_wheels_init(&next->wheels, &next->config.wheels), ADCS_CFG_WHEELS, bad);
+        st = noted(adcs_wheels_init((into != NULL) ? &into->wheels : &scratch.wheels, &c->wheels), ADCS_CFG_WHEELS,
+                   bad);
     }
     return st;
 }
 
-adcs_status_t adcs_config_check(adcs_t *next, adcs_config_field_t *bad)
+adcs_status_t adcs_config_check(adcs_config_t *config, adcs_t *into, adcs_config_field_t *bad)
 {
-    adcs_status_t st = check_own(&next->config, bad);
+    adcs_status_t st = check_own(config, bad);
 
     if (st == ADCS_OK) {
-        st = init_modules(next, bad);
+        st = init_modules(config, into, bad);
     }
     return st;
 }

@@ -28,14 +28,15 @@
 /* ---- adcs_config.c ---------------------------------------------------------------- */
 
 /**
- * @brief Validate next->config (the executive's own fields, then each module's by
- *        initialising it into next): the whole of adcs_init()'s check.
- * @param[in,out] next a zeroed state holding the configuration to check; its modules are
- *                     initialised (and the inertia written into the estimators' configs)
- * @param[out]    bad  the first bad field, set only on failure
+ * @brief Validate a configuration (the executive's own fields, then each module's by initialising
+ *        it): the whole of adcs_init()'s check, and with `into` the initialisation of its modules.
+ * @param[in,out] config the configuration; the inertia is written into the estimators' configs
+ * @param[out]    into   a zeroed state whose modules are initialised from config, or NULL: each module
+ *                       is then initialised into one scratch object on the stack, to be validated only
+ * @param[out]    bad    the first bad field, set only on failure
  * @return ADCS_OK, or the status of the first check that failed
  */
-adcs_status_t adcs_config_check(adcs_t *next, adcs_config_field_t *bad);
+adcs_status_t adcs_config_check(adcs_config_t *config, adcs_t *into, adcs_config_field_t *bad);
 
 /* ---- adcs_gate.c ------------------------------------------------------------------ */
 
