@@ -192,10 +192,13 @@ static void axpy6(const double *x, double s, const double *k, double *out)
 static void mul6(const double *a, const double *b, bool b_transposed, double *c)
 {
     double tmp[NX2];
+    size_t sk = NX; /* element (k, j) of the right factor at b[k * sk + j * sj] */
+    size_t sj = 1U;
 
-    /* element (k, j) of the right factor at b[k * sk + j * sj] */
-    const size_t sk = b_transposed ? 1U : NX;
-    const size_t sj = b_transposed ? NX : 1U;
+    if (b_transposed) {
+        sk = 1U;
+        sj = NX;
+    }
 
     for (size_t i = 0U; i < NX; i++) {
         for (size_t j = 0U; j < NX; j++) {

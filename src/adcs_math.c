@@ -569,13 +569,37 @@ static void mul_bt_into(const double *a, const double *b, size_t n, size_t m, si
     }
 }
 
+/**
+ * L L^T x = b for one m-vector x, in place (b in, x out): cholesky_solve_into()'s arithmetic on a row
+ * instead of a column. The diagonal of l must be positive.
+ */
+static void solve_row(const double *l, size_t m, double *x)
+{
+    for (size_t i = 0U; i < m; i++) { /* L y = b */
+        double v = x[i];
+        for (size_t j = 0U; j < i; j++) {
+            v -= l[(i * m) + j] * x[j];
+        }
+        x[i] = v / l[(i * m) + i];
+    }
+    for (size_t i = m; i > 0U; i--) { /* L^T x = y */
+        size_t q = i - 1U;
+        double v = x[q];
+        for (size_t j = q + 1U; j < m; j++) {
+            v -= l[(j * m) + q] * x[j];
+        }
+        x[q] = v / l[(q * m) + q];
+    }
+}
+
 adcs_status_t adcs_matn_kalman_gain(const double *p, const double *h, const double *r, size_t n,
                                     size_t m, double *k, double *l_s)
 {
     /* zero-initialised for the analyser, which cannot follow the dimensions */
     double ph_t[MATN_CAP] = {0}; /* P H^T, n x m; then K, n x m */
     double s[MATN_CAP] = {0};    /* H P H^T + R, m x m; then its Cholesky factor L */
-    adcs_status_t st = ((k == NULL) || (r == NULL)) ? ADCS_ERR_NULL : check_args(p, h, k, n, n, m, n * n, m * n);
+    adcs_status_t st = ((k == NULL) || (r == NULL)) ? ADCS_ERR_NULL
+                                                    : check_args(p, h, k, n, n, m, n * n, m * n);
 
     if ((st == ADCS_OK) && !adcs_array_isfinite(r, m * m)) {
         st = ADCS_ERR_NANINF;
@@ -591,22 +615,7 @@ adcs_status_t adcs_matn_kalman_gain(const double *p, const double *h, const doub
     if (st == ADCS_OK) {
         /* each row of K solves S K^T = H P = (P H^T)^T (P symmetric), in place in P H^T's row */
         for (size_t c = 0U; c < n; c++) {
-            double *x = &ph_t[c * m];
-            for (size_t i = 0U; i < m; i++) { /* L y = b */
-                double v = x[i];
-                for (size_t j = 0U; j < i; j++) {
-                    v -= s[(i * m) + j] * x[j];
-                }
-                x[i] = v / s[(i * m) + i];
-            }
-            for (size_t i = m; i > 0U; i--) { /* L^T x = y */
-                size_t q = i - 1U;
-                double v = x[q];
-                for (size_t j = q + 1U; j < m; j++) {
-                    v -= s[(j * m) + q] * x[j];
-                }
-                x[q] = v / s[(q * m) + q];
-            }
+            solve_row(s, m, &ph_t[c * m]);
         }
         st = commit(ph_t, n * m, k);
     }
@@ -619,15 +628,16 @@ adcs_status_t adcs_matn_kalman_gain(const double *p, const double *h, const doub
 adcs_status_t adcs_matn_joseph(const double *p, const double *k, const double *h, const double *r,
                                size_t n, size_t m, double *p_out)
 {
-    double ikh[MATN_CAP] = {0}; /* I - K H, then K R K^T, then the result; zero-initialised for the analyser */
-    double tmp[MATN_CAP] = {0}; /* (I - K H) P, then K R */
-    double out[MATN_CAP] = {0}; /* (I - K H) P (I - K H)^T + K R K^T */
-    adcs_status_t st = ((p == NULL) || (r == NULL)) ? ADCS_ERR_NULL : check_args(k, h, p_out, n, m, n, n * m, m * n);
+    adcs_status_t st = ((p == NULL) || (r == NULL)) ? ADCS_ERR_NULL
+                                                    : check_args(k, h, p_out, n, m, n, n * m, m * n);
 
     if ((st == ADCS_OK) && (!adcs_array_isfinite(p, n * n) || !adcs_array_isfinite(r, m * m))) {
         st = ADCS_ERR_NANINF;
     }
     if (st == ADCS_OK) {
+        double ikh[MATN_CAP] = {0}; /* I - K H, then K R K^T, then the result; zeroed for the analyser */
+        double tmp[MATN_CAP] = {0}; /* (I - K H) P, then K R */
+        double out[MATN_CAP] = {0}; /* (I - K H) P (I - K H)^T + K R K^T */
         mul_into(k, h, n, m, n, ikh);
         for (size_t i = 0U; i < (n * n); i++) {
             ikh[i] = -ikh[i];

@@ -12,7 +12,7 @@ set -u
 build=$1
 shift
 LINE_FLOOR=${LINE_FLOOR:-100.0}
-BRANCH_FLOOR=${BRANCH_FLOOR:-97.4}
+BRANCH_FLOOR=${BRANCH_FLOOR:-97.5}
 find "$build/cov" -name '*.gcda' -delete
 status=0
 for t in "$@"; do
