@@ -312,25 +312,32 @@ static adcs_status_t check_args(const double *a, const double *b, const double *
 }
 
 /**
- * C = A B' (n x p) where element (k, j) of the m x p matrix B' is
- * b[k * sk + j * sj]: B itself (sk = p, sj = 1) or the transpose of a p x m B
- * (sk = 1, sj = m). Arguments already checked.
+ * C = A B' into c (n x p), where element (k, j) of the m x p matrix B' is b[k * sk + j * sj]: B itself
+ * (sk = p, sj = 1) or the transpose of a p x m B (sk = 1, sj = m). Each element is summed over k in
+ * order from 0.0. No checks (arguments already checked); c must not alias a or b.
  */
-static adcs_status_t mul_strided(const double *a, const double *b, size_t n, size_t m, size_t p,
-                                 size_t sk, size_t sj, double *c)
+static void strided_into(const double *a, const double *b, size_t n, size_t m, size_t p, size_t sk,
+                         size_t sj, double *c)
 {
-    double tmp[MATN_CAP];
-
-    (void)memset(tmp, 0, n * p * sizeof(double)); /* the analyser cannot see the loops fill it */
     for (size_t i = 0U; i < n; i++) {
         for (size_t j = 0U; j < p; j++) {
             double s = 0.0;
             for (size_t k = 0U; k < m; k++) {
                 s += a[(i * m) + k] * b[(k * sk) + (j * sj)];
             }
-            tmp[(i * p) + j] = s;
+            c[(i * p) + j] = s;
         }
     }
+}
+
+/** strided_into() through a local buffer, written to c only when finite (c may alias a or b). */
+static adcs_status_t mul_strided(const double *a, const double *b, size_t n, size_t m, size_t p,
+                                 size_t sk, size_t sj, double *c)
+{
+    double tmp[MATN_CAP];
+
+    (void)memset(tmp, 0, n * p * sizeof(double)); /* the analyser cannot see the loops fill it */
+    strided_into(a, b, n, m, p, sk, sj, tmp);
     return commit(tmp, n * p, c);
 }
 
@@ -537,36 +544,20 @@ adcs_status_t adcs_matn_spd_inverse(const double *a, size_t n, double *ainv)
 
 /*
  * The Kalman kernels' products, without the generic functions' checks and copies (the caller has
- * checked the arguments, and checks the result once): each element summed over k in order from 0.0,
- * the generic adcs_matn_mul()'s and adcs_matn_mul_bt()'s arithmetic, so the results are theirs bit for bit.
+ * checked the arguments, and checks the result once): adcs_matn_mul()'s and adcs_matn_mul_bt()'s
+ * arithmetic, so the results are theirs bit for bit.
  */
 
 /** C = A B into c (n x p; A n x m, B m x p). */
 static void mul_into(const double *a, const double *b, size_t n, size_t m, size_t p, double *c)
 {
-    for (size_t i = 0U; i < n; i++) {
-        for (size_t j = 0U; j < p; j++) {
-            double s = 0.0;
-            for (size_t k = 0U; k < m; k++) {
-                s += a[(i * m) + k] * b[(k * p) + j];
-            }
-            c[(i * p) + j] = s;
-        }
-    }
+    strided_into(a, b, n, m, p, p, 1U, c);
 }
 
 /** C = A B^T into c (n x p; A n x m, B p x m). */
 static void mul_bt_into(const double *a, const double *b, size_t n, size_t m, size_t p, double *c)
 {
-    for (size_t i = 0U; i < n; i++) {
-        for (size_t j = 0U; j < p; j++) {
-            double s = 0.0;
-            for (size_t k = 0U; k < m; k++) {
-                s += a[(i * m) + k] * b[(j * m) + k];
-            }
-            c[(i * p) + j] = s;
-        }
-    }
+    strided_into(a, b, n, m, p, 1U, m, c);
 }
 
 /**
