@@ -184,22 +184,11 @@ static adcs_status_t noted(adcs_status_t st, adcs_config_field_t field, adcs_con
 }
 
 /**
- * Where the modules are initialised: the state's own (into != NULL), or one scratch object that each
- * initialisation overwrites (validation only, so that no second state is built on the stack).
+ * The estimation modules' configurations in c, validated by initialising them: into `into`'s own
+ * modules, or (into NULL: validation only, no second state on the stack) each into a local of its
+ * own type in a scope of its own, which the compiler may lay over the others'.
  */
-typedef union {
-    adcs_biaskf_t biaskf;
-    adcs_ekf_svd_t ekf_svd;
-    adcs_ekf_conv_t ekf_conv;
-    adcs_mekf_t mekf;
-    adcs_com_t com;
-    adcs_dob_t dob;
-    adcs_wheels_t wheels;
-} scratch_t;
-
-/** The estimation modules' configurations in c, validated by initialising them (into `into`'s or the scratch). */
-static adcs_status_t init_estimation(const adcs_config_t *c, adcs_t *into, scratch_t *scratch,
-                                     adcs_config_field_t *bad)
+static adcs_status_t init_estimation(const adcs_config_t *c, adcs_t *into, adcs_config_field_t *bad)
 {
     adcs_wahba_result_t probe;
     const adcs_vec3_t b[2] = {{{1.0, 0.0, 0.0}}, {{0.0, 1.0, 0.0}}};
@@ -207,25 +196,28 @@ static adcs_status_t init_estimation(const adcs_config_t *c, adcs_t *into, scrat
     adcs_status_t st = noted(adcs_wahba_solve(&c->wahba, b, b, sig, 2U, &probe), ADCS_CFG_WAHBA, bad);
 
     if (st == ADCS_OK) {
-        st = noted(adcs_biaskf_init((into != NULL) ? &into->biaskf : &scratch->biaskf, &c->biaskf), ADCS_CFG_BIASKF,
-                   bad);
+        adcs_biaskf_t t;
+        st = noted(adcs_biaskf_init((into != NULL) ? &into->biaskf : &t, &c->biaskf), ADCS_CFG_BIASKF, bad);
     }
     if (st == ADCS_OK) {
-        st = noted(adcs_ekf_svd_init((into != NULL) ? &into->ekf.svd : &scratch->ekf_svd, &c->ekf_svd),
-                   ADCS_CFG_EKF_SVD, bad);
+        adcs_ekf_svd_t t;
+        st = noted(adcs_ekf_svd_init((into != NULL) ? &into->ekf.svd : &t, &c->ekf_svd), ADCS_CFG_EKF_SVD, bad);
     }
     if (st == ADCS_OK) {
-        st = noted(adcs_ekf_conv_init((into != NULL) ? &into->ekf.conv : &scratch->ekf_conv, &c->ekf_conv),
-                   ADCS_CFG_EKF_CONV, bad);
+        adcs_ekf_conv_t t;
+        st = noted(adcs_ekf_conv_init((into != NULL) ? &into->ekf.conv : &t, &c->ekf_conv), ADCS_CFG_EKF_CONV, bad);
     }
     if (st == ADCS_OK) {
-        st = noted(adcs_mekf_init((into != NULL) ? &into->mekf : &scratch->mekf, &c->mekf), ADCS_CFG_MEKF, bad);
+        adcs_mekf_t t;
+        st = noted(adcs_mekf_init((into != NULL) ? &into->mekf : &t, &c->mekf), ADCS_CFG_MEKF, bad);
     }
     if (st == ADCS_OK) {
-        st = noted(adcs_com_init((into != NULL) ? &into->com : &scratch->com, &c->com), ADCS_CFG_COM, bad);
+        adcs_com_t t;
+        st = noted(adcs_com_init((into != NULL) ? &into->com : &t, &c->com), ADCS_CFG_COM, bad);
     }
     if (st == ADCS_OK) {
-        st = noted(adcs_dob_init((into != NULL) ? &into->dob : &scratch->dob, &c->dob), ADCS_CFG_DOB, bad);
+        adcs_dob_t t;
+        st = noted(adcs_dob_init((into != NULL) ? &into->dob : &t, &c->dob), ADCS_CFG_DOB, bad);
     }
     if ((st == ADCS_OK) && !((c->earth_rate_radps >= 0.0) && (c->earth_rate_radps < 1e-3))) {
         st = noted(adcs_isfinite(c->earth_rate_radps) ? ADCS_ERR_RANGE : ADCS_ERR_NANINF, ADCS_CFG_EARTH_RATE, bad);
@@ -258,7 +250,6 @@ static adcs_status_t init_modules(adcs_config_t *c, adcs_t *into, adcs_config_fi
 {
     adcs_status_t st = ADCS_OK;
     double l[9];
-    scratch_t scratch;
 
     if (!adcs_mat3_isfinite(c->J_B_kgm2)) {
         st = ADCS_ERR_NANINF;
@@ -276,14 +267,14 @@ static adcs_status_t init_modules(adcs_config_t *c, adcs_t *into, adcs_config_fi
     c->ekf_svd.core.J_B_kgm2 = c->J_B_kgm2;
     c->ekf_conv.core.J_B_kgm2 = c->J_B_kgm2;
     if (st == ADCS_OK) {
-        st = init_estimation(c, into, &scratch, bad);
+        st = init_estimation(c, into, bad);
     }
     if (st == ADCS_OK) {
         st = noted(pd_ok(&c->pd) ? ADCS_OK : ADCS_ERR_RANGE, ADCS_CFG_PD, bad);
     }
     if (st == ADCS_OK) {
-        st = noted(adcs_wheels_init((into != NULL) ? &into->wheels : &scratch.wheels, &c->wheels), ADCS_CFG_WHEELS,
-                   bad);
+        adcs_wheels_t t;
+        st = noted(adcs_wheels_init((into != NULL) ? &into->wheels : &t, &c->wheels), ADCS_CFG_WHEELS, bad);
     }
     return st;
 }

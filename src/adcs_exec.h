@@ -32,7 +32,7 @@
  *        it): the whole of adcs_init()'s check, and with `into` the initialisation of its modules.
  * @param[in,out] config the configuration; the inertia is written into the estimators' configs
  * @param[out]    into   a zeroed state whose modules are initialised from config, or NULL: each module
- *                       is then initialised into one scratch object on the stack, to be validated only
+ *                       is then initialised into a local of its own type, to be validated only
  * @param[out]    bad    the first bad field, set only on failure
  * @return ADCS_OK, or the status of the first check that failed
  */
