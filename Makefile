@@ -354,6 +354,7 @@ BENCH_ENV := GLIBC_TUNABLES=glibc.cpu.hwcaps=-AVX,-AVX2,-FMA,-FMA4,-AVX512F,-AVX
 bench: $(BUILD)/bin/adcs-bench $(BUILD)/bin/adcs-sim $(LCM_PROGS:%=$(BUILD)/bin/%) cross
 	@mkdir -p $(BUILD)/bench
 	@$(BENCH_ENV) $(BUILD)/bin/adcs-bench | tee $(BUILD)/bench/bench.log
+	@$(BENCH_ENV) tools/cycle_breakdown.sh $(BUILD) | tee -a $(BUILD)/bench/bench.log
 	@$(BENCH_ENV) tools/sim_bench.sh $(BUILD) | tee $(BUILD)/bench/sim.log
 	@tools/lcm_bench.sh $(BUILD) | tee $(BUILD)/bench/lcm.log
 	@$(MAKE) -s size > $(BUILD)/bench/size.log
@@ -362,6 +363,7 @@ bench: $(BUILD)/bin/adcs-bench $(BUILD)/bin/adcs-sim $(LCM_PROGS:%=$(BUILD)/bin/
 bench-check: $(BUILD)/bin/adcs-bench $(BUILD)/bin/adcs-sim cross
 	@mkdir -p $(BUILD)/bench-check
 	@$(BENCH_ENV) $(BUILD)/bin/adcs-bench --instructions > $(BUILD)/bench-check/bench.log
+	@$(BENCH_ENV) tools/cycle_breakdown.sh $(BUILD) >> $(BUILD)/bench-check/bench.log
 	@$(BENCH_ENV) tools/sim_bench.sh $(BUILD) --instructions > $(BUILD)/bench-check/sim.log
 	@$(MAKE) -s size > $(BUILD)/bench-check/size.log
 	@$(PYTHON) tools/perf_report.py --check $(BUILD)/bench-check/bench.log $(BUILD)/bench-check/sim.log \
@@ -438,7 +440,8 @@ help:
 	@echo "make bench       instructions (callgrind) and ns per call of the hot functions, the"
 	@echo "                 simulator's speed (a simulated hour of the maneuver), the LCM lockstep"
 	@echo "                 round trip (in a private network namespace), and the summary"
-	@echo "                 table of doc/performance.md rewritten with every figure"
+	@echo "                 table of doc/performance.md rewritten with every figure, and where one"
+	@echo "                 estimator cycle of adcs_step goes, file by file (tools/cycle_breakdown.sh)"
 	@echo "make pil         the M7 OBC image in the loop under QEMU (adcs-pil), the whole maneuver and"
 	@echo "                 faults runs against the in-process ones (make test runs shortened ones)"
 	@echo "make bench-check the deterministic figures (instructions, bytes) measured again and compared"

@@ -41,6 +41,9 @@ def bodies(public):
 
 
 def main():
+    if sys.argv[1:2] in (['-h'], ['--help']) or len(sys.argv) > 2:
+        print(__doc__.strip())
+        return 0 if len(sys.argv) == 2 else 2
     listing = sys.argv[1] if len(sys.argv) > 1 else 'test/mutants/mutants.txt'
     funcs = bodies(declared())
     covered = set()

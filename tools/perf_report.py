@@ -47,6 +47,12 @@ def measured_rows(bench, simb, size, lcmb):
                 limit = int(re.sub(r"[^\d]", "", b))
                 met = "yes" if ins <= limit else f"**no** ({ins / limit:.1f}×)"
             rows.append((f"`{name}`", f"{ins:,} instructions{ns}", b, met))
+    # tools/cycle_breakdown.sh's lines, appended to the same log: each file's own share of one cycle
+    cycle = [(m.group(1), int(m.group(2))) for m in
+             (re.match(r"cycle: (.+) (\d+)$", line.strip()) for line in open(bench, encoding="utf-8")) if m]
+    total = sum(n for _, n in cycle)
+    for where, n in cycle:
+        rows.append((f"estimator cycle, own code of {where}", f"{n:,} instructions", f"{100.0 * n / total:.1f}%", ""))
     for line in open(simb, encoding="utf-8"):
         m = re.match(r"adcs-sim maneuver, 3600 s simulated with CSV: best ([\d.]+) s \((\d+)x real time\), median ([\d.]+) s", line)
         if m:
@@ -162,6 +168,9 @@ def check(bench, simb, size, doc, readme):
                 abs(a - b) > INSTR_TOLERANCE * b for a, b in zip(ins_now, ins_doc)):
             print(f"perf_report: {doc}: {name}: the table says '{table[name][0]}', measured now '{measured}' (make bench)")
             bad += 1
+    if not any(name.startswith("estimator cycle, own code") for name, _, _, _ in fresh):
+        print("perf_report: no 'cycle:' lines in the bench log (tools/cycle_breakdown.sh)")
+        bad += 1
     if len(fresh) < 12:
         print(f"perf_report: only {len(fresh)} figures measured: a log is incomplete")
         bad += 1
@@ -189,7 +198,11 @@ def main():
            "(the same count on every x86-64 machine; `make test` checks them and the sizes against a fresh",
            "measurement); nanoseconds and seconds are this machine's wall clock, indicative only.",
            "", "| figure | measured | budget | met |", "|---|---|---|---|"]
-    out += [f"| {a} | {b} | {c} | {d} |" for a, b, c, d in rows]
+    out += [f"| {a} | {b} | {c} | {d} |" for a, b, c, d in rows if not a.startswith("estimator cycle, own code")]
+    out += ["", "Where one estimator cycle of `adcs_step` goes (`tools/cycle_breakdown.sh`: callgrind's self cost of each",
+            "function, summed by the file it is in; the generic matrix kernels of `adcs_math.c` serve every filter):",
+            "", "| figure | measured | share of the cycle | |", "|---|---|---|---|"]
+    out += [f"| {a} | {b} | {c} | {d} |" for a, b, c, d in rows if a.startswith("estimator cycle, own code")]
     out += ["", "Anchors (published figures, not measured here): NOAA's geomag70.c about 13,800 and NOAA's WMM",
             "library about 18,900 instructions per degree-13 field evaluation, the latter with 8 heap allocations."]
     text = open(doc, encoding="utf-8").read()

@@ -6,6 +6,11 @@
 #   above: COUNT      (the runs whose VALUE is above LIMIT)
 # Usage: tools/seed_spread.sh BUILD_DIR N KEY LIMIT ADCS_SIM_ARGUMENTS...   (e.g. in test/doc_figures.txt)
 set -eu
+if [ $# -lt 4 ] || [ "$1" = --help ]; then
+    sed -n '2,7p' "$0" | sed 's/^# \{0,1\}//'
+    [ "${1:-}" = --help ] && exit 0
+    exit 2
+fi
 build=$1
 n=$2
 key=$3
