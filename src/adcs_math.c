@@ -397,17 +397,23 @@ adcs_status_t adcs_matn_add_scaled(const double *a, const double *b, double s, s
     return st;
 }
 
+/** (A + A^T) / 2 of an n x n A into s, which must not alias a (no checks). */
+static void symmetrise_into(const double *a, size_t n, double *s)
+{
+    for (size_t i = 0U; i < n; i++) {
+        for (size_t j = 0U; j < n; j++) {
+            s[(i * n) + j] = 0.5 * (a[(i * n) + j] + a[(j * n) + i]);
+        }
+    }
+}
+
 adcs_status_t adcs_matn_symmetrise(double *a, size_t n)
 {
     adcs_status_t st = check_args(a, NULL, a, n, n, 1U, n * n, 0U);
 
     if (st == ADCS_OK) {
         double tmp[MATN_CAP];
-        for (size_t i = 0U; i < n; i++) {
-            for (size_t j = 0U; j < n; j++) {
-                tmp[(i * n) + j] = 0.5 * (a[(i * n) + j] + a[(j * n) + i]);
-            }
-        }
+        symmetrise_into(a, n, tmp);
         st = commit(tmp, n * n, a);
     }
     return st;
@@ -560,29 +566,6 @@ static void mul_bt_into(const double *a, const double *b, size_t n, size_t m, si
     strided_into(a, b, n, m, p, 1U, m, c);
 }
 
-/**
- * L L^T x = b for one m-vector x, in place (b in, x out): cholesky_solve_into()'s arithmetic on a row
- * instead of a column. The diagonal of l must be positive.
- */
-static void solve_row(const double *l, size_t m, double *x)
-{
-    for (size_t i = 0U; i < m; i++) { /* L y = b */
-        double v = x[i];
-        for (size_t j = 0U; j < i; j++) {
-            v -= l[(i * m) + j] * x[j];
-        }
-        x[i] = v / l[(i * m) + i];
-    }
-    for (size_t i = m; i > 0U; i--) { /* L^T x = y */
-        size_t q = i - 1U;
-        double v = x[q];
-        for (size_t j = q + 1U; j < m; j++) {
-            v -= l[(j * m) + q] * x[j];
-        }
-        x[q] = v / l[(q * m) + q];
-    }
-}
-
 adcs_status_t adcs_matn_kalman_gain(const double *p, const double *h, const double *r, size_t n,
                                     size_t m, double *k, double *l_s)
 {
@@ -604,9 +587,10 @@ adcs_status_t adcs_matn_kalman_gain(const double *p, const double *h, const doub
         st = adcs_array_isfinite(s, m * m) ? cholesky_into(s, m, s) : ADCS_ERR_NANINF;
     }
     if (st == ADCS_OK) {
-        /* each row of K solves S K^T = H P = (P H^T)^T (P symmetric), in place in P H^T's row */
+        /* each row of K solves S K^T = H P = (P H^T)^T (P symmetric), in place in P H^T's row: an
+         * m x 1 right-hand side of its own */
         for (size_t c = 0U; c < n; c++) {
-            solve_row(s, m, &ph_t[c * m]);
+            cholesky_solve_into(s, &ph_t[c * m], m, 1U, &ph_t[c * m]);
         }
         st = commit(ph_t, n * m, k);
     }
@@ -643,11 +627,7 @@ adcs_status_t adcs_matn_joseph(const double *p, const double *k, const double *h
         for (size_t i = 0U; i < (n * n); i++) {
             out[i] = out[i] + ikh[i];
         }
-        for (size_t i = 0U; i < n; i++) {
-            for (size_t j = 0U; j < n; j++) {
-                ikh[(i * n) + j] = 0.5 * (out[(i * n) + j] + out[(j * n) + i]);
-            }
-        }
+        symmetrise_into(out, n, ikh);
         st = commit(ikh, n * n, p_out);
     }
     return st;
