@@ -1,0 +1,155 @@
+#!/usr/bin/env python3
+"""The least heading error any estimator can reach on a run without the Sun: a Cramer-Rao bound.
+
+Usage: heading_bound.py BUILD_DIR [--gyro-bias-sigma RADPS] [--grav-sigma RAD] ADCS_SIM_ARGUMENTS...
+
+Runs BUILD_DIR/bin/adcs-sim with the arguments given (its CSV into a temporary directory), reads the
+true attitude it logged at each estimator step, the site, the date and the magnetometer's noise from
+its --print-config, the field from BUILD_DIR/bin/adcs-env igrf, and accumulates the Fisher
+information of nine unknown constants:
+
+    b      the magnetometer bias, body frame [nT]
+    dtheta the attitude error at time 0, NED frame [rad] (the heading is its third, down, component)
+    beta   the gyro's bias error [rad/s] (the attitude error at t is dtheta - sum of A_BN^T beta dt)
+
+measured at each estimator step by the magnetometer's mean, A_BN B_N + b (per-axis sigma: the
+magnetometer's noise over the square root of its samples per step), and by gravity's direction,
+A_BN up (per-axis sigma --grav-sigma, default 5e-4 rad: three times the MPU-6050 preset's mean over
+one step). The gyro's relative attitudes are otherwise taken as exact (no bias instability, no
+scale error), the motors' field and the IGRF's own error are left out, and beta has a prior of
+--gyro-bias-sigma (default 5e-4 rad/s, the MEKF's initial sigma). b has no prior. Prints
+
+    heading_sigma_deg: S    the heading's standard deviation at time 0 from the whole run
+    heading_sigma_60s_deg: S   the same from the first 60 s
+    bias_sigma_nT: X Y Z    the bias's
+
+An estimator's heading error well above S (2 or 3 times) is the estimator's, not the data's.
+"""
+import csv
+import math
+import os
+import subprocess
+import sys
+import tempfile
+
+
+def usage(code):
+    if code:
+        print(__doc__.strip().split("\n\n")[1], file=sys.stderr)
+    else:
+        print(__doc__.strip())
+    sys.exit(code)
+
+
+def mm(a, b):
+    return [[sum(a[i][k] * b[k][j] for k in range(len(b))) for j in range(len(b[0]))] for i in range(len(a))]
+
+
+def rot(axis, ang):
+    c, s = math.cos(ang), math.sin(ang)
+    if axis == 1:
+        return [[1, 0, 0], [0, c, s], [0, -s, c]]
+    if axis == 2:
+        return [[c, 0, -s], [0, 1, 0], [s, 0, c]]
+    return [[c, s, 0], [-s, c, 0], [0, 0, 1]]
+
+
+def skew(v):
+    return [[0, -v[2], v[1]], [v[2], 0, -v[0]], [-v[1], v[0], 0]]
+
+
+def inverse(m):
+    n = len(m)
+    a = [row[:] + [1.0 if i == j else 0.0 for j in range(n)] for i, row in enumerate(m)]
+    for c in range(n):
+        p = max(range(c, n), key=lambda r: abs(a[r][c]))
+        a[c], a[p] = a[p], a[c]
+        pv = a[c][c]
+        a[c] = [x / pv for x in a[c]]
+        for r in range(n):
+            if r != c:
+                f = a[r][c]
+                a[r] = [x - f * y for x, y in zip(a[r], a[c])]
+    return [row[n:] for row in a]
+
+
+def decimal_year(utc):
+    import datetime
+    t = datetime.datetime.strptime(utc, "%Y-%m-%dT%H:%M:%S")
+    y0 = datetime.datetime(t.year, 1, 1)
+    y1 = datetime.datetime(t.year + 1, 1, 1)
+    return t.year + (t - y0).total_seconds() / (y1 - y0).total_seconds()
+
+
+def main(argv):
+    if len(argv) < 1 or argv[0] in ("-h", "--help"):
+        usage(0 if argv and argv[0] in ("-h", "--help") else 2)
+    build, args = argv[0], argv[1:]
+    gyro_sigma, grav_sigma = 5e-4, 5e-4
+    while args and args[0] in ("--gyro-bias-sigma", "--grav-sigma"):
+        if len(args) < 2:
+            usage(2)
+        if args[0] == "--gyro-bias-sigma":
+            gyro_sigma = float(args[1])
+        else:
+            grav_sigma = float(args[1])
+        args = args[2:]
+    sim = os.path.join(build, "bin", "adcs-sim")
+    cfg = {}
+    for line in subprocess.run([sim] + args + ["--print-config"], capture_output=True, text=True,
+                               check=True).stdout.splitlines():
+        if " = " in line and not line.startswith("#"):
+            k, v = line.split(" = ", 1)
+            cfg.setdefault(k.strip(), v.strip())
+    year = decimal_year(cfg["start_utc"])
+    env = subprocess.run([os.path.join(build, "bin", "adcs-env"), "igrf"], capture_output=True, text=True, check=True,
+                         input=f"{year} {cfg['site_lat_deg']} {cfg['site_lon_deg']} "
+                               f"{float(cfg['site_height_m']) / 1000.0}\n").stdout.splitlines()
+    b_n = [float(x) for x in env[1].split(",")[4:7]]
+    est_hz = float(cfg["estimator_rate_hz"])
+    mag_sigma = float(cfg["mag_noise_nT"]) / math.sqrt(max(1.0, float(cfg["mag_rate_hz"]) / est_hz))
+    with tempfile.TemporaryDirectory() as out:
+        res = subprocess.run([sim] + args + ["--out", out], capture_output=True, text=True, check=False)
+        if res.returncode != 0:
+            sys.exit(f"heading_bound: adcs-sim failed: {res.stderr.strip()}")
+        name = [f for f in os.listdir(out) if f.endswith(".csv") and not f.endswith("_events.csv")][0]
+        rows = list(csv.DictReader(open(os.path.join(out, name), encoding="utf-8")))
+    n = 9
+    info = [[0.0] * n for _ in range(n)]
+    for i in range(6, 9):
+        info[i][i] = 1.0 / gyro_sigma ** 2
+    g = [[0.0] * 3 for _ in range(3)]
+    up = [0.0, 0.0, -1.0]
+    t_prev = 0.0
+    period = 1.0 / est_hz
+    at60 = None
+    for r in rows:
+        t = float(r["time_s"])
+        a = mm(mm(rot(1, math.radians(float(r["roll_deg"]))), rot(2, math.radians(float(r["pitch_deg"])))),
+               rot(3, math.radians(float(r["yaw_deg"]))))
+        dt, t_prev = t - t_prev, t
+        g = [[g[i][j] + a[j][i] * dt for j in range(3)] for i in range(3)]
+        k = t / period
+        if abs(k - round(k)) > 1e-6:
+            continue
+        for ref, sigma, with_bias in ((b_n, mag_sigma, True), (up, grav_sigma, False)):
+            h_att = mm(a, skew(ref))
+            h_beta = mm(h_att, g)
+            for row in range(3):
+                h = ([1.0 if (with_bias and row == j) else 0.0 for j in range(3)] + h_att[row] +
+                     [-x for x in h_beta[row]])
+                for p in range(n):
+                    for q in range(n):
+                        info[p][q] += h[p] * h[q] / sigma ** 2
+        if at60 is None and t >= 60.0 - 1e-9:
+            at60 = math.degrees(math.sqrt(inverse(info)[5][5]))
+    cov = inverse(info)
+    print(f"heading_sigma_deg: {math.degrees(math.sqrt(cov[5][5])):.3f}")
+    if at60 is not None:
+        print(f"heading_sigma_60s_deg: {at60:.3f}")
+    print("bias_sigma_nT: " + " ".join(f"{math.sqrt(cov[i][i]):.1f}" for i in range(3)))
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main(sys.argv[1:]))
