@@ -1,29 +1,31 @@
 #!/usr/bin/env python3
-"""The least heading error any estimator can reach on a run without the Sun: a Cramer-Rao bound.
+"""The least heading error an estimator can have on a run without the Sun: a Cramer-Rao bound.
 
-Usage: heading_bound.py BUILD_DIR [--gyro-bias-sigma RADPS] [--grav-sigma RAD] ADCS_SIM_ARGUMENTS...
+Usage: heading_bound.py BUILD_DIR [--gyro-noise RADPS] [--gyro-bias-sigma RADPS] [--grav-sigma RAD] ADCS_SIM_ARGUMENTS...
 
 Runs BUILD_DIR/bin/adcs-sim with the arguments given (its CSV into a temporary directory), reads the
-true attitude it logged at each estimator step, the site, the date and the magnetometer's noise from
-its --print-config, the field from BUILD_DIR/bin/adcs-env igrf, and accumulates the Fisher
-information of nine unknown constants:
+true attitude it logged, the site, the date, the rates and the magnetometer's noise from its
+--print-config, the field from BUILD_DIR/bin/adcs-env igrf, and runs the Kalman filter of the
+linearised problem along the true trajectory (for a linear Gaussian model its covariance is the
+Bayesian Cramer-Rao bound: no causal estimator on these data does better). Its nine states:
 
-    b      the magnetometer bias, body frame [nT]
-    dtheta the attitude error at time 0, NED frame [rad] (the heading is its third, down, component)
-    beta   the gyro's bias error [rad/s] (the attitude error at t is dtheta - sum of A_BN^T beta dt)
+    b      the magnetometer bias, body frame [nT] (prior sigma 10,000 nT)
+    dtheta the attitude error, NED frame [rad] (the heading is its third, down, component; prior 0.5 rad)
+    beta   the gyro's bias error [rad/s] (prior --gyro-bias-sigma, default 5e-4 rad/s, the MEKF's)
 
-measured at each estimator step by the magnetometer's mean, A_BN B_N + b (per-axis sigma: the
-magnetometer's noise over the square root of its samples per step), and by gravity's direction,
-A_BN up (per-axis sigma --grav-sigma, default 5e-4 rad: three times the MPU-6050 preset's mean over
-one step). The gyro's relative attitudes are otherwise taken as exact (no bias instability, no
-scale error), the motors' field and the IGRF's own error are left out, and beta has a prior of
---gyro-bias-sigma (default 5e-4 rad/s, the MEKF's initial sigma). b has no prior. Prints
+dtheta grows by -A_BN^T beta dt and by the gyro's angle random walk as the flight software samples it
+(--gyro-noise, default 1.07e-3 rad/s, the MPU-6050 preset's per-sample sigma, white at the control
+rate). At each estimator step it is measured by the magnetometer's mean, A_BN B_N + b (per-axis sigma:
+the magnetometer's noise over the square root of its samples per step), and by gravity's direction,
+A_BN up (per-axis --grav-sigma, default 5e-4 rad: three times the MPU-6050 preset's mean over one
+step). Left out: the gyro's bias instability and scale errors, the motors' field, the IGRF's own
+error, the accelerometer's offsets. Prints
 
-    heading_sigma_deg: S    the heading's standard deviation at time 0 from the whole run
-    heading_sigma_60s_deg: S   the same from the first 60 s
-    bias_sigma_nT: X Y Z    the bias's
+    heading_sigma_60s_deg: S   the heading's standard deviation at 60 s (when the pointing is checked)
+    heading_sigma_deg: S       at the run's end
+    bias_sigma_nT: X Y Z       the bias's, at the end
 
-An estimator's heading error well above S (2 or 3 times) is the estimator's, not the data's.
+An estimator's heading error well above S (3 times, say) is the estimator's, not the data's.
 """
 import csv
 import math
@@ -52,6 +54,10 @@ def rot(axis, ang):
     if axis == 2:
         return [[c, 0, -s], [0, 1, 0], [s, 0, c]]
     return [[c, s, 0], [-s, c, 0], [0, 0, 1]]
+
+
+def transpose(a):
+    return [list(r) for r in zip(*a)]
 
 
 def skew(v):
@@ -85,14 +91,11 @@ def main(argv):
     if len(argv) < 1 or argv[0] in ("-h", "--help"):
         usage(0 if argv and argv[0] in ("-h", "--help") else 2)
     build, args = argv[0], argv[1:]
-    gyro_sigma, grav_sigma = 5e-4, 5e-4
-    while args and args[0] in ("--gyro-bias-sigma", "--grav-sigma"):
+    opts = {"--gyro-noise": 1.07e-3, "--gyro-bias-sigma": 5e-4, "--grav-sigma": 5e-4}
+    while args and args[0] in opts:
         if len(args) < 2:
             usage(2)
-        if args[0] == "--gyro-bias-sigma":
-            gyro_sigma = float(args[1])
-        else:
-            grav_sigma = float(args[1])
+        opts[args[0]] = float(args[1])
         args = args[2:]
     sim = os.path.join(build, "bin", "adcs-sim")
     cfg = {}
@@ -115,10 +118,12 @@ def main(argv):
         name = [f for f in os.listdir(out) if f.endswith(".csv") and not f.endswith("_events.csv")][0]
         rows = list(csv.DictReader(open(os.path.join(out, name), encoding="utf-8")))
     n = 9
-    info = [[0.0] * n for _ in range(n)]
+    cov = [[0.0] * n for _ in range(n)]
+    for i in range(9):
+        cov[i][i] = (1e4, 1e4, 1e4, 0.5, 0.5, 0.5, 5e-4, 5e-4, 5e-4)[i] ** 2
     for i in range(6, 9):
-        info[i][i] = 1.0 / gyro_sigma ** 2
-    g = [[0.0] * 3 for _ in range(3)]
+        cov[i][i] = opts["--gyro-bias-sigma"] ** 2
+    walk = opts["--gyro-noise"] ** 2 / float(cfg["control_rate_hz"])  # [rad^2/s] of the angle
     up = [0.0, 0.0, -1.0]
     t_prev = 0.0
     period = 1.0 / est_hz
@@ -128,25 +133,33 @@ def main(argv):
         a = mm(mm(rot(1, math.radians(float(r["roll_deg"]))), rot(2, math.radians(float(r["pitch_deg"])))),
                rot(3, math.radians(float(r["yaw_deg"]))))
         dt, t_prev = t - t_prev, t
-        g = [[g[i][j] + a[j][i] * dt for j in range(3)] for i in range(3)]
+        if dt > 0.0:
+            f = [[1.0 if i == j else 0.0 for j in range(n)] for i in range(n)]
+            for i in range(3):
+                for j in range(3):
+                    f[3 + i][6 + j] = -a[j][i] * dt
+            cov = mm(mm(f, cov), transpose(f))
+            for i in range(3, 6):
+                cov[i][i] += walk * dt
         k = t / period
         if abs(k - round(k)) > 1e-6:
             continue
-        for ref, sigma, with_bias in ((b_n, mag_sigma, True), (up, grav_sigma, False)):
+        for ref, sigma, with_bias in ((b_n, mag_sigma, True), (up, opts["--grav-sigma"], False)):
             h_att = mm(a, skew(ref))
-            h_beta = mm(h_att, g)
-            for row in range(3):
-                h = ([1.0 if (with_bias and row == j) else 0.0 for j in range(3)] + h_att[row] +
-                     [-x for x in h_beta[row]])
-                for p in range(n):
-                    for q in range(n):
-                        info[p][q] += h[p] * h[q] / sigma ** 2
+            h = [[1.0 if (with_bias and row == j) else 0.0 for j in range(3)] + h_att[row] + [0.0] * 3
+                 for row in range(3)]
+            ph = mm(cov, transpose(h))
+            s = mm(h, ph)
+            for i in range(3):
+                s[i][i] += sigma ** 2
+            gain = mm(ph, inverse(s))
+            kh = mm(gain, h)
+            cov = mm([[(1.0 if i == j else 0.0) - kh[i][j] for j in range(n)] for i in range(n)], cov)
         if at60 is None and t >= 60.0 - 1e-9:
-            at60 = math.degrees(math.sqrt(inverse(info)[5][5]))
-    cov = inverse(info)
-    print(f"heading_sigma_deg: {math.degrees(math.sqrt(cov[5][5])):.3f}")
+            at60 = math.degrees(math.sqrt(cov[5][5]))
     if at60 is not None:
         print(f"heading_sigma_60s_deg: {at60:.3f}")
+    print(f"heading_sigma_deg: {math.degrees(math.sqrt(cov[5][5])):.3f}")
     print("bias_sigma_nT: " + " ".join(f"{math.sqrt(cov[i][i]):.1f}" for i in range(3)))
     return 0
 
