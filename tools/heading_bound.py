@@ -16,9 +16,10 @@ Bayesian Cramer-Rao bound: no causal estimator on these data does better). Its n
 dtheta grows by -A_BN^T beta dt and by the gyro's angle random walk as the flight software samples it
 (--gyro-noise, default 1.07e-3 rad/s, the MPU-6050 preset's per-sample sigma, white at the control
 rate). At each estimator step it is measured by the magnetometer's mean, A_BN B_N + b (per-axis sigma:
-the magnetometer's noise over the square root of its samples per step), and by gravity's direction,
-A_BN up (per-axis --grav-sigma, default 5e-4 rad: three times the MPU-6050 preset's mean over one
-step). Left out: the gyro's bias instability and scale errors, the motors' field, the IGRF's own
+the magnetometer's noise over the square root of the samples the flight software takes per step, at
+most one per control step), and by gravity's direction,
+A_BN up (per-axis --grav-sigma, default 1.5e-3 rad: the MPU-6050 preset's 0.047 m/s^2 over the
+square root of the 10 samples of one step). Left out: the gyro's bias instability and scale errors, the motors' field, the IGRF's own
 error, the accelerometer's offsets. Prints
 
     heading_sigma_60s_deg: S   the heading's standard deviation at 60 s (when the pointing is checked)
@@ -91,7 +92,7 @@ def main(argv):
     if len(argv) < 1 or argv[0] in ("-h", "--help"):
         usage(0 if argv and argv[0] in ("-h", "--help") else 2)
     build, args = argv[0], argv[1:]
-    opts = {"--gyro-noise": 1.07e-3, "--gyro-bias-sigma": 5e-4, "--grav-sigma": 5e-4}
+    opts = {"--gyro-noise": 1.07e-3, "--gyro-bias-sigma": 5e-4, "--grav-sigma": 1.5e-3}
     while args and args[0] in opts:
         if len(args) < 2:
             usage(2)
@@ -110,7 +111,9 @@ def main(argv):
                                f"{float(cfg['site_height_m']) / 1000.0}\n").stdout.splitlines()
     b_n = [float(x) for x in env[1].split(",")[4:7]]
     est_hz = float(cfg["estimator_rate_hz"])
-    mag_sigma = float(cfg["mag_noise_nT"]) / math.sqrt(max(1.0, float(cfg["mag_rate_hz"]) / est_hz))
+    # the flight software takes at most one magnetometer sample per control step
+    per_step = min(float(cfg["mag_rate_hz"]), float(cfg["control_rate_hz"])) / est_hz
+    mag_sigma = float(cfg["mag_noise_nT"]) / math.sqrt(max(1.0, per_step))
     with tempfile.TemporaryDirectory() as out:
         res = subprocess.run([sim] + args + ["--out", out], capture_output=True, text=True, check=False)
         if res.returncode != 0:
