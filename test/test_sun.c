@@ -55,7 +55,10 @@ static void test_vallado_example_5_1(void **state)
      * r = (0.9771945, 0.1924424, 0.0834308) AU in the mean equator of date.
      * The example carries about 7 digits; 2e-6 AU is 0.0001 deg. */
     adcs_vec3_t r = mod_au(2453827.5);
+    adcs_vec3_t d = adcs_vec3_sub(r, adcs_vec3(0.9771945, 0.1924424, 0.0834308));
     (void)state;
+    print_message("vallado 5-1: largest component difference %.2g AU\n",
+                  fmax(fabs(d.v[0]), fmax(fabs(d.v[1]), fabs(d.v[2]))));
     assert_vec3_close(r, adcs_vec3(0.9771945, 0.1924424, 0.0834308), 2e-6);
 }
 
@@ -71,8 +74,14 @@ static void test_meeus_example_25(void **state)
     double y_ecl = (r.v[1] * cos(eps)) + (r.v[2] * sin(eps));
     double lambda_deg = (atan2(y_ecl, r.v[0]) / DEG) + 360.0;
     (void)state;
-    assert_close(lambda_deg, 199.0 + (54.0 / 60.0) + (21.818 / 3600.0), 0.006);
-    assert_close(adcs_vec3_norm(r), 0.99760775, 1e-4);
+    double dlambda_deg = lambda_deg - (199.0 + (54.0 / 60.0) + (21.818 / 3600.0));
+    double dr_au = adcs_vec3_norm(r) - 0.99760775;
+    print_message("meeus 25.b: longitude %.2g deg from the published apparent one, distance %.2g AU from VSOP87\n",
+                  fabs(dlambda_deg), fabs(dr_au));
+    /* the published longitude includes nutation (+15.9" = 0.0044 deg), the formula does not:
+     * the formula's own error is what is left, 0.0027 deg, within 0.001 deg of it either way */
+    assert_close(dlambda_deg, -0.0027, 0.001);
+    assert_close(dr_au, 0.0, 1e-4);
     /* and the Sun stays on the ecliptic of date */
     assert_close((-r.v[1] * sin(eps)) + (r.v[2] * cos(eps)), 0.0, 1e-15);
 }
