@@ -1,7 +1,7 @@
 #!/usr/bin/env python3
 """The least heading error an estimator can have on a run without the Sun: a Cramer-Rao bound.
 
-Usage: heading_bound.py BUILD_DIR [--gyro-noise RADPS] [--gyro-bias-sigma RADPS] [--grav-sigma RAD] ADCS_SIM_ARGUMENTS...
+Usage: heading_bound.py BUILD_DIR [--gyro-arw RAD_PER_RTS] [--gyro-bias-sigma RADPS] [--grav-sigma RAD] ADCS_SIM_ARGUMENTS...
 
 Runs BUILD_DIR/bin/adcs-sim with the arguments given (its CSV into a temporary directory), reads the
 true attitude it logged, the site, the date, the rates and the magnetometer's noise from its
@@ -13,9 +13,9 @@ Bayesian Cramer-Rao bound: no causal estimator on these data does better). Its n
     dtheta the attitude error, NED frame [rad] (the heading is its third, down, component; prior 0.5 rad)
     beta   the gyro's bias error [rad/s] (prior --gyro-bias-sigma, default 5e-4 rad/s, the MEKF's)
 
-dtheta grows by -A_BN^T beta dt and by the gyro's angle random walk as the flight software samples it
-(--gyro-noise, default 1.07e-3 rad/s, the MPU-6050 preset's per-sample sigma, white at the control
-rate). At each estimator step it is measured by the magnetometer's mean, A_BN B_N + b (per-axis sigma:
+dtheta grows by -A_BN^T beta dt and by the gyro's angle random walk (--gyro-arw, default 6.2e-5
+rad/sqrt(s): the MPU-6050 preset's 0.005 deg/s/sqrt(Hz) over sqrt(2), since the simulated driver hands
+the flight software the gyro's mean over each control period). At each estimator step it is measured by the magnetometer's mean, A_BN B_N + b (per-axis sigma:
 the magnetometer's noise over the square root of the samples the flight software takes per step, at
 most one per control step), and by gravity's direction,
 A_BN up (per-axis --grav-sigma, default 1.5e-3 rad: the MPU-6050 preset's 0.047 m/s^2 over the
@@ -92,7 +92,7 @@ def main(argv):
     if len(argv) < 1 or argv[0] in ("-h", "--help"):
         usage(0 if argv and argv[0] in ("-h", "--help") else 2)
     build, args = argv[0], argv[1:]
-    opts = {"--gyro-noise": 1.07e-3, "--gyro-bias-sigma": 5e-4, "--grav-sigma": 1.5e-3}
+    opts = {"--gyro-arw": 6.2e-5, "--gyro-bias-sigma": 5e-4, "--grav-sigma": 1.5e-3}
     while args and args[0] in opts:
         if len(args) < 2:
             usage(2)
@@ -126,7 +126,7 @@ def main(argv):
         cov[i][i] = (1e4, 1e4, 1e4, 0.5, 0.5, 0.5, 5e-4, 5e-4, 5e-4)[i] ** 2
     for i in range(6, 9):
         cov[i][i] = opts["--gyro-bias-sigma"] ** 2
-    walk = opts["--gyro-noise"] ** 2 / float(cfg["control_rate_hz"])  # [rad^2/s] of the angle
+    walk = opts["--gyro-arw"] ** 2  # [rad^2/s] of the angle
     up = [0.0, 0.0, -1.0]
     t_prev = 0.0
     period = 1.0 / est_hz
@@ -161,9 +161,9 @@ def main(argv):
         if at60 is None and t >= 60.0 - 1e-9:
             at60 = math.degrees(math.sqrt(cov[5][5]))
     if at60 is not None:
-        print(f"heading_sigma_60s_deg: {at60:.3f}")
-    print(f"heading_sigma_deg: {math.degrees(math.sqrt(cov[5][5])):.3f}")
-    print("bias_sigma_nT: " + " ".join(f"{math.sqrt(cov[i][i]):.1f}" for i in range(3)))
+        print(f"heading_sigma_60s_deg: {at60:.6f}")
+    print(f"heading_sigma_deg: {math.degrees(math.sqrt(cov[5][5])):.6f}")
+    print("bias_sigma_nT: " + " ".join(f"{math.sqrt(cov[i][i]):.3f}" for i in range(3)))
     return 0
 
 
