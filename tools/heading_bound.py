@@ -15,12 +15,12 @@ Bayesian Cramer-Rao bound: no causal estimator on these data does better). Its n
 
 dtheta grows by -A_BN^T beta dt and by the gyro's angle random walk (--gyro-arw, default 6.2e-5
 rad/sqrt(s): the MPU-6050 preset's 0.005 deg/s/sqrt(Hz) over sqrt(2), since the simulated driver hands
-the flight software the gyro's mean over each control period). At each estimator step it is measured by the magnetometer's mean, A_BN B_N + b (per-axis sigma:
-the magnetometer's noise over the square root of the samples the flight software takes per step, at
-most one per control step), and by gravity's direction,
-A_BN up (per-axis --grav-sigma, default 1.5e-3 rad: the MPU-6050 preset's 0.047 m/s^2 over the
-square root of the 10 samples of one step). Left out: the gyro's bias instability and scale errors, the motors' field, the IGRF's own
-error, the accelerometer's offsets. Prints
+the flight software the gyro's mean over each control period). At each estimator step it is measured
+by the magnetometer's mean, A_BN B_N + b (per-axis sigma: the magnetometer's noise over the square root
+of the samples the flight software takes per step, at most one per control step), and by gravity's
+direction, A_BN up (per-axis --grav-sigma, default 1.5e-3 rad: the MPU-6050 preset's 0.047 m/s^2 over
+the square root of the 10 samples of one step). Left out: the gyro's bias instability and scale errors,
+the motors' field, the IGRF's own error, the accelerometer's offsets. Prints
 
     heading_sigma_60s_deg: S   the heading's standard deviation at 60 s (when the pointing is checked)
     heading_sigma_deg: S       at the run's end
