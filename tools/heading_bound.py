@@ -114,6 +114,9 @@ def main(argv):
     # the flight software takes at most one magnetometer sample per control step
     per_step = min(float(cfg["mag_rate_hz"]), float(cfg["control_rate_hz"])) / est_hz
     mag_sigma = float(cfg["mag_noise_nT"]) / math.sqrt(max(1.0, per_step))
+    if not mag_sigma > 0.0:
+        print("heading_bound: the magnetometer has no noise (mag_noise_nT = 0): the bound is 0", file=sys.stderr)
+        return 2
     with tempfile.TemporaryDirectory() as out:
         res = subprocess.run([sim] + args + ["--out", out], capture_output=True, text=True, check=False)
         if res.returncode != 0:
@@ -156,8 +159,10 @@ def main(argv):
             for i in range(3):
                 s[i][i] += sigma ** 2
             gain = mm(ph, inverse(s))
-            kh = mm(gain, h)
-            cov = mm([[(1.0 if i == j else 0.0) - kh[i][j] for j in range(n)] for i in range(n)], cov)
+            ikh = [[(1.0 if i == j else 0.0) - x for j, x in enumerate(row)] for i, row in enumerate(mm(gain, h))]
+            cov = mm(mm(ikh, cov), transpose(ikh))  # Joseph form: P stays positive
+            krk = mm(gain, transpose(gain))
+            cov = [[cov[i][j] + sigma ** 2 * krk[i][j] for j in range(n)] for i in range(n)]
         if at60 is None and t >= 60.0 - 1e-9:
             at60 = math.degrees(math.sqrt(cov[5][5]))
     if at60 is not None:
