@@ -69,9 +69,14 @@ static void test_defaults_at_or_below_table1(void **state)
     run_noise_free(NULL, bias, err);
     for (i = 0; i < 6; i++) {
         double table_rel = fabs(TABLE1_X[i]) / 2000.0; /* 0.27% at 10 s ... 0.0006% at 60 s */
+        double worst = 0.0;
         for (j = 0; j < 3; j++) {
             assert_true(fabs(err[i].v[j]) / bias.v[j] <= table_rel);
+            worst = fmax(worst, fabs(err[i].v[j]) / bias.v[j]);
         }
+        /* doc/validation.md quotes 10, 40 and 60 s (test/doc_figures.txt reads this line) */
+        print_message("defaults at %d s: relative error %.2g%%, table 1 %.2g%%\n", 10 * (i + 1), 100.0 * worst,
+                      100.0 * table_rel);
     }
 }
 
