@@ -101,6 +101,18 @@ static void test_gcrs_is_mod_at_j2000_and_drifts_after(void **state)
     assert_true(acos(adcs_vec3_dot(u, m)) / DEG > 0.5);
     assert_true(acos(adcs_vec3_dot(u, m)) / DEG < 0.9);
     assert_close(adcs_vec3_norm(u), 1.0, 1e-15);
+    /* over the whole of 2060, daily: the largest angle (doc/paper.md's "up to") */
+    {
+        double worst = 0.0;
+        double jd0 = jd_of(2060, 1, 1, 0, 0);
+        for (int k = 0; k < 366; k++) {
+            assert_status(adcs_sun_gcrs(jd0 + (double)k, &u, &d), ADCS_OK);
+            m = adcs_vec3_scale(mod_au(jd0 + (double)k), 1.0 / d);
+            worst = fmax(worst, acos(fmin(1.0, adcs_vec3_dot(u, m))) / DEG);
+        }
+        print_message("2060: mean of date against GCRS up to %.3f deg\n", worst);
+        assert_true((worst > 0.8) && (worst < 0.9));
+    }
 }
 
 static void test_seasons_at_the_lab(void **state)
