@@ -6,11 +6,10 @@
 #   touchdowns:      how many runs touched down
 # Usage: tools/other_cases.sh BUILD_DIR   (in test/doc_figures.txt)
 set -eu
-if [ $# -ne 1 ] || [ "$1" = --help ]; then
-    sed -n '2,7p' "$0" | sed 's/^# \{0,1\}//'
-    [ "${1:-}" = --help ] && exit 0
-    exit 2
-fi
+case "${1:-}" in
+--help) sed -n '2,7p' "$0" | cut -c3-; exit 0 ;;
+esac
+[ $# -eq 1 ] || { echo "usage: tools/other_cases.sh BUILD_DIR (--help says more)" >&2; exit 2; }
 build=$1
 out=$(mktemp -d)
 trap 'rm -rf "$out"' EXIT
