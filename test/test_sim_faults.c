@@ -300,8 +300,9 @@ static void test_failed_wheel_detected(void **state)
         load_faults(&sc, "setting", settings[k]);
         assert_int_equal(sim_scenario_set(&sc, "event", "120 fault wheel_fail x", err, sizeof(err)), 0);
         assert_int_equal(sim_run_observed(&sc, NULL, &sum, observe_wheel_fail, &o, err, sizeof(err)), 0);
-        print_message("wheel x failed at 120 s, %s: flagged at %.1f s, SAFE at %.1f s, touched down %d (at %.1f s)\n",
-                      settings[k], o.t_flag_s, o.t_safe_s, sum.touched_down, sum.touchdown_time_s);
+        print_message("wheel x failed at 120 s, %s: flagged at %.1f s (%.1f s after), SAFE at %.1f s, touched down %d "
+                      "(at %.1f s)\n",
+                      settings[k], o.t_flag_s, o.t_flag_s - 120.0, o.t_safe_s, sum.touched_down, sum.touchdown_time_s);
         assert_true((o.t_flag_s > 120.0) && (o.t_flag_s < (120.0 + max_detect_s[k])));
         assert_true((o.t_safe_s >= o.t_flag_s) && (o.t_safe_s < (o.t_flag_s + 0.2)));
         assert_int_equal(sum.final_mode, ADCS_MODE_SAFE);

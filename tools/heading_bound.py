@@ -29,6 +29,7 @@ the motors' field, the IGRF's own error, the accelerometer's offsets. Prints
 An estimator's heading error well above S (3 times, say) is the estimator's, not the data's.
 """
 import csv
+import datetime
 import math
 import os
 import subprocess
@@ -81,7 +82,6 @@ def inverse(m):
 
 
 def decimal_year(utc):
-    import datetime
     t = datetime.datetime.strptime(utc, "%Y-%m-%dT%H:%M:%S")
     y0 = datetime.datetime(t.year, 1, 1)
     y1 = datetime.datetime(t.year + 1, 1, 1)
@@ -124,11 +124,8 @@ def main(argv):
         name = [f for f in os.listdir(out) if f.endswith(".csv") and not f.endswith("_events.csv")][0]
         rows = list(csv.DictReader(open(os.path.join(out, name), encoding="utf-8")))
     n = 9
-    cov = [[0.0] * n for _ in range(n)]
-    for i in range(9):
-        cov[i][i] = (1e4, 1e4, 1e4, 0.5, 0.5, 0.5, 5e-4, 5e-4, 5e-4)[i] ** 2
-    for i in range(6, 9):
-        cov[i][i] = opts["--gyro-bias-sigma"] ** 2
+    prior = (1e4, 1e4, 1e4, 0.5, 0.5, 0.5) + (opts["--gyro-bias-sigma"],) * 3  # b [nT], dtheta [rad], beta [rad/s]
+    cov = [[prior[i] ** 2 if i == j else 0.0 for j in range(n)] for i in range(n)]
     walk = opts["--gyro-arw"] ** 2  # [rad^2/s] of the angle
     up = [0.0, 0.0, -1.0]
     t_prev = 0.0
