@@ -9,6 +9,7 @@
 #include "adcs/adcs_math.h"
 
 #include <math.h>
+#include <stdint.h>
 #include <string.h>
 
 /** Elements of the largest n x m matrix. */
@@ -550,14 +551,89 @@ adcs_status_t adcs_matn_spd_inverse(const double *a, size_t n, double *ainv)
 
 /*
  * The Kalman kernels' products, without the generic functions' checks and copies (the caller has
- * checked the arguments, and checks the result once): adcs_matn_mul()'s and adcs_matn_mul_bt()'s
- * arithmetic, so the results are theirs bit for bit.
+ * checked the arguments, and checks the result once). Each element is adcs_matn_mul()'s sum over k in
+ * order from 0.0, with the terms whose factor is an exact zero left out: such a term is +0.0 or -0.0
+ * (the factors are finite), and adding either to a sum that started at +0.0 leaves it as it was (a
+ * sum started at +0.0 is never -0.0 under round-to-nearest), so the results are the generic
+ * functions' bit for bit. What is skipped is the structure of H (rows of an identity, columns of zeros),
+ * of I - K H and of R, found from the values themselves: no filter states its structure.
  */
 
-/** C = A B into c (n x p; A n x m, B m x p). */
-static void mul_into(const double *a, const double *b, size_t n, size_t m, size_t p, double *c)
+/** The places of the elements that are not exact zeros, line by line, in ascending order. */
+typedef struct {
+    uint8_t count[ADCS_MATN_MAX];  /**< non-zeros of line i */
+    uint8_t index[MATN_CAP];       /**< their places: index[i * ADCS_MATN_MAX + q], q < count[i] */
+} nonzeros_t;
+
+/**
+ * The non-zeros of each of the `lines` lines of `len` elements, element q of line i at
+ * a[i * s_line + q * s_elem]: the rows of a row-major matrix (s_line = its columns, s_elem = 1) or
+ * its columns (s_line = 1, s_elem = its columns).
+ */
+static void find_nonzeros(const double *a, size_t lines, size_t len, size_t s_line, size_t s_elem,
+                          nonzeros_t *nz)
 {
-    strided_into(a, b, n, m, p, p, 1U, c);
+    for (size_t i = 0U; i < lines; i++) {
+        uint8_t c = 0U;
+        for (size_t q = 0U; q < len; q++) {
+            if (a[(i * s_line) + (q * s_elem)] != 0.0) {
+                nz->index[(i * ADCS_MATN_MAX) + c] = (uint8_t)q;
+                c++;
+            }
+        }
+        nz->count[i] = c;
+    }
+}
+
+/**
+ * C = A B' into c (n x p), element (k, j) of B' at b[k * sk + j * sj] (as strided_into()), each sum
+ * over the non-zeros of A's row i only.
+ */
+static void sparse_rows_into(const double *a, const double *b, size_t n, size_t m, size_t p, size_t sk,
+                             size_t sj, const nonzeros_t *a_rows, double *c)
+{
+    for (size_t i = 0U; i < n; i++) {
+        const uint8_t *ks = &a_rows->index[i * ADCS_MATN_MAX];
+        size_t count = a_rows->count[i];
+        double av[ADCS_MATN_MAX];
+        const double *bk[ADCS_MATN_MAX];
+        for (size_t q = 0U; q < count; q++) {
+            av[q] = a[(i * m) + ks[q]];
+            bk[q] = &b[ks[q] * sk];
+        }
+        for (size_t j = 0U; j < p; j++) {
+            double s = 0.0;
+            for (size_t q = 0U; q < count; q++) {
+                s += av[q] * bk[q][j * sj];
+            }
+            c[(i * p) + j] = s;
+        }
+    }
+}
+
+/**
+ * C = A B' into c (n x p), element (k, j) of B' at b[k * sk + j * sj] (as strided_into()), each sum
+ * over the non-zeros of B''s column j only.
+ */
+static void sparse_cols_into(const double *a, const double *b, size_t n, size_t m, size_t p, size_t sk,
+                             size_t sj, const nonzeros_t *b_cols, double *c)
+{
+    for (size_t j = 0U; j < p; j++) {
+        const uint8_t *ks = &b_cols->index[j * ADCS_MATN_MAX];
+        size_t count = b_cols->count[j];
+        double bv[ADCS_MATN_MAX];
+        for (size_t q = 0U; q < count; q++) {
+            bv[q] = b[(ks[q] * sk) + (j * sj)];
+        }
+        for (size_t i = 0U; i < n; i++) {
+            const double *ai = &a[i * m];
+            double s = 0.0;
+            for (size_t q = 0U; q < count; q++) {
+                s += ai[ks[q]] * bv[q];
+            }
+            c[(i * p) + j] = s;
+        }
+    }
 }
 
 /** C = A B^T into c (n x p; A n x m, B p x m). */
@@ -579,8 +655,10 @@ adcs_status_t adcs_matn_kalman_gain(const double *p, const double *h, const doub
         st = ADCS_ERR_NANINF;
     }
     if (st == ADCS_OK) {
-        mul_bt_into(p, h, n, n, m, ph_t);
-        mul_into(h, ph_t, m, n, m, s);
+        nonzeros_t h_rows = {{0}, {0}}; /* zeroed for the compiler, which cannot follow the counts */
+        find_nonzeros(h, m, n, n, 1U, &h_rows);
+        sparse_cols_into(p, h, n, n, m, 1U, n, &h_rows, ph_t); /* P H^T: H's row j is column j */
+        sparse_rows_into(h, ph_t, m, n, m, m, 1U, &h_rows, s);  /* H (P H^T) */
         for (size_t i = 0U; i < (m * m); i++) {
             s[i] = s[i] + r[i];
         }
@@ -613,17 +691,21 @@ adcs_status_t adcs_matn_joseph(const double *p, const double *k, const double *h
         double ikh[MATN_CAP] = {0}; /* I - K H, then K R K^T, then the result; zeroed for the analyser */
         double tmp[MATN_CAP] = {0}; /* (I - K H) P, then K R */
         double out[MATN_CAP] = {0}; /* (I - K H) P (I - K H)^T + K R K^T */
-        mul_into(k, h, n, m, n, ikh);
-        for (size_t i = 0U; i < (n * n); i++) {
-            ikh[i] = -ikh[i];
-        }
+        nonzeros_t nz = {{0}, {0}}; /* H's columns, then the rows of I - K H, then R's columns */
+        find_nonzeros(h, n, m, 1U, n, &nz);
+        sparse_cols_into(k, h, n, m, n, n, 1U, &nz, ikh); /* K H */
         for (size_t i = 0U; i < n; i++) {
-            ikh[(i * n) + i] += 1.0;
+            for (size_t j = 0U; j < n; j++) {
+                size_t ij = (i * n) + j;
+                ikh[ij] = (i == j) ? (1.0 - ikh[ij]) : -ikh[ij];
+            }
         }
-        mul_into(ikh, p, n, n, n, tmp);
-        mul_bt_into(tmp, ikh, n, n, n, out); /* (I - K H) P (I - K H)^T */
-        mul_into(k, r, n, m, m, tmp);
-        mul_bt_into(tmp, k, n, m, n, ikh); /* K R K^T */
+        find_nonzeros(ikh, n, n, n, 1U, &nz);
+        sparse_rows_into(ikh, p, n, n, n, n, 1U, &nz, tmp);  /* (I - K H) P */
+        sparse_cols_into(tmp, ikh, n, n, n, 1U, n, &nz, out); /* ... (I - K H)^T: its column j is row j */
+        find_nonzeros(r, m, m, 1U, m, &nz);
+        sparse_cols_into(k, r, n, m, m, m, 1U, &nz, tmp); /* K R */
+        mul_bt_into(tmp, k, n, m, n, ikh);                 /* K R K^T */
         for (size_t i = 0U; i < (n * n); i++) {
             out[i] = out[i] + ikh[i];
         }
