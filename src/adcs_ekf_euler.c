@@ -59,30 +59,41 @@ adcs_status_t adcs_ekf_euler_init(adcs_ekf_euler_t *self, const adcs_ekf_euler_c
     return st;
 }
 
-adcs_status_t adcs_ekf_euler_rate_matrix(adcs_euler321_t e, double max_pitch_rad, adcs_mat3_t *m)
+/** Whether roll and pitch are finite and the pitch inside its limit: the rate matrix's conditions. */
+static adcs_status_t rate_matrix_check(double roll_rad, double pitch_rad, double max_pitch_rad)
 {
     adcs_status_t st = ADCS_OK;
 
-    if (m == NULL) {
-        st = ADCS_ERR_NULL;
-    } else if (!adcs_isfinite(e.roll_rad) || !adcs_isfinite(e.pitch_rad)) {
+    if (!adcs_isfinite(roll_rad) || !adcs_isfinite(pitch_rad)) {
         st = ADCS_ERR_NANINF;
-    } else if (!(fabs(e.pitch_rad) <= max_pitch_rad)) {
+    } else if (!(fabs(pitch_rad) <= max_pitch_rad)) {
         st = ADCS_ERR_SINGULAR;
     } else {
-        double sr = sin(e.roll_rad);
-        double cr = cos(e.roll_rad);
-        double cp = cos(e.pitch_rad);
-        double tp = tan(e.pitch_rad);
-        m->m[0][0] = 1.0;
-        m->m[0][1] = sr * tp;
-        m->m[0][2] = cr * tp;
-        m->m[1][0] = 0.0;
-        m->m[1][1] = cr;
-        m->m[1][2] = -sr;
-        m->m[2][0] = 0.0;
-        m->m[2][1] = sr / cp;
-        m->m[2][2] = cr / cp;
+        /* usable */
+    }
+    return st;
+}
+
+/** The rate matrix from the sine and cosine of the roll, the cosine and tangent of the pitch. */
+static void rate_matrix_of(double sr, double cr, double cp, double tp, adcs_mat3_t *m)
+{
+    m->m[0][0] = 1.0;
+    m->m[0][1] = sr * tp;
+    m->m[0][2] = cr * tp;
+    m->m[1][0] = 0.0;
+    m->m[1][1] = cr;
+    m->m[1][2] = -sr;
+    m->m[2][0] = 0.0;
+    m->m[2][1] = sr / cp;
+    m->m[2][2] = cr / cp;
+}
+
+adcs_status_t adcs_ekf_euler_rate_matrix(adcs_euler321_t e, double max_pitch_rad, adcs_mat3_t *m)
+{
+    adcs_status_t st = (m == NULL) ? ADCS_ERR_NULL : rate_matrix_check(e.roll_rad, e.pitch_rad, max_pitch_rad);
+
+    if (st == ADCS_OK) {
+        rate_matrix_of(sin(e.roll_rad), cos(e.roll_rad), cos(e.pitch_rad), tan(e.pitch_rad), m);
     }
     return st;
 }
@@ -91,14 +102,8 @@ adcs_status_t adcs_ekf_euler_rate_matrix(adcs_euler321_t e, double max_pitch_rad
 static adcs_status_t model(const adcs_ekf_euler_t *self, const double *x, adcs_vec3_t torque,
                            adcs_vec3_t h_w, double *f, double *jac)
 {
-    adcs_euler321_t e;
-    adcs_mat3_t m;
-    adcs_status_t st;
+    adcs_status_t st = rate_matrix_check(x[0], x[1], self->config.max_pitch_rad);
 
-    e.roll_rad = x[0];
-    e.pitch_rad = x[1];
-    e.yaw_rad = x[2];
-    st = adcs_ekf_euler_rate_matrix(e, self->config.max_pitch_rad, &m);
     if (st == ADCS_OK) {
         const adcs_mat3_t *j = &self->config.J_B_kgm2;
         const adcs_vec3_t *r_cm = &self->config.r_cm_B_m;
@@ -107,11 +112,13 @@ static adcs_status_t model(const adcs_ekf_euler_t *self, const double *x, adcs_v
         const double cr = cos(x[0]);
         const double sp = sin(x[1]);
         const double cp = cos(x[1]);
+        adcs_mat3_t m;
         adcs_vec3_t w;
         adcs_vec3_t l;
         adcs_vec3_t g_b;
         adcs_vec3_t edot;
         adcs_vec3_t wdot;
+        rate_matrix_of(sr, cr, cp, tan(x[1]), &m); /* the trigonometry once per evaluation */
         w = adcs_vec3(x[3], x[4], x[5]);
         l = adcs_vec3_add(adcs_mat3_mul_vec(*j, w), h_w); /* J w + h_w */
         /* gravity in body components, g_B = A_BN (0, 0, g) / g: NED "down" is +z */

@@ -24,13 +24,14 @@ bool adcs_isfinite(double x)
 
 bool adcs_array_isfinite(const double *a, size_t n)
 {
-    bool ok = true;
-    size_t i;
+    /* x - x is +0.0 for a finite x and NaN for an infinity or a NaN; a sum of +0.0s stays +0.0 and a
+     * NaN stays NaN: one subtraction and one addition an element, no branch */
+    double zero = 0.0;
 
-    for (i = 0U; (i < n) && ok; i++) {
-        ok = adcs_isfinite(a[i]);
+    for (size_t i = 0U; i < n; i++) {
+        zero += a[i] - a[i];
     }
-    return ok;
+    return zero == 0.0;
 }
 
 double adcs_wrap_pi(double angle_rad)
@@ -636,10 +637,39 @@ static void sparse_cols_into(const double *a, const double *b, size_t n, size_t 
     }
 }
 
-/** C = A B^T into c (n x p; A n x m, B p x m). */
-static void mul_bt_into(const double *a, const double *b, size_t n, size_t m, size_t p, double *c)
+/**
+ * I - K H into ikh (n x n; K n x m, H m x n), h_cols the non-zeros of H's columns: element (i, j) is
+ * 1.0 - s on the diagonal and -s off it, s the sum of K H's element; (-s) + 1.0, the negated product
+ * with the identity added, is the same number.
+ */
+static void i_minus_kh_into(const double *k, const double *h, size_t n, size_t m, const nonzeros_t *h_cols,
+                            double *ikh)
 {
-    strided_into(a, b, n, m, p, 1U, m, c);
+    for (size_t j = 0U; j < n; j++) {
+        const uint8_t *ks = &h_cols->index[j * ADCS_MATN_MAX];
+        size_t count = h_cols->count[j];
+        for (size_t i = 0U; i < n; i++) {
+            double s = 0.0;
+            for (size_t q = 0U; q < count; q++) {
+                s += k[(i * m) + ks[q]] * h[(ks[q] * n) + j];
+            }
+            ikh[(i * n) + j] = (i == j) ? (1.0 - s) : -s;
+        }
+    }
+}
+
+/** C + A B^T into c (n x n; A and B n x m): each product summed from 0.0 first, then added to C's element. */
+static void add_mul_bt_into(const double *a, const double *b, size_t n, size_t m, double *c)
+{
+    for (size_t i = 0U; i < n; i++) {
+        for (size_t j = 0U; j < n; j++) {
+            double s = 0.0;
+            for (size_t k = 0U; k < m; k++) {
+                s += a[(i * m) + k] * b[(j * m) + k];
+            }
+            c[(i * n) + j] = c[(i * n) + j] + s;
+        }
+    }
 }
 
 adcs_status_t adcs_matn_kalman_gain(const double *p, const double *h, const double *r, size_t n,
@@ -693,22 +723,13 @@ adcs_status_t adcs_matn_joseph(const double *p, const double *k, const double *h
         double out[MATN_CAP] = {0}; /* (I - K H) P (I - K H)^T + K R K^T */
         nonzeros_t nz = {{0}, {0}}; /* H's columns, then the rows of I - K H, then R's columns */
         find_nonzeros(h, n, m, 1U, n, &nz);
-        sparse_cols_into(k, h, n, m, n, n, 1U, &nz, ikh); /* K H */
-        for (size_t i = 0U; i < n; i++) {
-            for (size_t j = 0U; j < n; j++) {
-                size_t ij = (i * n) + j;
-                ikh[ij] = (i == j) ? (1.0 - ikh[ij]) : -ikh[ij];
-            }
-        }
+        i_minus_kh_into(k, h, n, m, &nz, ikh);
         find_nonzeros(ikh, n, n, n, 1U, &nz);
         sparse_rows_into(ikh, p, n, n, n, n, 1U, &nz, tmp);  /* (I - K H) P */
         sparse_cols_into(tmp, ikh, n, n, n, 1U, n, &nz, out); /* ... (I - K H)^T: its column j is row j */
         find_nonzeros(r, m, m, 1U, m, &nz);
         sparse_cols_into(k, r, n, m, m, m, 1U, &nz, tmp); /* K R */
-        mul_bt_into(tmp, k, n, m, n, ikh);                 /* K R K^T */
-        for (size_t i = 0U; i < (n * n); i++) {
-            out[i] = out[i] + ikh[i];
-        }
+        add_mul_bt_into(tmp, k, n, m, out);                /* + K R K^T */
         symmetrise_into(out, n, ikh);
         st = commit(ikh, n * n, p_out);
     }
