@@ -588,21 +588,32 @@ static void find_nonzeros(const double *a, size_t lines, size_t len, size_t s_li
 
 /**
  * C = A B' into c (n x p), element (k, j) of B' at b[k * sk + j * sj] (as strided_into()), each sum
- * over the non-zeros of A's row i only.
+ * over the non-zeros of A's row i only. Two elements of a row at a time, each its own sum in order.
  */
 static void sparse_rows_into(const double *a, const double *b, size_t n, size_t m, size_t p, size_t sk,
                              size_t sj, const nonzeros_t *a_rows, double *c)
 {
     for (size_t i = 0U; i < n; i++) {
         const uint8_t *ks = &a_rows->index[i * ADCS_MATN_MAX];
-        size_t count = a_rows->count[i];
+        const size_t count = a_rows->count[i];
         double av[ADCS_MATN_MAX];
         const double *bk[ADCS_MATN_MAX];
+        size_t j = 0U;
         for (size_t q = 0U; q < count; q++) {
             av[q] = a[(i * m) + ks[q]];
             bk[q] = &b[ks[q] * sk];
         }
-        for (size_t j = 0U; j < p; j++) {
+        for (; (j + 1U) < p; j += 2U) {
+            double s0 = 0.0;
+            double s1 = 0.0;
+            for (size_t q = 0U; q < count; q++) {
+                s0 += av[q] * bk[q][j * sj];
+                s1 += av[q] * bk[q][(j + 1U) * sj];
+            }
+            c[(i * p) + j] = s0;
+            c[(i * p) + j + 1U] = s1;
+        }
+        if (j < p) {
             double s = 0.0;
             for (size_t q = 0U; q < count; q++) {
                 s += av[q] * bk[q][j * sj];
@@ -614,19 +625,32 @@ static void sparse_rows_into(const double *a, const double *b, size_t n, size_t 
 
 /**
  * C = A B' into c (n x p), element (k, j) of B' at b[k * sk + j * sj] (as strided_into()), each sum
- * over the non-zeros of B''s column j only.
+ * over the non-zeros of B''s column j only. Two elements of a column at a time, each its own sum in order.
  */
 static void sparse_cols_into(const double *a, const double *b, size_t n, size_t m, size_t p, size_t sk,
                              size_t sj, const nonzeros_t *b_cols, double *c)
 {
     for (size_t j = 0U; j < p; j++) {
         const uint8_t *ks = &b_cols->index[j * ADCS_MATN_MAX];
-        size_t count = b_cols->count[j];
+        const size_t count = b_cols->count[j];
         double bv[ADCS_MATN_MAX];
+        size_t i = 0U;
         for (size_t q = 0U; q < count; q++) {
             bv[q] = b[(ks[q] * sk) + (j * sj)];
         }
-        for (size_t i = 0U; i < n; i++) {
+        for (; (i + 1U) < n; i += 2U) {
+            const double *a0 = &a[i * m];
+            const double *a1 = &a[(i + 1U) * m];
+            double s0 = 0.0;
+            double s1 = 0.0;
+            for (size_t q = 0U; q < count; q++) {
+                s0 += a0[ks[q]] * bv[q];
+                s1 += a1[ks[q]] * bv[q];
+            }
+            c[(i * p) + j] = s0;
+            c[((i + 1U) * p) + j] = s1;
+        }
+        if (i < n) {
             const double *ai = &a[i * m];
             double s = 0.0;
             for (size_t q = 0U; q < count; q++) {
@@ -658,16 +682,89 @@ static void i_minus_kh_into(const double *k, const double *h, size_t n, size_t m
     }
 }
 
-/** C + A B^T into c (n x n; A and B n x m): each product summed from 0.0 first, then added to C's element. */
-static void add_mul_bt_into(const double *a, const double *b, size_t n, size_t m, double *c)
+/**
+ * Row i of the Joseph form before its symmetrisation into out_i (n): row i of ((I - K H) P) (I - K H)^T,
+ * then K R K^T's element added to each. The arithmetic of the products one after the other, a row at a
+ * time: each sum over the non-zeros of a row of I - K H (ikh_rows) or a column of R (r_cols), in order.
+ */
+static void joseph_row(const double *p, const double *k, const double *r, const double *ikh, size_t n,
+                       size_t m, size_t i, const nonzeros_t *ikh_rows, const nonzeros_t *r_cols, double *out_i)
+{
+    double ikh_p[ADCS_MATN_MAX]; /* row i of (I - K H) P */
+    double kr[ADCS_MATN_MAX];    /* row i of K R */
+    const uint8_t *ls = &ikh_rows->index[i * ADCS_MATN_MAX];
+    const size_t nl = ikh_rows->count[i];
+
+    double av[ADCS_MATN_MAX];    /* the non-zeros of row i of I - K H */
+    const double *prow[ADCS_MATN_MAX];
+    size_t j = 0U;
+
+    for (size_t q = 0U; q < nl; q++) {
+        av[q] = ikh[(i * n) + ls[q]];
+        prow[q] = &p[ls[q] * n];
+    }
+    for (; (j + 1U) < n; j += 2U) { /* two elements at a time, each its own sum */
+        double s0 = 0.0;
+        double s1 = 0.0;
+        for (size_t q = 0U; q < nl; q++) {
+            s0 += av[q] * prow[q][j];
+            s1 += av[q] * prow[q][j + 1U];
+        }
+        ikh_p[j] = s0;
+        ikh_p[j + 1U] = s1;
+    }
+    if (j < n) {
+        double s = 0.0;
+        for (size_t q = 0U; q < nl; q++) {
+            s += av[q] * prow[q][j];
+        }
+        ikh_p[j] = s;
+    }
+    for (j = 0U; j < n; j++) {
+        const uint8_t *ks = &ikh_rows->index[j * ADCS_MATN_MAX];
+        const size_t nk = ikh_rows->count[j];
+        double s = 0.0;
+        for (size_t q = 0U; q < nk; q++) {
+            s += ikh_p[ks[q]] * ikh[(j * n) + ks[q]];
+        }
+        out_i[j] = s;
+    }
+    for (size_t c = 0U; c < m; c++) {
+        const uint8_t *ks = &r_cols->index[c * ADCS_MATN_MAX];
+        const size_t nk = r_cols->count[c];
+        double s = 0.0;
+        for (size_t q = 0U; q < nk; q++) {
+            s += k[(i * m) + ks[q]] * r[(ks[q] * m) + c];
+        }
+        kr[c] = s;
+    }
+    for (j = 0U; (j + 1U) < n; j += 2U) {
+        double s0 = 0.0;
+        double s1 = 0.0;
+        for (size_t c = 0U; c < m; c++) {
+            s0 += kr[c] * k[(j * m) + c];
+            s1 += kr[c] * k[((j + 1U) * m) + c];
+        }
+        out_i[j] = out_i[j] + s0;
+        out_i[j + 1U] = out_i[j + 1U] + s1;
+    }
+    if (j < n) {
+        double s = 0.0;
+        for (size_t c = 0U; c < m; c++) {
+            s += kr[c] * k[(j * m) + c];
+        }
+        out_i[j] = out_i[j] + s;
+    }
+}
+
+/** (A + A^T) / 2 of an n x n A in place: symmetrise_into()'s numbers (the sum is the same either way). */
+static void symmetrise_in_place(double *a, size_t n)
 {
     for (size_t i = 0U; i < n; i++) {
-        for (size_t j = 0U; j < n; j++) {
-            double s = 0.0;
-            for (size_t k = 0U; k < m; k++) {
-                s += a[(i * m) + k] * b[(j * m) + k];
-            }
-            c[(i * n) + j] = c[(i * n) + j] + s;
+        for (size_t j = 0U; j <= i; j++) {
+            double s = 0.5 * (a[(i * n) + j] + a[(j * n) + i]);
+            a[(i * n) + j] = s;
+            a[(j * n) + i] = s;
         }
     }
 }
@@ -718,20 +815,19 @@ adcs_status_t adcs_matn_joseph(const double *p, const double *k, const double *h
         st = ADCS_ERR_NANINF;
     }
     if (st == ADCS_OK) {
-        double ikh[MATN_CAP] = {0}; /* I - K H, then K R K^T, then the result; zeroed for the analyser */
-        double tmp[MATN_CAP] = {0}; /* (I - K H) P, then K R */
-        double out[MATN_CAP] = {0}; /* (I - K H) P (I - K H)^T + K R K^T */
-        nonzeros_t nz = {{0}, {0}}; /* H's columns, then the rows of I - K H, then R's columns */
+        double ikh[MATN_CAP] = {0}; /* I - K H; zeroed for the analyser, which cannot follow the dimensions */
+        double out[MATN_CAP] = {0}; /* (I - K H) P (I - K H)^T + K R K^T, then symmetrised */
+        nonzeros_t nz = {{0}, {0}}; /* H's columns, then the rows of I - K H */
+        nonzeros_t r_cols = {{0}, {0}};
         find_nonzeros(h, n, m, 1U, n, &nz);
         i_minus_kh_into(k, h, n, m, &nz, ikh);
         find_nonzeros(ikh, n, n, n, 1U, &nz);
-        sparse_rows_into(ikh, p, n, n, n, n, 1U, &nz, tmp);  /* (I - K H) P */
-        sparse_cols_into(tmp, ikh, n, n, n, 1U, n, &nz, out); /* ... (I - K H)^T: its column j is row j */
-        find_nonzeros(r, m, m, 1U, m, &nz);
-        sparse_cols_into(k, r, n, m, m, m, 1U, &nz, tmp); /* K R */
-        add_mul_bt_into(tmp, k, n, m, out);                /* + K R K^T */
-        symmetrise_into(out, n, ikh);
-        st = commit(ikh, n * n, p_out);
+        find_nonzeros(r, m, m, 1U, m, &r_cols);
+        for (size_t i = 0U; i < n; i++) {
+            joseph_row(p, k, r, ikh, n, m, i, &nz, &r_cols, &out[i * n]);
+        }
+        symmetrise_in_place(out, n);
+        st = commit(out, n * n, p_out);
     }
     return st;
 }

@@ -480,3 +480,23 @@ adcs_status_t adcs_mekf_covariance(const adcs_mekf_t *self, double *P)
     }
     return st;
 }
+
+adcs_status_t adcs_mekf_covariance_block(const adcs_mekf_t *self, size_t first, adcs_mat3_t *P_block)
+{
+    adcs_status_t st = ADCS_OK;
+
+    if ((self == NULL) || (P_block == NULL)) {
+        st = ADCS_ERR_NULL;
+    } else if ((first != 0U) && (first != 3U) && (first != 6U)) {
+        st = ADCS_ERR_RANGE;
+    } else {
+        for (size_t i = 0U; i < 3U; i++) {
+            for (size_t j = i; j < 3U; j++) {
+                double v = self->P_upper[upper_index(first + i, first + j)];
+                P_block->m[i][j] = v;
+                P_block->m[j][i] = v;
+            }
+        }
+    }
+    return st;
+}

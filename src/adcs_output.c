@@ -10,58 +10,64 @@
 void adcs_output_fill(const adcs_t *s, const adcs_wheels_cmd_t *cmd, const bool *valid, bool estimated,
                       adcs_output_t *out)
 {
-    adcs_output_t o;
-    double p_mekf[ADCS_MEKF_NX * ADCS_MEKF_NX];
-    const double *p = p_mekf; /* the attitude filter's covariance, row-major, nx states */
-    size_t nx = ADCS_MEKF_NX;
+    adcs_output_t *o = out; /* written in place, every field: nothing of an earlier step is left */
+    adcs_mat3_t p_gyro_bias; /* the MEKF's gyro-bias block */
+    adcs_mat3_t p_att;       /* the attitude block of the filter that runs */
+    adcs_vec3_t var_second;  /* the diagonal of its second block: the rate's (EKFs), the gyro bias's (MEKF) */
+    adcs_mat3_t p_mag_bias;  /* the MEKF's magnetometer-bias block */
+    const bool euler_ekf = (s->estimator == ADCS_EST_SVD_EKF) || (s->estimator == ADCS_EST_CONV_EKF);
 
-    (void)adcs_mekf_covariance(&s->mekf, p_mekf);
-    (void)memset(&o, 0, sizeof(o));
-    (void)memcpy(o.wheel_torque_Nm, cmd->torque_Nm, sizeof(o.wheel_torque_Nm));
-    (void)memcpy(o.wheel_radps, s->wheel_radps, sizeof(o.wheel_radps));
-    o.mode = s->mode;
-    o.estimator = s->estimator;
-    o.estimated = estimated;
-    o.q_BN = s->q_est_BN;
-    o.euler = adcs_quat_to_euler321(s->q_est_BN);
-    o.omega_B_radps = s->omega_est_B;
-    if (s->estimator == ADCS_EST_SVD_EKF) {
-        p = s->ekf.svd.core.P;
-        nx = ADCS_EKF_EULER_NX;
-    } else if (s->estimator == ADCS_EST_CONV_EKF) {
-        p = s->ekf.conv.core.P;
-        nx = ADCS_EKF_EULER_NX;
+    (void)adcs_mekf_covariance_block(&s->mekf, 3U, &p_gyro_bias);
+    (void)adcs_mekf_covariance_block(&s->mekf, 6U, &p_mag_bias);
+    if (euler_ekf) {
+        const double *p = (s->estimator == ADCS_EST_SVD_EKF) ? s->ekf.svd.core.P : s->ekf.conv.core.P;
+        for (size_t i = 0U; i < 3U; i++) {
+            for (size_t j = 0U; j < 3U; j++) {
+                p_att.m[i][j] = p[(i * ADCS_EKF_EULER_NX) + j]; /* the attitude block leads in every filter */
+            }
+            var_second.v[i] = p[(i + 3U) * (ADCS_EKF_EULER_NX + 1U)];
+        }
     } else {
-        /* the MEKF's */
+        (void)adcs_mekf_covariance_block(&s->mekf, 0U, &p_att);
+        for (size_t i = 0U; i < 3U; i++) {
+            var_second.v[i] = p_gyro_bias.m[i][i];
+        }
     }
+    (void)memset(o, 0, sizeof(*o));
+    (void)memcpy(o->wheel_torque_Nm, cmd->torque_Nm, sizeof(o->wheel_torque_Nm));
+    (void)memcpy(o->wheel_radps, s->wheel_radps, sizeof(o->wheel_radps));
+    o->mode = s->mode;
+    o->estimator = s->estimator;
+    o->estimated = estimated;
+    o->q_BN = s->q_est_BN;
+    o->euler = adcs_quat_to_euler321(s->q_est_BN);
+    o->omega_B_radps = s->omega_est_B;
+    o->att_cov_rad2 = p_att;
     for (size_t i = 0U; i < 3U; i++) {
-        for (size_t j = 0U; j < 3U; j++) {
-            o.att_cov_rad2.m[i][j] = p[(i * nx) + j]; /* the attitude block leads in every filter */
-        }
-        o.att_sigma_rad.v[i] = sqrt(p[i * (nx + 1U)]);
-        o.rate_sigma_radps.v[i] = sqrt(p[(i + 3U) * (nx + 1U)]); /* the rate's (EKFs), the gyro bias's (MEKF) */
-        if (nx == ADCS_EKF_EULER_NX) {
-            o.mag_bias_B_nT.v[i] = s->biaskf.bias_B_nT.v[i];
-            o.mag_bias_sigma_nT.v[i] = sqrt(s->biaskf.P_nT2.m[i][i]);
+        o->att_sigma_rad.v[i] = sqrt(p_att.m[i][i]);
+        o->rate_sigma_radps.v[i] = sqrt(var_second.v[i]);
+        if (euler_ekf) {
+            o->mag_bias_B_nT.v[i] = s->biaskf.bias_B_nT.v[i];
+            o->mag_bias_sigma_nT.v[i] = sqrt(s->biaskf.P_nT2.m[i][i]);
         } else {
-            o.mag_bias_B_nT.v[i] = s->mekf.bias_mag_nT.v[i];
-            o.mag_bias_sigma_nT.v[i] = sqrt(p[(i + 6U) * (nx + 1U)]);
+            o->mag_bias_B_nT.v[i] = s->mekf.bias_mag_nT.v[i];
+            o->mag_bias_sigma_nT.v[i] = sqrt(p_mag_bias.m[i][i]);
         }
-        o.com_sigma_m.v[i] = sqrt(s->com.P_m2.m[i][i]);
-        o.gyro_bias_sigma_radps.v[i] = s->mekf.started ? sqrt(p_mekf[(i + 3U) * (ADCS_MEKF_NX + 1U)]) : 0.0;
+        o->com_sigma_m.v[i] = sqrt(s->com.P_m2.m[i][i]);
+        o->gyro_bias_sigma_radps.v[i] = s->mekf.started ? sqrt(p_gyro_bias.m[i][i]) : 0.0;
     }
-    o.gyro_bias_B_radps = adcs_vec3_add(s->gyro_cal_B_radps, adcs_estimate_gyro_bias(s));
-    o.com_B_m = s->com.r_cm_B_m;
-    o.balance_mm = adcs_com_balance_mm(&s->com);
-    o.masses_target_B_mm = s->masses_B_mm;
-    o.masses_drive = s->bal_moves > 0U;
-    o.balance_moves = s->bal_moves;
-    o.q_cmd_RN = s->q_cmd_RN;
-    o.q_target_RN = s->q_target_RN;
-    o.att_error = adcs_attitude_error(s->q_est_BN, s->q_cmd_RN);
-    o.torque_B_Nm = cmd->torque_B_Nm;
-    o.torque_shortfall_B_Nm = cmd->shortfall_B_Nm;
-    o.health = (valid[S_GYRO] ? ADCS_HEALTH_GYRO_OK : 0U) | (valid[S_ACCEL] ? ADCS_HEALTH_ACCEL_OK : 0U) |
+    o->gyro_bias_B_radps = adcs_vec3_add(s->gyro_cal_B_radps, adcs_estimate_gyro_bias(s));
+    o->com_B_m = s->com.r_cm_B_m;
+    o->balance_mm = adcs_com_balance_mm(&s->com);
+    o->masses_target_B_mm = s->masses_B_mm;
+    o->masses_drive = s->bal_moves > 0U;
+    o->balance_moves = s->bal_moves;
+    o->q_cmd_RN = s->q_cmd_RN;
+    o->q_target_RN = s->q_target_RN;
+    o->att_error = adcs_attitude_error(s->q_est_BN, s->q_cmd_RN);
+    o->torque_B_Nm = cmd->torque_B_Nm;
+    o->torque_shortfall_B_Nm = cmd->shortfall_B_Nm;
+    o->health = (valid[S_GYRO] ? ADCS_HEALTH_GYRO_OK : 0U) | (valid[S_ACCEL] ? ADCS_HEALTH_ACCEL_OK : 0U) |
                (valid[S_MAG] ? ADCS_HEALTH_MAG_OK : 0U) | (valid[S_SUN] ? ADCS_HEALTH_SUN_OK : 0U) |
                (valid[S_WHEEL] ? ADCS_HEALTH_WHEELS_OK : 0U) | (s->estimate_ok ? ADCS_HEALTH_ESTIMATE_OK : 0U) |
                (s->svd_degenerate ? ADCS_HEALTH_SVD_DEGENERATE : 0U) |
@@ -70,8 +76,7 @@ void adcs_output_fill(const adcs_t *s, const adcs_wheels_cmd_t *cmd, const bool 
                ((s->wheels.failed != 0U) ? ADCS_HEALTH_WHEEL_FAILED : 0U) |
                (s->bal_done ? ADCS_HEALTH_BALANCED : 0U) | (s->bal_failed ? ADCS_HEALTH_BALANCE_FAILED : 0U) |
                (s->stamp_refused ? ADCS_HEALTH_STAMP_REFUSED : 0U);
-    o.counters = s->counters;
-    o.last_cmd_id = s->last_cmd_id;
-    o.last_cmd_result = s->last_cmd_result;
-    *out = o;
+    o->counters = s->counters;
+    o->last_cmd_id = s->last_cmd_id;
+    o->last_cmd_result = s->last_cmd_result;
 }

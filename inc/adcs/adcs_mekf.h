@@ -196,6 +196,16 @@ adcs_status_t adcs_mekf_update_attitude(adcs_mekf_t *self, adcs_quat_t q_meas_BN
  */
 adcs_status_t adcs_mekf_covariance(const adcs_mekf_t *self, double *P);
 
+/**
+ * @brief One 3 x 3 block on the covariance's diagonal, read from the stored triangle (no 9 x 9 copy).
+ * @param[in]  self    filter
+ * @param[in]  first   the block's first state: 0 attitude [rad^2], 3 gyro bias [(rad/s)^2],
+ *                     6 magnetometer bias [nT^2]
+ * @param[out] P_block the block, symmetric (zero before adcs_mekf_start)
+ * @return ADCS_OK; ADCS_ERR_NULL; ADCS_ERR_RANGE for a first state other than 0, 3 or 6
+ */
+adcs_status_t adcs_mekf_covariance_block(const adcs_mekf_t *self, size_t first, adcs_mat3_t *P_block);
+
 #ifdef __cplusplus
 }
 #endif
