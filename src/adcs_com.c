@@ -3,6 +3,7 @@
  * @brief Centre-of-mass offset estimation (see adcs_com.h).
  */
 #include "adcs/adcs_com.h"
+#include "adcs_kalman.h"
 
 #include <math.h>
 #include <string.h>
@@ -52,10 +53,10 @@ static adcs_status_t com_kf_update(adcs_com_t *self, adcs_vec3_t y, adcs_vec3_t 
     adcs_mat3_t p = adcs_mat3_add(self->P_m2, adcs_mat3_scale(adcs_mat3_identity(), self->config.q_m2_per_s * dt));
     double k[9];
     double p_new[9];
-    adcs_status_t st = adcs_matn_kalman_gain(&p.m[0][0], &h.m[0][0], r, 3U, 3U, k, NULL);
+    adcs_status_t st = adcs_kalman_gain(&p.m[0][0], &h.m[0][0], r, 3U, 3U, k, NULL);
 
     if (st == ADCS_OK) {
-        st = adcs_matn_joseph(&p.m[0][0], k, &h.m[0][0], r, 3U, 3U, p_new);
+        st = adcs_kalman_joseph(&p.m[0][0], k, &h.m[0][0], r, 3U, 3U, p_new);
     }
     if (st == ADCS_OK) {
         adcs_vec3_t nu = adcs_vec3_sub(y, adcs_mat3_mul_vec(h, self->r_cm_B_m));

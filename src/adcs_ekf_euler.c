@@ -4,6 +4,7 @@
  *        conventional filters (see adcs_ekf_euler.h).
  */
 #include "adcs/adcs_ekf_euler.h"
+#include "adcs_kalman.h"
 
 #include <math.h>
 #include <string.h>
@@ -335,7 +336,7 @@ static adcs_status_t joseph_update(const adcs_ekf_euler_t *self, const double *n
                                    const double *h, size_t m, double *x, double *p)
 {
     double k[NX2];
-    adcs_status_t st = adcs_matn_kalman_gain(self->P, h, r, NX, m, k, NULL);
+    adcs_status_t st = adcs_kalman_gain(self->P, h, r, NX, m, k, NULL);
 
     if (st == ADCS_OK) {
         /* x + K nu */
@@ -346,7 +347,7 @@ static adcs_status_t joseph_update(const adcs_ekf_euler_t *self, const double *n
             }
             x[i] = self->x[i] + dx;
         }
-        st = adcs_matn_joseph(self->P, k, h, r, NX, m, p);
+        st = adcs_kalman_joseph(self->P, k, h, r, NX, m, p);
     }
     return st;
 }

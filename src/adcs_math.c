@@ -7,6 +7,7 @@
  * finite, so that outputs may alias inputs and a failed call writes nothing.
  */
 #include "adcs/adcs_math.h"
+#include "adcs_kalman.h"
 
 #include <math.h>
 #include <stdint.h>
@@ -769,28 +770,22 @@ static void symmetrise_in_place(double *a, size_t n)
     }
 }
 
-adcs_status_t adcs_matn_kalman_gain(const double *p, const double *h, const double *r, size_t n,
-                                    size_t m, double *k, double *l_s)
+adcs_status_t adcs_kalman_gain(const double *p, const double *h, const double *r, size_t n, size_t m, double *k,
+                               double *l_s)
 {
     /* zero-initialised for the analyser, which cannot follow the dimensions */
-    double ph_t[MATN_CAP] = {0}; /* P H^T, n x m; then K, n x m */
-    double s[MATN_CAP] = {0};    /* H P H^T + R, m x m; then its Cholesky factor L */
-    adcs_status_t st = ((k == NULL) || (r == NULL)) ? ADCS_ERR_NULL
-                                                    : check_args(p, h, k, n, n, m, n * n, m * n);
+    double ph_t[MATN_CAP] = {0};    /* P H^T, n x m; then K, n x m */
+    double s[MATN_CAP] = {0};       /* H P H^T + R, m x m; then its Cholesky factor L */
+    nonzeros_t h_rows = {{0}, {0}}; /* zeroed for the compiler, which cannot follow the counts */
+    adcs_status_t st;
 
-    if ((st == ADCS_OK) && !adcs_array_isfinite(r, m * m)) {
-        st = ADCS_ERR_NANINF;
+    find_nonzeros(h, m, n, n, 1U, &h_rows);
+    sparse_cols_into(p, h, n, n, m, 1U, n, &h_rows, ph_t); /* P H^T: H's row j is column j */
+    sparse_rows_into(h, ph_t, m, n, m, m, 1U, &h_rows, s);  /* H (P H^T) */
+    for (size_t i = 0U; i < (m * m); i++) {
+        s[i] = s[i] + r[i];
     }
-    if (st == ADCS_OK) {
-        nonzeros_t h_rows = {{0}, {0}}; /* zeroed for the compiler, which cannot follow the counts */
-        find_nonzeros(h, m, n, n, 1U, &h_rows);
-        sparse_cols_into(p, h, n, n, m, 1U, n, &h_rows, ph_t); /* P H^T: H's row j is column j */
-        sparse_rows_into(h, ph_t, m, n, m, m, 1U, &h_rows, s);  /* H (P H^T) */
-        for (size_t i = 0U; i < (m * m); i++) {
-            s[i] = s[i] + r[i];
-        }
-        st = adcs_array_isfinite(s, m * m) ? cholesky_into(s, m, s) : ADCS_ERR_NANINF;
-    }
+    st = adcs_array_isfinite(s, m * m) ? cholesky_into(s, m, s) : ADCS_ERR_NANINF;
     if (st == ADCS_OK) {
         /* each row of K solves S K^T = H P = (P H^T)^T (P symmetric), in place in P H^T's row: an
          * m x 1 right-hand side of its own */
@@ -805,6 +800,40 @@ adcs_status_t adcs_matn_kalman_gain(const double *p, const double *h, const doub
     return st;
 }
 
+adcs_status_t adcs_matn_kalman_gain(const double *p, const double *h, const double *r, size_t n,
+                                    size_t m, double *k, double *l_s)
+{
+    adcs_status_t st = ((k == NULL) || (r == NULL)) ? ADCS_ERR_NULL
+                                                    : check_args(p, h, k, n, n, m, n * n, m * n);
+
+    if ((st == ADCS_OK) && !adcs_array_isfinite(r, m * m)) {
+        st = ADCS_ERR_NANINF;
+    }
+    if (st == ADCS_OK) {
+        st = adcs_kalman_gain(p, h, r, n, m, k, l_s);
+    }
+    return st;
+}
+
+adcs_status_t adcs_kalman_joseph(const double *p, const double *k, const double *h, const double *r, size_t n,
+                                 size_t m, double *p_out)
+{
+    double ikh[MATN_CAP] = {0}; /* I - K H; zeroed for the analyser, which cannot follow the dimensions */
+    double out[MATN_CAP] = {0}; /* (I - K H) P (I - K H)^T + K R K^T, then symmetrised */
+    nonzeros_t nz = {{0}, {0}}; /* H's columns, then the rows of I - K H */
+    nonzeros_t r_cols = {{0}, {0}};
+
+    find_nonzeros(h, n, m, 1U, n, &nz);
+    i_minus_kh_into(k, h, n, m, &nz, ikh);
+    find_nonzeros(ikh, n, n, n, 1U, &nz);
+    find_nonzeros(r, m, m, 1U, m, &r_cols);
+    for (size_t i = 0U; i < n; i++) {
+        joseph_row(p, k, r, ikh, n, m, i, &nz, &r_cols, &out[i * n]);
+    }
+    symmetrise_in_place(out, n);
+    return commit(out, n * n, p_out);
+}
+
 adcs_status_t adcs_matn_joseph(const double *p, const double *k, const double *h, const double *r,
                                size_t n, size_t m, double *p_out)
 {
@@ -815,19 +844,7 @@ adcs_status_t adcs_matn_joseph(const double *p, const double *k, const double *h
         st = ADCS_ERR_NANINF;
     }
     if (st == ADCS_OK) {
-        double ikh[MATN_CAP] = {0}; /* I - K H; zeroed for the analyser, which cannot follow the dimensions */
-        double out[MATN_CAP] = {0}; /* (I - K H) P (I - K H)^T + K R K^T, then symmetrised */
-        nonzeros_t nz = {{0}, {0}}; /* H's columns, then the rows of I - K H */
-        nonzeros_t r_cols = {{0}, {0}};
-        find_nonzeros(h, n, m, 1U, n, &nz);
-        i_minus_kh_into(k, h, n, m, &nz, ikh);
-        find_nonzeros(ikh, n, n, n, 1U, &nz);
-        find_nonzeros(r, m, m, 1U, m, &r_cols);
-        for (size_t i = 0U; i < n; i++) {
-            joseph_row(p, k, r, ikh, n, m, i, &nz, &r_cols, &out[i * n]);
-        }
-        symmetrise_in_place(out, n);
-        st = commit(out, n * n, p_out);
+        st = adcs_kalman_joseph(p, k, h, r, n, m, p_out);
     }
     return st;
 }

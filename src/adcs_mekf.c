@@ -3,6 +3,7 @@
  * @brief Multiplicative EKF with gyro and magnetometer biases (see adcs_mekf.h).
  */
 #include "adcs/adcs_mekf.h"
+#include "adcs_kalman.h"
 
 #include <math.h>
 #include <string.h>
@@ -297,7 +298,7 @@ static adcs_status_t gated_update(adcs_mekf_t *self, const double *nu, const dou
     adcs_status_t st;
 
     unpack(self->P_upper, p_now);
-    st = adcs_matn_kalman_gain(p_now, h, r, NX, 3U, k, l);
+    st = adcs_kalman_gain(p_now, h, r, NX, 3U, k, l);
 
     if (st == ADCS_OK) {
         st = adcs_matn_cholesky_solve(l, nu, 3U, 1U, sinv_nu);
@@ -307,7 +308,7 @@ static adcs_status_t gated_update(adcs_mekf_t *self, const double *nu, const dou
         *accepted = (d2 <= self->config.gate_chi2);
     }
     if ((st == ADCS_OK) && *accepted) {
-        st = adcs_matn_joseph(p_now, k, h, r, NX, 3U, p_now); /* in place: written only on success */
+        st = adcs_kalman_joseph(p_now, k, h, r, NX, 3U, p_now); /* in place: written only on success */
         if (st == ADCS_OK) {
             st = apply_correction(self, k, nu, p_now);
         }

@@ -1,0 +1,28 @@
+/**
+ * @file adcs_kalman.h
+ * @brief The filters' Kalman kernels. Private to the library (not installed).
+ *
+ * adcs_matn_kalman_gain() and adcs_matn_joseph() check every input for finiteness before they compute.
+ * A filter's own call needs no such check: its covariance is finite (every update and prediction
+ * commits only a finite one) and a non-finite H or R makes H P H^T + R, the gain or the result
+ * non-finite, which these kernels check. They are the public functions' arithmetic, bit for bit,
+ * with the checks of the result only: ADCS_ERR_NANINF or ADCS_ERR_SINGULAR as the public function
+ * would return them, and nothing written on failure. The pointers must not be NULL and the
+ * dimensions within 1..ADCS_MATN_MAX (the callers' own constants).
+ */
+#ifndef ADCS_KALMAN_H
+#define ADCS_KALMAN_H
+
+#include <stddef.h>
+
+#include "adcs/adcs_math.h"
+
+/** adcs_matn_kalman_gain() without the checks of its inputs (l_s may be NULL). */
+adcs_status_t adcs_kalman_gain(const double *p, const double *h, const double *r, size_t n, size_t m, double *k,
+                               double *l_s);
+
+/** adcs_matn_joseph() without the checks of its inputs (p_out may alias p). */
+adcs_status_t adcs_kalman_joseph(const double *p, const double *k, const double *h, const double *r, size_t n,
+                                 size_t m, double *p_out);
+
+#endif /* ADCS_KALMAN_H */
