@@ -3,6 +3,7 @@
  * @brief Magnetometer bias Kalman filter (see adcs_biaskf.h).
  */
 #include "adcs/adcs_biaskf.h"
+#include "adcs_kalman.h"
 
 #include <math.h>
 
@@ -53,7 +54,7 @@ adcs_status_t adcs_biaskf_init(adcs_biaskf_t *self, const adcs_biaskf_config_t *
 /** Write a symmetrised update into the state when it is finite; the status of the attempt. */
 static adcs_status_t biaskf_commit(adcs_biaskf_t *self, adcs_vec3_t b_new, adcs_mat3_t p_new)
 {
-    adcs_status_t st = adcs_matn_symmetrise(&p_new.m[0][0], 3U);
+    adcs_status_t st = adcs_kalman_symmetrise(&p_new.m[0][0], 3U);
 
     if ((st == ADCS_OK) && adcs_vec3_isfinite(b_new) && adcs_mat3_isfinite(p_new)) {
         self->bias_B_nT = b_new;

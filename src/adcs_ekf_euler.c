@@ -288,7 +288,7 @@ static adcs_status_t propagate(const adcs_ekf_euler_t *self, adcs_vec3_t torque,
         for (size_t i = 0U; i < NX; i++) {
             p_out[(i * NX) + i] += self->config.q_per_s * dt_s;
         }
-        st = adcs_matn_symmetrise(p_out, NX); /* refuses a P that is no longer finite */
+        st = adcs_kalman_symmetrise(p_out, NX); /* refuses a P that is no longer finite */
     }
     if ((st == ADCS_OK) && !adcs_array_isfinite(x_out, NX)) {
         st = ADCS_ERR_NANINF; /* GCOVR_EXCL_LINE defensive: the state overflows only for inputs near 1e308,

@@ -25,4 +25,10 @@ adcs_status_t adcs_kalman_gain(const double *p, const double *h, const double *r
 adcs_status_t adcs_kalman_joseph(const double *p, const double *k, const double *h, const double *r, size_t n,
                                  size_t m, double *p_out);
 
+/**
+ * (P + P^T) / 2 in place, adcs_matn_symmetrise()'s numbers; ADCS_ERR_NANINF when the result is not
+ * finite (p is then symmetrised all the same: the callers' scratch).
+ */
+adcs_status_t adcs_kalman_symmetrise(double *p, size_t n);
+
 #endif /* ADCS_KALMAN_H */

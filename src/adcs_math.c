@@ -770,6 +770,48 @@ static void symmetrise_in_place(double *a, size_t n)
     }
 }
 
+/**
+ * Solve L L^T x = b in place for each of the `rows` m-vectors of x (row-major, rows x m), the m x m
+ * factor's diagonal positive: cholesky_solve_into()'s arithmetic for one right-hand side, two rows at a
+ * time (each its own sums, in the same order) so that they share the loads of L.
+ */
+static void solve_rows_in_place(const double *l, size_t m, size_t rows, double *x)
+{
+    size_t c = 0U;
+
+    for (; c < rows; c += 2U) {
+        double *x0 = &x[c * m];
+        double *x1 = ((c + 1U) < rows) ? &x[(c + 1U) * m] : x0; /* the last row alone: solved twice, alike */
+        for (size_t i = 0U; i < m; i++) {
+            double s0 = x0[i];
+            double s1 = x1[i];
+            for (size_t k = 0U; k < i; k++) {
+                s0 -= l[(i * m) + k] * x0[k];
+                s1 -= l[(i * m) + k] * x1[k];
+            }
+            x1[i] = s1 / l[(i * m) + i];
+            x0[i] = s0 / l[(i * m) + i];
+        }
+        for (size_t i = m; i > 0U; i--) {
+            size_t r = i - 1U;
+            double s0 = x0[r];
+            double s1 = x1[r];
+            for (size_t k = r + 1U; k < m; k++) {
+                s0 -= l[(k * m) + r] * x0[k];
+                s1 -= l[(k * m) + r] * x1[k];
+            }
+            x1[r] = s1 / l[(r * m) + r];
+            x0[r] = s0 / l[(r * m) + r];
+        }
+    }
+}
+
+adcs_status_t adcs_kalman_symmetrise(double *p, size_t n)
+{
+    symmetrise_in_place(p, n);
+    return adcs_array_isfinite(p, n * n) ? ADCS_OK : ADCS_ERR_NANINF;
+}
+
 adcs_status_t adcs_kalman_gain(const double *p, const double *h, const double *r, size_t n, size_t m, double *k,
                                double *l_s)
 {
@@ -789,9 +831,7 @@ adcs_status_t adcs_kalman_gain(const double *p, const double *h, const double *r
     if (st == ADCS_OK) {
         /* each row of K solves S K^T = H P = (P H^T)^T (P symmetric), in place in P H^T's row: an
          * m x 1 right-hand side of its own */
-        for (size_t c = 0U; c < n; c++) {
-            cholesky_solve_into(s, &ph_t[c * m], m, 1U, &ph_t[c * m]);
-        }
+        solve_rows_in_place(s, m, n, ph_t);
         st = commit(ph_t, n * m, k);
     }
     if ((st == ADCS_OK) && (l_s != NULL)) {

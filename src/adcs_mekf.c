@@ -253,7 +253,7 @@ adcs_status_t adcs_mekf_predict(adcs_mekf_t *self, adcs_vec3_t gyro_radps, doubl
                 p[((3U + i) * NX) + 3U + i] += su2 * dt_s;
                 p[((6U + i) * NX) + 6U + i] += sb2 * dt_s;
             }
-            st = adcs_matn_symmetrise(p, NX);
+            st = adcs_kalman_symmetrise(p, NX);
         }
         if (st == ADCS_OK) {
             self->q_BN = q;
