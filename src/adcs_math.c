@@ -663,12 +663,12 @@ static void sparse_cols_into(const double *a, const double *b, size_t n, size_t 
 }
 
 /**
- * I - K H into ikh (n x n; K n x m, H m x n), h_cols the non-zeros of H's columns: element (i, j) is
+ * (I - K H)^T into ikht (n x n; K n x m, H m x n), h_cols the non-zeros of H's columns: element (i, j) of I - K H is
  * 1.0 - s on the diagonal and -s off it, s the sum of K H's element; (-s) + 1.0, the negated product
  * with the identity added, is the same number.
  */
 static void i_minus_kh_into(const double *k, const double *h, size_t n, size_t m, const nonzeros_t *h_cols,
-                            double *ikh)
+                            double *ikht)
 {
     for (size_t j = 0U; j < n; j++) {
         const uint8_t *ks = &h_cols->index[j * ADCS_MATN_MAX];
@@ -678,55 +678,77 @@ static void i_minus_kh_into(const double *k, const double *h, size_t n, size_t m
             for (size_t q = 0U; q < count; q++) {
                 s += k[(i * m) + ks[q]] * h[(ks[q] * n) + j];
             }
-            ikh[(i * n) + j] = (i == j) ? (1.0 - s) : -s;
+            ikht[(j * n) + i] = (i == j) ? (1.0 - s) : -s;
         }
     }
 }
 
+/** Pairs of lanes: two elements computed side by side, each its own sum in order (a compiler may pair them). */
+#define LANES 2U
+
 /**
  * Row i of the Joseph form before its symmetrisation into out_i (n): row i of ((I - K H) P) (I - K H)^T,
- * then K R K^T's element added to each. The arithmetic of the products one after the other, a row at a
- * time: each sum over the non-zeros of a row of I - K H (ikh_rows) or a column of R (r_cols), in order.
+ * then K R K^T's element added to each. The products' arithmetic one after the other, a row at a time,
+ * each sum in order over the places where its factor from I - K H or R may be non-zero:
+ *   ikht      (I - K H)^T, n x n
+ *   ikh_rows  the non-zeros of each row of I - K H
+ *   ikh_pairs for each pair of rows 2b, 2b + 1 of I - K H, the places where either is non-zero
+ *   r_cols    the non-zeros of each column of R
  */
-static void joseph_row(const double *p, const double *k, const double *r, const double *ikh, size_t n,
-                       size_t m, size_t i, const nonzeros_t *ikh_rows, const nonzeros_t *r_cols, double *out_i)
+static void joseph_row(const double *p, const double *k, const double *r, const double *ikht, size_t n, size_t m,
+                       size_t i, const nonzeros_t *ikh_rows, const nonzeros_t *ikh_pairs, const nonzeros_t *r_cols,
+                       double *out_i)
 {
     double ikh_p[ADCS_MATN_MAX]; /* row i of (I - K H) P */
     double kr[ADCS_MATN_MAX];    /* row i of K R */
-    const uint8_t *ls = &ikh_rows->index[i * ADCS_MATN_MAX];
-    const size_t nl = ikh_rows->count[i];
-
     double av[ADCS_MATN_MAX];    /* the non-zeros of row i of I - K H */
     const double *prow[ADCS_MATN_MAX];
-    size_t j = 0U;
+    const uint8_t *ls = &ikh_rows->index[i * ADCS_MATN_MAX];
+    const size_t nl = ikh_rows->count[i];
+    size_t j;
 
     for (size_t q = 0U; q < nl; q++) {
-        av[q] = ikh[(i * n) + ls[q]];
+        av[q] = ikht[(ls[q] * n) + i];
         prow[q] = &p[ls[q] * n];
     }
-    for (; (j + 1U) < n; j += 2U) { /* two elements at a time, each its own sum */
-        double s0 = 0.0;
-        double s1 = 0.0;
+    for (j = 0U; (j + LANES) <= n; j += LANES) {
+        double acc[LANES] = {0.0, 0.0};
         for (size_t q = 0U; q < nl; q++) {
-            s0 += av[q] * prow[q][j];
-            s1 += av[q] * prow[q][j + 1U];
+            for (size_t t = 0U; t < LANES; t++) {
+                acc[t] += av[q] * prow[q][j + t];
+            }
         }
-        ikh_p[j] = s0;
-        ikh_p[j + 1U] = s1;
+        for (size_t t = 0U; t < LANES; t++) {
+            ikh_p[j + t] = acc[t];
+        }
     }
-    if (j < n) {
+    for (; j < n; j++) {
         double s = 0.0;
         for (size_t q = 0U; q < nl; q++) {
             s += av[q] * prow[q][j];
         }
         ikh_p[j] = s;
     }
-    for (j = 0U; j < n; j++) {
+    for (j = 0U; (j + LANES) <= n; j += LANES) {
+        const uint8_t *ks = &ikh_pairs->index[(j / LANES) * ADCS_MATN_MAX];
+        const size_t nk = ikh_pairs->count[j / LANES];
+        double acc[LANES] = {0.0, 0.0};
+        for (size_t q = 0U; q < nk; q++) {
+            const double *row_l = &ikht[ks[q] * n];
+            for (size_t t = 0U; t < LANES; t++) {
+                acc[t] += ikh_p[ks[q]] * row_l[j + t];
+            }
+        }
+        for (size_t t = 0U; t < LANES; t++) {
+            out_i[j + t] = acc[t];
+        }
+    }
+    for (; j < n; j++) {
         const uint8_t *ks = &ikh_rows->index[j * ADCS_MATN_MAX];
         const size_t nk = ikh_rows->count[j];
         double s = 0.0;
         for (size_t q = 0U; q < nk; q++) {
-            s += ikh_p[ks[q]] * ikh[(j * n) + ks[q]];
+            s += ikh_p[ks[q]] * ikht[(ks[q] * n) + j];
         }
         out_i[j] = s;
     }
@@ -739,17 +761,18 @@ static void joseph_row(const double *p, const double *k, const double *r, const 
         }
         kr[c] = s;
     }
-    for (j = 0U; (j + 1U) < n; j += 2U) {
-        double s0 = 0.0;
-        double s1 = 0.0;
+    for (j = 0U; (j + LANES) <= n; j += LANES) {
+        double acc[LANES] = {0.0, 0.0};
         for (size_t c = 0U; c < m; c++) {
-            s0 += kr[c] * k[(j * m) + c];
-            s1 += kr[c] * k[((j + 1U) * m) + c];
+            for (size_t t = 0U; t < LANES; t++) {
+                acc[t] += kr[c] * k[((j + t) * m) + c];
+            }
         }
-        out_i[j] = out_i[j] + s0;
-        out_i[j + 1U] = out_i[j + 1U] + s1;
+        for (size_t t = 0U; t < LANES; t++) {
+            out_i[j + t] = out_i[j + t] + acc[t];
+        }
     }
-    if (j < n) {
+    for (; j < n; j++) {
         double s = 0.0;
         for (size_t c = 0U; c < m; c++) {
             s += kr[c] * k[(j * m) + c];
@@ -858,17 +881,28 @@ adcs_status_t adcs_matn_kalman_gain(const double *p, const double *h, const doub
 adcs_status_t adcs_kalman_joseph(const double *p, const double *k, const double *h, const double *r, size_t n,
                                  size_t m, double *p_out)
 {
-    double ikh[MATN_CAP] = {0}; /* I - K H; zeroed for the analyser, which cannot follow the dimensions */
-    double out[MATN_CAP] = {0}; /* (I - K H) P (I - K H)^T + K R K^T, then symmetrised */
-    nonzeros_t nz = {{0}, {0}}; /* H's columns, then the rows of I - K H */
+    double ikht[MATN_CAP] = {0}; /* (I - K H)^T; zeroed for the analyser, which cannot follow the dimensions */
+    double out[MATN_CAP] = {0};  /* (I - K H) P (I - K H)^T + K R K^T, then symmetrised */
+    nonzeros_t nz = {{0}, {0}};  /* H's columns, then the rows of I - K H */
+    nonzeros_t pairs = {{0}, {0}};
     nonzeros_t r_cols = {{0}, {0}};
 
     find_nonzeros(h, n, m, 1U, n, &nz);
-    i_minus_kh_into(k, h, n, m, &nz, ikh);
-    find_nonzeros(ikh, n, n, n, 1U, &nz);
+    i_minus_kh_into(k, h, n, m, &nz, ikht);
+    find_nonzeros(ikht, n, n, 1U, n, &nz); /* row i of I - K H is column i of its transpose */
+    for (size_t b = 0U; ((b + 1U) * LANES) <= n; b++) {
+        uint8_t c = 0U;
+        for (size_t l = 0U; l < n; l++) {
+            if ((ikht[(l * n) + (b * LANES)] != 0.0) || (ikht[(l * n) + (b * LANES) + 1U] != 0.0)) {
+                pairs.index[(b * ADCS_MATN_MAX) + c] = (uint8_t)l;
+                c++;
+            }
+        }
+        pairs.count[b] = c;
+    }
     find_nonzeros(r, m, m, 1U, m, &r_cols);
     for (size_t i = 0U; i < n; i++) {
-        joseph_row(p, k, r, ikh, n, m, i, &nz, &r_cols, &out[i * n]);
+        joseph_row(p, k, r, ikht, n, m, i, &nz, &pairs, &r_cols, &out[i * n]);
     }
     symmetrise_in_place(out, n);
     return commit(out, n * n, p_out);
