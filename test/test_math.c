@@ -479,6 +479,155 @@ static void test_adcs_matn_joseph_any_gain(void **state)
     }
 }
 
+/* C = A B^T (n x p; A n x m, B p x m) summed over every k in order from 0.0: the plain product */
+static void plain_mul_bt(const double *a, const double *b, size_t n, size_t m, size_t p, double *c)
+{
+    for (size_t i = 0U; i < n; i++) {
+        for (size_t j = 0U; j < p; j++) {
+            double s = 0.0;
+            for (size_t k = 0U; k < m; k++) {
+                s += a[(i * m) + k] * b[(j * m) + k];
+            }
+            c[(i * p) + j] = s;
+        }
+    }
+}
+
+static void plain_transpose(const double *a, size_t n, size_t m, double *at)
+{
+    for (size_t i = 0U; i < n; i++) {
+        for (size_t j = 0U; j < m; j++) {
+            at[(j * n) + i] = a[(i * m) + j];
+        }
+    }
+}
+
+/* The Joseph form as plain products over every term, in the order of the kernels' definition:
+ * I - K H as -(K H) with 1.0 added on the diagonal, ((I - K H) P) (I - K H)^T, (K R) K^T, their sum,
+ * then (A + A^T) / 2 */
+static void plain_joseph(const double *p, const double *k, const double *h, const double *r, size_t n, size_t m,
+                         double *out)
+{
+    double ht[81];
+    double ikh[81];
+    double pt[81];
+    double tmp[81];
+    double o[81];
+    double rt[81];
+    double kr[81];
+    double krk[81];
+    plain_transpose(h, m, n, ht);
+    plain_mul_bt(k, ht, n, m, n, ikh);
+    for (size_t i = 0U; i < (n * n); i++) {
+        ikh[i] = -ikh[i];
+    }
+    for (size_t i = 0U; i < n; i++) {
+        ikh[(i * n) + i] += 1.0;
+    }
+    plain_transpose(p, n, n, pt);
+    plain_mul_bt(ikh, pt, n, n, n, tmp);
+    plain_mul_bt(tmp, ikh, n, n, n, o);
+    plain_transpose(r, m, m, rt);
+    plain_mul_bt(k, rt, n, m, m, kr);
+    plain_mul_bt(kr, k, n, m, n, krk);
+    for (size_t i = 0U; i < (n * n); i++) {
+        o[i] = o[i] + krk[i];
+    }
+    for (size_t i = 0U; i < n; i++) {
+        for (size_t j = 0U; j < n; j++) {
+            out[(i * n) + j] = 0.5 * (o[(i * n) + j] + o[(j * n) + i]);
+        }
+    }
+}
+
+/* The gain as plain products: S = H (P H^T) + R, its Cholesky factor, each row of K solved alone */
+static void plain_gain(const double *p, const double *h, const double *r, size_t n, size_t m, double *k)
+{
+    double s[81];
+    double l[81];
+    plain_mul_bt(p, h, n, n, m, k); /* P H^T */
+    {
+        double kt[81];
+        plain_transpose(k, n, m, kt);
+        plain_mul_bt(h, kt, m, n, m, s);
+    }
+    for (size_t i = 0U; i < (m * m); i++) {
+        s[i] = s[i] + r[i];
+    }
+    assert_status(adcs_matn_cholesky(s, m, l), ADCS_OK);
+    for (size_t c = 0U; c < n; c++) {
+        assert_status(adcs_matn_cholesky_solve(l, &k[c * m], m, 1U, &k[c * m]), ADCS_OK);
+    }
+}
+
+/* One seeded case: P = A A^T + I (n x n), R = B B^T + 0.5 I with some of B's elements zero, H and K
+ * with exact zeros where the pattern puts them (0: none, 1: H = [I 0], 2: half of them at random) */
+static void kernel_case(sim_rng_t *rng, size_t n, size_t m, int pattern, double *p, double *k, double *h, double *r)
+{
+    double a[81];
+    double b[81];
+    for (size_t i = 0U; i < 81U; i++) {
+        a[i] = sim_rng_range(rng, -1.0, 1.0);
+        b[i] = (sim_rng_uniform(rng) < 0.4) ? 0.0 : sim_rng_range(rng, -1.0, 1.0);
+        k[i] = (sim_rng_uniform(rng) < 0.2) ? 0.0 : sim_rng_range(rng, -0.5, 0.5);
+        h[i] = sim_rng_range(rng, -1.0, 1.0);
+    }
+    for (size_t i = 0U; i < m; i++) {
+        for (size_t j = 0U; j < n; j++) {
+            if (pattern == 1) {
+                h[(i * n) + j] = (i == j) ? 1.0 : 0.0;
+            } else if ((pattern == 2) && (sim_rng_uniform(rng) < 0.5)) {
+                h[(i * n) + j] = 0.0;
+            } else {
+                /* dense */
+            }
+        }
+    }
+    plain_mul_bt(a, a, n, n, n, p);
+    plain_mul_bt(b, b, m, m, m, r);
+    for (size_t i = 0U; i < n; i++) {
+        p[(i * n) + i] += 1.0;
+    }
+    for (size_t i = 0U; i < m; i++) {
+        r[(i * m) + i] += 0.5;
+    }
+}
+
+/* The Kalman kernels leave out the terms whose factor is an exact zero and pair their sums: the
+ * results must be the plain products' bit for bit, for every size, with H dense, an identity's rows or
+ * half zeros, R with zeros, K with zeros (600 seeded cases) */
+static void test_kalman_kernels_bit_for_bit(void **state)
+{
+    sim_rng_t rng;
+    size_t cases = 0U;
+    (void)state;
+    sim_rng_seed(&rng, 20261218U);
+    for (size_t n = 1U; n <= 9U; n++) {
+        for (size_t m = 1U; m <= n; m++) {
+            for (int pattern = 0; pattern < 3; pattern++) {
+                for (int rep = 0; rep < 4; rep++) {
+                    double p[81];
+                    double k[81];
+                    double h[81];
+                    double r[81];
+                    double got[81];
+                    double want[81];
+                    double l[81];
+                    kernel_case(&rng, n, m, pattern, p, k, h, r);
+                    plain_joseph(p, k, h, r, n, m, want);
+                    assert_status(adcs_matn_joseph(p, k, h, r, n, m, got), ADCS_OK);
+                    assert_memory_equal(got, want, n * n * sizeof(double));
+                    plain_gain(p, h, r, n, m, want);
+                    assert_status(adcs_matn_kalman_gain(p, h, r, n, m, got, l), ADCS_OK);
+                    assert_memory_equal(got, want, n * m * sizeof(double));
+                    cases++;
+                }
+            }
+        }
+    }
+    assert_int_equal(cases, 45U * 3U * 4U);
+}
+
 /* a non-finite element anywhere in a matrix makes it non-finite, whichever element it is */
 static void test_mat3_isfinite_every_element(void **state)
 {
@@ -513,6 +662,7 @@ int main(void)
         cmocka_unit_test(test_adcs_matn_errors),
         cmocka_unit_test(test_adcs_matn_kalman_gain_and_joseph),
         cmocka_unit_test(test_adcs_matn_joseph_any_gain),
+        cmocka_unit_test(test_kalman_kernels_bit_for_bit),
         cmocka_unit_test(test_mat3_isfinite_every_element),
     };
 

@@ -687,6 +687,44 @@ static void test_restart_keeps_the_bias_covariance(void **state)
     }
 }
 
+/* each 3 x 3 block on the diagonal is the whole covariance's, exactly, after updates have filled it;
+ * a block that does not start at 0, 3 or 6 is refused and writes nothing */
+static void test_covariance_block_is_the_whole_ones(void **state)
+{
+    adcs_mekf_t f;
+    double whole[81];
+    bool ok;
+    int k;
+
+    (void)state;
+    assert_status(adcs_mekf_init(&f, &adcs_mekf_config_default), ADCS_OK);
+    assert_status(adcs_mekf_start(&f, adcs_quat_identity(), adcs_mat3_scale(adcs_mat3_identity(), 1e-2)), ADCS_OK);
+    for (k = 0; k < 5; k++) {
+        assert_status(adcs_mekf_predict(&f, adcs_vec3(0.01, 0.02, -0.01), 1.0), ADCS_OK);
+        assert_status(adcs_mekf_update_mag(&f, adcs_mat3_mul_vec(adcs_quat_to_dcm(f.q_BN), mag_n()), mag_n(), &ok),
+                      ADCS_OK);
+    }
+    assert_status(adcs_mekf_covariance(&f, whole), ADCS_OK);
+    for (size_t first = 0U; first <= 6U; first += 3U) {
+        adcs_mat3_t b;
+        assert_status(adcs_mekf_covariance_block(&f, first, &b), ADCS_OK);
+        for (size_t i = 0U; i < 3U; i++) {
+            for (size_t j = 0U; j < 3U; j++) {
+                assert_close(b.m[i][j], whole[((first + i) * 9U) + first + j], 0.0);
+            }
+        }
+    }
+    {
+        adcs_mat3_t sentinel = adcs_mat3_scale(adcs_mat3_identity(), 7.0);
+        adcs_mat3_t b = sentinel;
+        assert_status(adcs_mekf_covariance_block(&f, 1U, &b), ADCS_ERR_RANGE);
+        assert_status(adcs_mekf_covariance_block(&f, 9U, &b), ADCS_ERR_RANGE);
+        assert_memory_equal(&b, &sentinel, sizeof(b));
+        assert_status(adcs_mekf_covariance_block(NULL, 0U, &b), ADCS_ERR_NULL);
+        assert_status(adcs_mekf_covariance_block(&f, 0U, NULL), ADCS_ERR_NULL);
+    }
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -704,6 +742,7 @@ int main(void)
         cmocka_unit_test(test_set_mag_bias_takes_the_more_certain),
         cmocka_unit_test(test_mekf_statuses),
         cmocka_unit_test(test_restart_keeps_the_bias_covariance),
+        cmocka_unit_test(test_covariance_block_is_the_whole_ones),
     };
 
     return cmocka_run_group_tests_name("mekf", tests, NULL, NULL);
