@@ -678,7 +678,11 @@ static void i_minus_kh_into(const double *k, const double *h, size_t n, size_t m
             for (size_t q = 0U; q < count; q++) {
                 s += k[(i * m) + ks[q]] * h[(ks[q] * n) + j];
             }
-            ikht[(j * n) + i] = (i == j) ? (1.0 - s) : -s;
+            if (i == j) {
+                ikht[(j * n) + i] = 1.0 - s;
+            } else {
+                ikht[(j * n) + i] = -s;
+            }
         }
     }
 }
@@ -686,22 +690,11 @@ static void i_minus_kh_into(const double *k, const double *h, size_t n, size_t m
 /** Pairs of lanes: two elements computed side by side, each its own sum in order (a compiler may pair them). */
 #define LANES 2U
 
-/**
- * Row i of the Joseph form before its symmetrisation into out_i (n): row i of ((I - K H) P) (I - K H)^T,
- * then K R K^T's element added to each. The products' arithmetic one after the other, a row at a time,
- * each sum in order over the places where its factor from I - K H or R may be non-zero:
- *   ikht      (I - K H)^T, n x n
- *   ikh_rows  the non-zeros of each row of I - K H
- *   ikh_pairs for each pair of rows 2b, 2b + 1 of I - K H, the places where either is non-zero
- *   r_cols    the non-zeros of each column of R
- */
-static void joseph_row(const double *p, const double *k, const double *r, const double *ikht, size_t n, size_t m,
-                       size_t i, const nonzeros_t *ikh_rows, const nonzeros_t *ikh_pairs, const nonzeros_t *r_cols,
-                       double *out_i)
+/** Row i of (I - K H) P into ikh_p (n): each element a sum over the non-zeros of row i of I - K H. */
+static void ikh_p_row(const double *p, const double *ikht, size_t n, size_t i, const nonzeros_t *ikh_rows,
+                      double *ikh_p)
 {
-    double ikh_p[ADCS_MATN_MAX]; /* row i of (I - K H) P */
-    double kr[ADCS_MATN_MAX];    /* row i of K R */
-    double av[ADCS_MATN_MAX];    /* the non-zeros of row i of I - K H */
+    double av[ADCS_MATN_MAX]; /* the non-zeros of row i of I - K H */
     const double *prow[ADCS_MATN_MAX];
     const uint8_t *ls = &ikh_rows->index[i * ADCS_MATN_MAX];
     const size_t nl = ikh_rows->count[i];
@@ -729,6 +722,17 @@ static void joseph_row(const double *p, const double *k, const double *r, const 
         }
         ikh_p[j] = s;
     }
+}
+
+/**
+ * A row of ((I - K H) P) (I - K H)^T into out_i (n) from that row of (I - K H) P: element j a sum over
+ * the non-zeros of row j of I - K H, a pair of elements over the union of their rows' non-zeros.
+ */
+static void times_ikh_t_row(const double *ikh_p, const double *ikht, size_t n, const nonzeros_t *ikh_rows,
+                            const nonzeros_t *ikh_pairs, double *out_i)
+{
+    size_t j;
+
     for (j = 0U; (j + LANES) <= n; j += LANES) {
         const uint8_t *ks = &ikh_pairs->index[(j / LANES) * ADCS_MATN_MAX];
         const size_t nk = ikh_pairs->count[j / LANES];
@@ -752,6 +756,15 @@ static void joseph_row(const double *p, const double *k, const double *r, const 
         }
         out_i[j] = s;
     }
+}
+
+/** Row i of K R K^T added to out_i (n): row i of K R first (sums over the non-zeros of R's columns). */
+static void add_krk_row(const double *k, const double *r, size_t n, size_t m, size_t i, const nonzeros_t *r_cols,
+                        double *out_i)
+{
+    double kr[ADCS_MATN_MAX]; /* row i of K R */
+    size_t j;
+
     for (size_t c = 0U; c < m; c++) {
         const uint8_t *ks = &r_cols->index[c * ADCS_MATN_MAX];
         const size_t nk = r_cols->count[c];
@@ -882,8 +895,8 @@ adcs_status_t adcs_kalman_joseph(const double *p, const double *k, const double 
                                  size_t m, double *p_out)
 {
     double ikht[MATN_CAP] = {0}; /* (I - K H)^T; zeroed for the analyser, which cannot follow the dimensions */
-    double out[MATN_CAP] = {0};  /* (I - K H) P (I - K H)^T + K R K^T, then symmetrised */
-    nonzeros_t nz = {{0}, {0}};  /* H's columns, then the rows of I - K H */
+    double updated[MATN_CAP] = {0}; /* (I - K H) P (I - K H)^T + K R K^T, then symmetrised */
+    nonzeros_t nz = {{0}, {0}};     /* H's columns, then the rows of I - K H */
     nonzeros_t pairs = {{0}, {0}};
     nonzeros_t r_cols = {{0}, {0}};
 
@@ -901,11 +914,15 @@ adcs_status_t adcs_kalman_joseph(const double *p, const double *k, const double 
         pairs.count[b] = c;
     }
     find_nonzeros(r, m, m, 1U, m, &r_cols);
+    /* a row at a time: row i of (I - K H) P, times (I - K H)^T, plus row i of K R K^T */
     for (size_t i = 0U; i < n; i++) {
-        joseph_row(p, k, r, ikht, n, m, i, &nz, &pairs, &r_cols, &out[i * n]);
+        double ikh_p[ADCS_MATN_MAX];
+        ikh_p_row(p, ikht, n, i, &nz, ikh_p);
+        times_ikh_t_row(ikh_p, ikht, n, &nz, &pairs, &updated[i * n]);
+        add_krk_row(k, r, n, m, i, &r_cols, &updated[i * n]);
     }
-    symmetrise_in_place(out, n);
-    return commit(out, n * n, p_out);
+    symmetrise_in_place(updated, n);
+    return commit(updated, n * n, p_out);
 }
 
 adcs_status_t adcs_matn_joseph(const double *p, const double *k, const double *h, const double *r,

@@ -7,6 +7,28 @@
 #include <math.h>
 #include <string.h>
 
+/** The running filter's attitude and second-block variances, the MEKF's gyro-bias and magnetometer-bias blocks. */
+static void covariances(const adcs_t *s, adcs_mat3_t *p_att, adcs_vec3_t *var_second, adcs_mat3_t *p_gyro_bias,
+                        adcs_mat3_t *p_mag_bias, bool euler_ekf)
+{
+    (void)adcs_mekf_covariance_block(&s->mekf, 3U, p_gyro_bias);
+    (void)adcs_mekf_covariance_block(&s->mekf, 6U, p_mag_bias);
+    if (euler_ekf) {
+        const double *p = (s->estimator == ADCS_EST_SVD_EKF) ? s->ekf.svd.core.P : s->ekf.conv.core.P;
+        for (size_t i = 0U; i < 3U; i++) {
+            for (size_t j = 0U; j < 3U; j++) {
+                p_att->m[i][j] = p[(i * ADCS_EKF_EULER_NX) + j]; /* the attitude block leads in every filter */
+            }
+            var_second->v[i] = p[(i + 3U) * (ADCS_EKF_EULER_NX + 1U)];
+        }
+    } else {
+        (void)adcs_mekf_covariance_block(&s->mekf, 0U, p_att);
+        for (size_t i = 0U; i < 3U; i++) {
+            var_second->v[i] = p_gyro_bias->m[i][i];
+        }
+    }
+}
+
 void adcs_output_fill(const adcs_t *s, const adcs_wheels_cmd_t *cmd, const bool *valid, bool estimated,
                       adcs_output_t *out)
 {
@@ -17,22 +39,7 @@ void adcs_output_fill(const adcs_t *s, const adcs_wheels_cmd_t *cmd, const bool 
     adcs_mat3_t p_mag_bias;  /* the MEKF's magnetometer-bias block */
     const bool euler_ekf = (s->estimator == ADCS_EST_SVD_EKF) || (s->estimator == ADCS_EST_CONV_EKF);
 
-    (void)adcs_mekf_covariance_block(&s->mekf, 3U, &p_gyro_bias);
-    (void)adcs_mekf_covariance_block(&s->mekf, 6U, &p_mag_bias);
-    if (euler_ekf) {
-        const double *p = (s->estimator == ADCS_EST_SVD_EKF) ? s->ekf.svd.core.P : s->ekf.conv.core.P;
-        for (size_t i = 0U; i < 3U; i++) {
-            for (size_t j = 0U; j < 3U; j++) {
-                p_att.m[i][j] = p[(i * ADCS_EKF_EULER_NX) + j]; /* the attitude block leads in every filter */
-            }
-            var_second.v[i] = p[(i + 3U) * (ADCS_EKF_EULER_NX + 1U)];
-        }
-    } else {
-        (void)adcs_mekf_covariance_block(&s->mekf, 0U, &p_att);
-        for (size_t i = 0U; i < 3U; i++) {
-            var_second.v[i] = p_gyro_bias.m[i][i];
-        }
-    }
+    covariances(s, &p_att, &var_second, &p_gyro_bias, &p_mag_bias, euler_ekf);
     (void)memset(o, 0, sizeof(*o));
     (void)memcpy(o->wheel_torque_Nm, cmd->torque_Nm, sizeof(o->wheel_torque_Nm));
     (void)memcpy(o->wheel_radps, s->wheel_radps, sizeof(o->wheel_radps));
