@@ -9,6 +9,7 @@
 #include <string.h>
 
 #include "adcs/adcs_math.h"
+#include "adcs_kalman.h"
 #include "sim_rng.h"
 
 static const double TOL = 1e-15;
@@ -628,6 +629,34 @@ static void test_kalman_kernels_bit_for_bit(void **state)
     assert_int_equal(cases, 45U * 3U * 4U);
 }
 
+/* the filters' kernels check what they compute: a non-finite H P H^T + R, a singular one, a covariance
+ * that is no longer finite; the gain and the Joseph form then write nothing */
+static void test_kalman_kernels_check_their_results(void **state)
+{
+    const double p[4] = {2.0, 0.5, 0.5, 1.0};
+    const double h[2] = {1.0, 0.0};
+    const double r_nan = NAN;
+    const double r_neg = -3.0;
+    const double r_big = INFINITY;
+    const double k[2] = {DBL_MAX, DBL_MAX};
+    const double r_ok = 0.5;
+    double out[4] = {7.0, 7.0, 7.0, 7.0};
+    double sym[4] = {1.0, DBL_MAX, DBL_MAX, 1.0};
+    const double sentinel[4] = {7.0, 7.0, 7.0, 7.0};
+    (void)state;
+    assert_status(adcs_kalman_gain(p, h, &r_nan, 2U, 1U, out, NULL), ADCS_ERR_NANINF);
+    assert_status(adcs_kalman_gain(p, h, &r_big, 2U, 1U, out, NULL), ADCS_ERR_NANINF);
+    assert_status(adcs_kalman_gain(p, h, &r_neg, 2U, 1U, out, NULL), ADCS_ERR_SINGULAR);
+    assert_status(adcs_kalman_joseph(p, k, h, &r_ok, 2U, 1U, out), ADCS_ERR_NANINF); /* K R K^T overflows */
+    assert_memory_equal(out, sentinel, sizeof(out));
+    assert_status(adcs_kalman_gain(p, h, &r_ok, 2U, 1U, out, NULL), ADCS_OK);
+    assert_status(adcs_kalman_symmetrise(sym, 2U), ADCS_ERR_NANINF); /* (DBL_MAX + DBL_MAX) / 2 overflows */
+    sym[1] = 0.25;
+    sym[2] = 0.75;
+    assert_status(adcs_kalman_symmetrise(sym, 2U), ADCS_OK);
+    assert_true((sym[1] == 0.5) && (sym[2] == 0.5));
+}
+
 /* a non-finite element anywhere in a matrix makes it non-finite, whichever element it is */
 static void test_mat3_isfinite_every_element(void **state)
 {
@@ -663,6 +692,7 @@ int main(void)
         cmocka_unit_test(test_adcs_matn_kalman_gain_and_joseph),
         cmocka_unit_test(test_adcs_matn_joseph_any_gain),
         cmocka_unit_test(test_kalman_kernels_bit_for_bit),
+        cmocka_unit_test(test_kalman_kernels_check_their_results),
         cmocka_unit_test(test_mat3_isfinite_every_element),
     };
 

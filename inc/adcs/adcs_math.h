@@ -327,6 +327,13 @@ adcs_status_t adcs_matn_spd_inverse(const double *a, size_t n, double *ainv);
 
 /* ---- the two steps every Kalman update shares ------------------------- */
 
+/*
+ * Each element of their products is summed in order from 0.0 over the terms whose factor from H,
+ * I - K H or R is not an exact zero: the terms left out are +0.0 or -0.0, which do not change such a
+ * sum, so the results are those of the plain products, to the bit, at less cost where H, R or the gain
+ * are sparse (an identity's rows, blocks of zeros).
+ */
+
 /**
  * @brief Kalman gain K = P H^T S^-1 with S = H P H^T + R, and the Cholesky factor of S.
  * @param[in]  p    P (n x n), symmetric
