@@ -284,6 +284,94 @@ static adcs_status_t apply_correction(adcs_mekf_t *self, const double *k, const 
     return st;
 }
 
+/** The leading states, the attitude and the gyro bias; the magnetometer bias's follow. */
+#define NL ((size_t)6U)
+
+/**
+ * Whether an update leaves the magnetometer-bias states apart: H's columns of them zero, and P's
+ * correlations of them with the leading states zero (exactly, as the gyro-bias tracker keeps them:
+ * started, propagated and measured by an attitude alone, it never correlates them).
+ */
+static bool bias_states_apart(const double *p, const double *h)
+{
+    bool apart = true;
+
+    for (size_t j = NL; j < NX; j++) {
+        for (size_t i = 0U; i < 3U; i++) {
+            apart = apart && (h[(i * NX) + j] == 0.0);
+        }
+        for (size_t i = 0U; i < NL; i++) {
+            apart = apart && (p[(i * NX) + j] == 0.0);
+        }
+    }
+    return apart;
+}
+
+/**
+ * P's leading 6 x 6 block moved in place to the start of p (row-major, 6 columns: each element moves
+ * down, so that copying in order never overwrites one still to move), its bias block kept in bb;
+ * H's leading 3 x 6 into h6.
+ */
+static void to_leading(double *p, const double *h, double *bb, double *h6)
+{
+    for (size_t i = 0U; i < 3U; i++) {
+        for (size_t j = 0U; j < 3U; j++) {
+            bb[(i * 3U) + j] = p[((NL + i) * NX) + NL + j];
+        }
+        for (size_t j = 0U; j < NL; j++) {
+            h6[(i * NL) + j] = h[(i * NX) + j];
+        }
+    }
+    for (size_t i = 0U; i < NL; i++) {
+        for (size_t j = 0U; j < NL; j++) {
+            p[(i * NL) + j] = p[(i * NX) + j];
+        }
+    }
+}
+
+/**
+ * The inverse of to_leading(): the leading block moved back to its 9-column places (each element
+ * moves up: copied from the last), the bias block from bb as bb + 0.0 and its correlations +0.0, as the
+ * 9-state Joseph form writes them (a -0.0 comes out +0.0).
+ */
+static void from_leading(double *p, const double *bb)
+{
+    for (size_t n = NL * NL; n > 0U; n--) {
+        size_t i = (n - 1U) / NL;
+        size_t j = (n - 1U) % NL;
+        p[(i * NX) + j] = p[n - 1U];
+    }
+    for (size_t i = 0U; i < NX; i++) {
+        for (size_t j = 0U; j < NX; j++) {
+            if ((i >= NL) && (j >= NL)) {
+                p[(i * NX) + j] = bb[((i - NL) * 3U) + (j - NL)] + 0.0;
+            } else if ((i >= NL) || (j >= NL)) {
+                p[(i * NX) + j] = 0.0;
+            } else {
+                /* the leading block, moved back above */
+            }
+        }
+    }
+}
+
+/**
+ * The Kalman gain into k (9 x 3) and S's factor into l. With the magnetometer-bias states apart
+ * (bias_states_apart; lead) p and h are the leading blocks (to_leading) and the gain's last three rows
+ * come out +0.0: the 9-state kernel's numbers to the bit, since its sums leave out the exact zeros that
+ * make the difference.
+ */
+static adcs_status_t mekf_gain(const double *p, const double *h, const double *r, bool lead, double *k, double *l)
+{
+    adcs_status_t st = adcs_kalman_gain(p, h, r, lead ? NL : NX, 3U, k, l); /* the leading gain: k's first rows */
+
+    if ((st == ADCS_OK) && lead) {
+        for (size_t i = NL * 3U; i < (NX * 3U); i++) {
+            k[i] = 0.0;
+        }
+    }
+    return st;
+}
+
 /**
  * Gate and apply one 3-vector measurement: innovation nu, Jacobian h (3 x 9),
  * noise covariance r (3 x 3). *accepted tells whether the gate let it in.
@@ -295,10 +383,17 @@ static adcs_status_t gated_update(adcs_mekf_t *self, const double *nu, const dou
     double l[9];
     double sinv_nu[3];
     double p_now[NX2];
+    double bb[9];       /* the magnetometer-bias block, while p_now holds the leading block alone */
+    double h6[3U * NL]; /* H's leading block */
+    bool lead;
     adcs_status_t st;
 
     unpack(self->P_upper, p_now);
-    st = adcs_kalman_gain(p_now, h, r, NX, 3U, k, l);
+    lead = bias_states_apart(p_now, h);
+    if (lead) {
+        to_leading(p_now, h, bb, h6);
+    }
+    st = mekf_gain(p_now, lead ? h6 : h, r, lead, k, l);
 
     if (st == ADCS_OK) {
         st = adcs_matn_cholesky_solve(l, nu, 3U, 1U, sinv_nu);
@@ -308,7 +403,11 @@ static adcs_status_t gated_update(adcs_mekf_t *self, const double *nu, const dou
         *accepted = (d2 <= self->config.gate_chi2);
     }
     if ((st == ADCS_OK) && *accepted) {
-        st = adcs_kalman_joseph(p_now, k, h, r, NX, 3U, p_now); /* in place: written only on success */
+        /* in place, written only on success; with the leading block, moved back with the bias block */
+        st = adcs_kalman_joseph(p_now, k, lead ? h6 : h, r, lead ? NL : NX, 3U, p_now);
+        if ((st == ADCS_OK) && lead) {
+            from_leading(p_now, bb);
+        }
         if (st == ADCS_OK) {
             st = apply_correction(self, k, nu, p_now);
         }

@@ -9,6 +9,7 @@
 #include <math.h>
 #include <string.h>
 
+#include "adcs/adcs_math.h"
 #include "adcs/adcs_mekf.h"
 #include "sim_rng.h"
 
@@ -725,6 +726,85 @@ static void test_covariance_block_is_the_whole_ones(void **state)
     }
 }
 
+/* One attitude update of f by q_meas with covariance pm, recomputed with the 9-state kernels of
+ * adcs_math (H = [I 0 0], R = (P + P^T) / 2): the covariance and the gyro bias it must give */
+static void attitude_update_by_hand(const adcs_mekf_t *f, adcs_quat_t q_meas, adcs_mat3_t pm, double *p_out,
+                                    adcs_vec3_t *bias_out, adcs_vec3_t *mag_bias_out)
+{
+    double p[81];
+    double h[27] = {0};
+    double r[9];
+    double k[27];
+    adcs_quat_t q_unit;
+    adcs_vec3_t nu;
+    double dx[9];
+    assert_status(adcs_quat_normalise(q_meas, &q_unit), ADCS_OK); /* as the filter takes it */
+    nu = adcs_quat_to_rotvec(adcs_quat_error(q_unit, f->q_BN));
+    for (size_t i = 0U; i < 3U; i++) {
+        h[(i * 9U) + i] = 1.0;
+        for (size_t j = 0U; j < 3U; j++) {
+            r[(i * 3U) + j] = 0.5 * (pm.m[i][j] + pm.m[j][i]);
+        }
+    }
+    assert_status(adcs_mekf_covariance(f, p), ADCS_OK);
+    assert_status(adcs_matn_kalman_gain(p, h, r, 9U, 3U, k, NULL), ADCS_OK);
+    assert_status(adcs_matn_joseph(p, k, h, r, 9U, 3U, p_out), ADCS_OK);
+    for (size_t i = 0U; i < 9U; i++) {
+        dx[i] = (k[i * 3U] * nu.v[0]) + (k[(i * 3U) + 1U] * nu.v[1]) + (k[(i * 3U) + 2U] * nu.v[2]);
+    }
+    *bias_out = adcs_vec3_add(f->bias_gyro_radps, adcs_vec3(dx[3], dx[4], dx[5]));
+    *mag_bias_out = adcs_vec3_add(f->bias_mag_nT, adcs_vec3(dx[6], dx[7], dx[8]));
+}
+
+/* The gyro-bias tracker's attitude updates, whose magnetometer-bias states stay apart (no correlation,
+ * H zero there), take the 6-state path; the MEKF's, whose states are correlated by its magnetometer
+ * updates, the 9-state one. Both must give the 9-state kernels' numbers to the bit, and so must a state
+ * apart whose zeros there are -0.0 (which the 9-state kernels turn into +0.0). */
+static void test_attitude_update_leading_block_bit_for_bit(void **state)
+{
+    adcs_mekf_t f;
+    adcs_mat3_t pm = adcs_mat3_scale(adcs_mat3_identity(), 4e-6);
+    bool ok;
+    (void)state;
+    pm.m[0][1] = 1e-6;
+    pm.m[1][0] = 1e-6;
+    for (int coupled = 0; coupled < 3; coupled++) {
+        assert_status(adcs_mekf_init(&f, &adcs_mekf_config_default), ADCS_OK);
+        assert_status(adcs_mekf_start(&f, adcs_quat_identity(), adcs_mat3_scale(adcs_mat3_identity(), 1e-4)),
+                      ADCS_OK);
+        if (coupled == 2) {
+            /* zeros of either sign where the states are apart: P(0, 6), P(2, 8) and P(6, 7) at -0.0, in the
+             * stored triangle (row i starts after 9 + 8 + ... + (10 - i) elements) */
+            f.P_upper[6] = -0.0;
+            f.P_upper[23] = -0.0;
+            f.P_upper[40] = -0.0;
+        }
+        for (int k = 0; k < 12; k++) {
+            double p_want[81];
+            double p_got[81];
+            adcs_vec3_t bias_want;
+            adcs_vec3_t mag_bias_want;
+            adcs_quat_t q_meas;
+            assert_status(adcs_mekf_predict(&f, adcs_vec3(0.01, -0.02, 0.005), 1.0), ADCS_OK);
+            q_meas = adcs_quat_mul(adcs_quat_from_rotvec(adcs_vec3(1e-3 * (double)(k % 3), -2e-3, 1.5e-3)), f.q_BN);
+            if (coupled == 1) {
+                assert_status(
+                    adcs_mekf_update_mag(&f, adcs_mat3_mul_vec(adcs_quat_to_dcm(f.q_BN), mag_n()), mag_n(), &ok),
+                    ADCS_OK);
+            }
+            attitude_update_by_hand(&f, q_meas, pm, p_want, &bias_want, &mag_bias_want);
+            assert_status(adcs_mekf_update_attitude(&f, q_meas, pm, &ok), ADCS_OK);
+            assert_true(ok);
+            assert_status(adcs_mekf_covariance(&f, p_got), ADCS_OK);
+            assert_memory_equal(p_got, p_want, sizeof(p_got));
+            assert_memory_equal(&f.bias_gyro_radps, &bias_want, sizeof(bias_want));
+            assert_memory_equal(&f.bias_mag_nT, &mag_bias_want, sizeof(mag_bias_want));
+        }
+        /* the tracker's correlations stayed exactly zero; the MEKF's did not */
+        assert_true((cov(&f, 0U, 6U) == 0.0) == (coupled != 1));
+    }
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -743,6 +823,7 @@ int main(void)
         cmocka_unit_test(test_mekf_statuses),
         cmocka_unit_test(test_restart_keeps_the_bias_covariance),
         cmocka_unit_test(test_covariance_block_is_the_whole_ones),
+        cmocka_unit_test(test_attitude_update_leading_block_bit_for_bit),
     };
 
     return cmocka_run_group_tests_name("mekf", tests, NULL, NULL);
