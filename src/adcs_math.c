@@ -588,36 +588,18 @@ static void find_nonzeros(const double *a, size_t lines, size_t len, size_t s_li
 }
 
 /**
- * C = A B' into c (n x p), element (k, j) of B' at b[k * sk + j * sj] (as strided_into()), each sum
- * over the non-zeros of A's row i only. Two elements of a row at a time, each its own sum in order.
+ * C = A B into c (n x p; A n x m, B m x p), each sum over the non-zeros of A's row i only (the gain's
+ * H (P H^T): a few elements, no pairing).
  */
-static void sparse_rows_into(const double *a, const double *b, size_t n, size_t m, size_t p, size_t sk,
-                             size_t sj, const nonzeros_t *a_rows, double *c)
+static void sparse_rows_into(const double *a, const double *b, size_t n, size_t m, size_t p, const nonzeros_t *a_rows,
+                             double *c)
 {
     for (size_t i = 0U; i < n; i++) {
         const uint8_t *ks = &a_rows->index[i * ADCS_MATN_MAX];
-        const size_t count = a_rows->count[i];
-        double av[ADCS_MATN_MAX];
-        const double *bk[ADCS_MATN_MAX];
-        size_t j = 0U;
-        for (size_t q = 0U; q < count; q++) {
-            av[q] = a[(i * m) + ks[q]];
-            bk[q] = &b[ks[q] * sk];
-        }
-        for (; (j + 1U) < p; j += 2U) {
-            double s0 = 0.0;
-            double s1 = 0.0;
-            for (size_t q = 0U; q < count; q++) {
-                s0 += av[q] * bk[q][j * sj];
-                s1 += av[q] * bk[q][(j + 1U) * sj];
-            }
-            c[(i * p) + j] = s0;
-            c[(i * p) + j + 1U] = s1;
-        }
-        if (j < p) {
+        for (size_t j = 0U; j < p; j++) {
             double s = 0.0;
-            for (size_t q = 0U; q < count; q++) {
-                s += av[q] * bk[q][j * sj];
+            for (size_t q = 0U; q < a_rows->count[i]; q++) {
+                s += a[(i * m) + ks[q]] * b[(ks[q] * p) + j];
             }
             c[(i * p) + j] = s;
         }
@@ -859,7 +841,7 @@ adcs_status_t adcs_kalman_gain(const double *p, const double *h, const double *r
 
     find_nonzeros(h, m, n, n, 1U, &h_rows);
     sparse_cols_into(p, h, n, n, m, 1U, n, &h_rows, ph_t); /* P H^T: H's row j is column j */
-    sparse_rows_into(h, ph_t, m, n, m, m, 1U, &h_rows, s);  /* H (P H^T) */
+    sparse_rows_into(h, ph_t, m, n, m, &h_rows, s);  /* H (P H^T) */
     for (size_t i = 0U; i < (m * m); i++) {
         s[i] = s[i] + r[i];
     }
