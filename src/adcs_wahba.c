@@ -29,6 +29,12 @@ static void set_column(adcs_mat3_t *m, size_t j, adcs_vec3_t c)
     m->m[2][j] = c.v[2];
 }
 
+/** The dot product of columns p and q of m: adcs_vec3_dot() of the two, term for term. */
+static double column_dot(const adcs_mat3_t *m, size_t p, size_t q)
+{
+    return (m->m[0][p] * m->m[0][q]) + (m->m[1][p] * m->m[1][q]) + (m->m[2][p] * m->m[2][q]);
+}
+
 /** Rotate columns p and q of m: p <- c p - s q, q <- s p + c q. */
 static void rotate_columns(adcs_mat3_t *m, size_t p, size_t q, double c, double s)
 {
@@ -49,11 +55,9 @@ static bool jacobi_sweep(adcs_mat3_t *w, adcs_mat3_t *v)
     for (size_t k = 0U; k < 3U; k++) {
         size_t p = pairs[k][0];
         size_t q = pairs[k][1];
-        adcs_vec3_t wp = column(w, p);
-        adcs_vec3_t wq = column(w, q);
-        double alpha = adcs_vec3_dot(wp, wp);
-        double beta = adcs_vec3_dot(wq, wq);
-        double gamma = adcs_vec3_dot(wp, wq);
+        double alpha = column_dot(w, p, p);
+        double beta = column_dot(w, q, q);
+        double gamma = column_dot(w, p, q);
         if (fabs(gamma) > (JACOBI_TOL * sqrt(alpha * beta))) {
             /* the rotation that makes columns p and q orthogonal (Hestenes) */
             double zeta = (beta - alpha) / (2.0 * gamma);
