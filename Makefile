@@ -405,8 +405,10 @@ CPPCHECK_FLAGS := --std=c99 --language=c --enable=warning,style,performance,port
     --inline-suppr --quiet --suppress=missingIncludeSystem \
     --addon=tools/misra.json --platform=unix64 -Iinc \
     --template='{file}:{line}:{column}: {severity}: {message} [{id}]'
+# the build directory's cached analysis is dropped first: after a header changes, cppcheck's cache of
+# the whole-program (CTU) information reported declarations that no longer exist (MISRA 8.5)
 cppcheck:
-	@mkdir -p $(BUILD)/cppcheck
+	@rm -rf $(BUILD)/cppcheck && mkdir -p $(BUILD)/cppcheck
 	cppcheck $(CPPCHECK_FLAGS) --cppcheck-build-dir=$(BUILD)/cppcheck $(LIB_SRC) 2> $(BUILD)/cppcheck/findings.txt
 	@$(PYTHON) tools/misra_filter.py --api inc/adcs $(BUILD)/cppcheck/findings.txt
 
