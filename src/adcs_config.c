@@ -190,10 +190,7 @@ static adcs_status_t noted(adcs_status_t st, adcs_config_field_t field, adcs_con
  */
 static adcs_status_t init_estimation(const adcs_config_t *c, adcs_t *into, adcs_config_field_t *bad)
 {
-    adcs_wahba_result_t probe;
-    const adcs_vec3_t b[2] = {{{1.0, 0.0, 0.0}}, {{0.0, 1.0, 0.0}}};
-    const double sig[2] = {1.0, 1.0};
-    adcs_status_t st = noted(adcs_wahba_solve(&c->wahba, b, b, sig, 2U, &probe), ADCS_CFG_WAHBA, bad);
+    adcs_status_t st = noted(adcs_wahba_check_config(&c->wahba), ADCS_CFG_WAHBA, bad);
 
     if (st == ADCS_OK) {
         adcs_biaskf_t t;

@@ -235,6 +235,28 @@ static adcs_status_t solution(const adcs_mat3_t *u, adcs_vec3_t s, const adcs_ma
     return st;
 }
 
+/** Whether the gate's threshold is finite and positive. */
+static bool ratio_in_range(const adcs_wahba_config_t *c)
+{
+    return adcs_isfinite(c->min_ratio) && (c->min_ratio > 0.0);
+}
+
+adcs_status_t adcs_wahba_check_config(const adcs_wahba_config_t *config)
+{
+    adcs_status_t st = ADCS_OK;
+
+    if (config == NULL) {
+        st = ADCS_ERR_NULL;
+    } else if (!ratio_in_range(config)) {
+        st = ADCS_ERR_RANGE;
+    } else if (!(config->min_ratio <= 1.0)) {
+        st = ADCS_ERR_DEGENERATE;
+    } else {
+        /* a gate that orthogonal pairs pass */
+    }
+    return st;
+}
+
 adcs_status_t adcs_wahba_solve(const adcs_wahba_config_t *config, const adcs_vec3_t *b_B,
                                const adcs_vec3_t *r_N, const double *sigma_rad, size_t n,
                                adcs_wahba_result_t *out)
@@ -246,8 +268,7 @@ adcs_status_t adcs_wahba_solve(const adcs_wahba_config_t *config, const adcs_vec
 
     if ((b_B == NULL) || (r_N == NULL) || (sigma_rad == NULL) || (out == NULL)) {
         st = ADCS_ERR_NULL;
-    } else if ((n < 1U) || (n > ADCS_WAHBA_MAX_VECTORS) || !adcs_isfinite(cfg->min_ratio) ||
-               !(cfg->min_ratio > 0.0)) {
+    } else if ((n < 1U) || (n > ADCS_WAHBA_MAX_VECTORS) || !ratio_in_range(cfg)) {
         st = ADCS_ERR_RANGE;
     } else {
         st = check_pairs(b_B, r_N, sigma_rad, n, b_unit, r_unit);

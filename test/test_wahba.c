@@ -416,6 +416,28 @@ static void test_vector_count_limit(void **state)
     assert_status(adcs_wahba_solve(NULL, b, r, sigma, ADCS_WAHBA_MAX_VECTORS + 1U, &res), ADCS_ERR_RANGE);
 }
 
+/* the configuration check says of each threshold what a solve of the best pair, two orthogonal vectors
+ * of equal weight, says: the solve's statuses, without the solve */
+static void test_check_config_is_the_best_pairs_solve(void **state)
+{
+    const double ratios[] = {NAN, INFINITY, -1.0, 0.0, 1e-300, 1e-3, 0.5, 1.0, 1.0 + 1e-15, 2.0};
+    const adcs_vec3_t b[2] = {{{1.0, 0.0, 0.0}}, {{0.0, 1.0, 0.0}}};
+    const double sig[2] = {1.0, 1.0};
+    (void)state;
+    for (size_t k = 0U; k < (sizeof(ratios) / sizeof(ratios[0])); k++) {
+        adcs_wahba_config_t cfg = {ratios[k]};
+        adcs_wahba_result_t out;
+        adcs_status_t want = adcs_wahba_solve(&cfg, b, b, sig, 2U, &out);
+        assert_status(adcs_wahba_check_config(&cfg), want);
+    }
+    assert_status(adcs_wahba_check_config(&adcs_wahba_config_default), ADCS_OK);
+    assert_status(adcs_wahba_check_config(NULL), ADCS_ERR_NULL);
+    {
+        adcs_wahba_config_t above = {2.0};
+        assert_status(adcs_wahba_check_config(&above), ADCS_ERR_DEGENERATE);
+    }
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -428,6 +450,7 @@ int main(void)
         cmocka_unit_test(test_never_a_reflection),
         cmocka_unit_test(test_wahba_errors),
         cmocka_unit_test(test_vector_count_limit),
+        cmocka_unit_test(test_check_config_is_the_best_pairs_solve),
     };
 
     return cmocka_run_group_tests_name("wahba", tests, NULL, NULL);

@@ -44,6 +44,17 @@ typedef struct {
 /** Defaults: min_ratio 1e-3. */
 extern const adcs_wahba_config_t adcs_wahba_config_default;
 
+/**
+ * @brief Validate a configuration without solving: what adcs_wahba_solve() requires of it, and a gate
+ *        that some pair can pass. The best two vectors give, orthogonal and of equal weight, is a
+ *        ratio of exactly 1, so a larger min_ratio refuses every solution.
+ * @param[in] config the tunables
+ * @return ADCS_OK; ADCS_ERR_NULL; ADCS_ERR_RANGE for a min_ratio that is not finite and positive (as
+ *         adcs_wahba_solve() refuses it); ADCS_ERR_DEGENERATE for one above 1 (as adcs_wahba_solve()
+ *         then refuses every pair)
+ */
+adcs_status_t adcs_wahba_check_config(const adcs_wahba_config_t *config);
+
 /** A solution of Wahba's problem. */
 typedef struct {
     adcs_quat_t q_BN;      /**< attitude, b = A(q_BN) r, q4 >= 0 */
