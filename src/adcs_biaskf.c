@@ -56,7 +56,7 @@ static adcs_status_t biaskf_commit(adcs_biaskf_t *self, adcs_vec3_t b_new, adcs_
 {
     adcs_status_t st = adcs_kalman_symmetrise(&p_new.m[0][0], 3U);
 
-    if ((st == ADCS_OK) && adcs_vec3_isfinite(b_new) && adcs_mat3_isfinite(p_new)) {
+    if ((st == ADCS_OK) && adcs_vec3_isfinite(b_new)) { /* p_new: finite, or symmetrise refused it */
         self->bias_B_nT = b_new;
         self->P_nT2 = p_new;
     } else if (st == ADCS_OK) {

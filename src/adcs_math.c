@@ -400,12 +400,14 @@ adcs_status_t adcs_matn_add_scaled(const double *a, const double *b, double s, s
     return st;
 }
 
-/** (A + A^T) / 2 of an n x n A into s, which must not alias a (no checks). */
-static void symmetrise_into(const double *a, size_t n, double *s)
+/** (A + A^T) / 2 of an n x n A in place (no checks): each pair's sum once, the same either way round. */
+static void symmetrise_in_place(double *a, size_t n)
 {
     for (size_t i = 0U; i < n; i++) {
-        for (size_t j = 0U; j < n; j++) {
-            s[(i * n) + j] = 0.5 * (a[(i * n) + j] + a[(j * n) + i]);
+        for (size_t j = 0U; j <= i; j++) {
+            double s = 0.5 * (a[(i * n) + j] + a[(j * n) + i]);
+            a[(i * n) + j] = s;
+            a[(j * n) + i] = s;
         }
     }
 }
@@ -416,7 +418,8 @@ adcs_status_t adcs_matn_symmetrise(double *a, size_t n)
 
     if (st == ADCS_OK) {
         double tmp[MATN_CAP];
-        symmetrise_into(a, n, tmp);
+        (void)memcpy(tmp, a, n * n * sizeof(double));
+        symmetrise_in_place(tmp, n);
         st = commit(tmp, n * n, a);
     }
     return st;
@@ -459,37 +462,50 @@ static adcs_status_t cholesky_into(const double *a, size_t n, double *l)
 }
 
 /**
- * Solve L L^T X = B in a caller's n x m buffer (no argument checks).
- * x may alias b; the diagonal of l must be positive.
+ * Solve L L^T x = b in place for `count` right-hand sides of n elements each, element i of right-hand
+ * side r at x[r * s_rhs + i * s_elem]: the columns of a row-major n x count matrix (s_rhs = 1, s_elem =
+ * count) or its rows (s_rhs = n, s_elem = 1). Two right-hand sides at a time, each with its own sums in
+ * the same order, so that they share the loads of L (an odd last one is solved twice, alike). No
+ * argument checks; the diagonal of l must be positive.
  */
+static void cholesky_solve_in_place(const double *l, size_t n, size_t count, size_t s_rhs, size_t s_elem, double *x)
+{
+    for (size_t r = 0U; r < count; r += 2U) {
+        double *x0 = &x[r * s_rhs];
+        double *x1 = ((r + 1U) < count) ? &x[(r + 1U) * s_rhs] : x0;
+        /* forward substitution: L y = b */
+        for (size_t i = 0U; i < n; i++) {
+            double s0 = x0[i * s_elem];
+            double s1 = x1[i * s_elem];
+            for (size_t k = 0U; k < i; k++) {
+                s0 -= l[(i * n) + k] * x0[k * s_elem];
+                s1 -= l[(i * n) + k] * x1[k * s_elem];
+            }
+            x1[i * s_elem] = s1 / l[(i * n) + i];
+            x0[i * s_elem] = s0 / l[(i * n) + i];
+        }
+        /* back substitution: L^T x = y */
+        for (size_t i = n; i > 0U; i--) {
+            size_t q = i - 1U;
+            double s0 = x0[q * s_elem];
+            double s1 = x1[q * s_elem];
+            for (size_t k = q + 1U; k < n; k++) {
+                s0 -= l[(k * n) + q] * x0[k * s_elem];
+                s1 -= l[(k * n) + q] * x1[k * s_elem];
+            }
+            x1[q * s_elem] = s1 / l[(q * n) + q];
+            x0[q * s_elem] = s0 / l[(q * n) + q];
+        }
+    }
+}
+
+/** Solve L L^T X = B into a caller's n x m buffer x, which may alias b (no argument checks). */
 static void cholesky_solve_into(const double *l, const double *b, size_t n, size_t m, double *x)
 {
-    size_t i;
-    size_t c;
-    size_t k;
-
     if (x != b) {
         (void)memcpy(x, b, n * m * sizeof(double));
     }
-    for (c = 0U; c < m; c++) {
-        /* forward substitution: L y = b */
-        for (i = 0U; i < n; i++) {
-            double s = x[(i * m) + c];
-            for (k = 0U; k < i; k++) {
-                s -= l[(i * n) + k] * x[(k * m) + c];
-            }
-            x[(i * m) + c] = s / l[(i * n) + i];
-        }
-        /* back substitution: L^T x = y */
-        for (i = n; i > 0U; i--) {
-            size_t r = i - 1U;
-            double s = x[(r * m) + c];
-            for (k = r + 1U; k < n; k++) {
-                s -= l[(k * n) + r] * x[(k * m) + c];
-            }
-            x[(r * m) + c] = s / l[(r * n) + r];
-        }
-    }
+    cholesky_solve_in_place(l, n, m, 1U, m, x);
 }
 
 adcs_status_t adcs_matn_cholesky(const double *a, size_t n, double *l)
@@ -776,54 +792,6 @@ static void add_krk_row(const double *k, const double *r, size_t n, size_t m, si
     }
 }
 
-/** (A + A^T) / 2 of an n x n A in place: symmetrise_into()'s numbers (the sum is the same either way). */
-static void symmetrise_in_place(double *a, size_t n)
-{
-    for (size_t i = 0U; i < n; i++) {
-        for (size_t j = 0U; j <= i; j++) {
-            double s = 0.5 * (a[(i * n) + j] + a[(j * n) + i]);
-            a[(i * n) + j] = s;
-            a[(j * n) + i] = s;
-        }
-    }
-}
-
-/**
- * Solve L L^T x = b in place for each of the `rows` m-vectors of x (row-major, rows x m), the m x m
- * factor's diagonal positive: cholesky_solve_into()'s arithmetic for one right-hand side, two rows at a
- * time (each its own sums, in the same order) so that they share the loads of L.
- */
-static void solve_rows_in_place(const double *l, size_t m, size_t rows, double *x)
-{
-    size_t c = 0U;
-
-    for (; c < rows; c += 2U) {
-        double *x0 = &x[c * m];
-        double *x1 = ((c + 1U) < rows) ? &x[(c + 1U) * m] : x0; /* the last row alone: solved twice, alike */
-        for (size_t i = 0U; i < m; i++) {
-            double s0 = x0[i];
-            double s1 = x1[i];
-            for (size_t k = 0U; k < i; k++) {
-                s0 -= l[(i * m) + k] * x0[k];
-                s1 -= l[(i * m) + k] * x1[k];
-            }
-            x1[i] = s1 / l[(i * m) + i];
-            x0[i] = s0 / l[(i * m) + i];
-        }
-        for (size_t i = m; i > 0U; i--) {
-            size_t r = i - 1U;
-            double s0 = x0[r];
-            double s1 = x1[r];
-            for (size_t k = r + 1U; k < m; k++) {
-                s0 -= l[(k * m) + r] * x0[k];
-                s1 -= l[(k * m) + r] * x1[k];
-            }
-            x1[r] = s1 / l[(r * m) + r];
-            x0[r] = s0 / l[(r * m) + r];
-        }
-    }
-}
-
 adcs_status_t adcs_kalman_symmetrise(double *p, size_t n)
 {
     symmetrise_in_place(p, n);
@@ -849,7 +817,7 @@ adcs_status_t adcs_kalman_gain(const double *p, const double *h, const double *r
     if (st == ADCS_OK) {
         /* each row of K solves S K^T = H P = (P H^T)^T (P symmetric), in place in P H^T's row: an
          * m x 1 right-hand side of its own */
-        solve_rows_in_place(s, m, n, ph_t);
+        cholesky_solve_in_place(s, m, n, m, 1U, ph_t);
         st = commit(ph_t, n * m, k);
     }
     if ((st == ADCS_OK) && (l_s != NULL)) {
@@ -888,7 +856,11 @@ adcs_status_t adcs_kalman_joseph(const double *p, const double *k, const double 
     for (size_t b = 0U; ((b + 1U) * LANES) <= n; b++) {
         uint8_t c = 0U;
         for (size_t l = 0U; l < n; l++) {
-            if ((ikht[(l * n) + (b * LANES)] != 0.0) || (ikht[(l * n) + (b * LANES) + 1U] != 0.0)) {
+            bool any = false;
+            for (size_t t = 0U; t < LANES; t++) {
+                any = any || (ikht[(l * n) + (b * LANES) + t] != 0.0);
+            }
+            if (any) {
                 pairs.index[(b * ADCS_MATN_MAX) + c] = (uint8_t)l;
                 c++;
             }

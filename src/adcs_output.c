@@ -7,12 +7,15 @@
 #include <math.h>
 #include <string.h>
 
-/** The running filter's attitude and second-block variances, the MEKF's gyro-bias and magnetometer-bias blocks. */
-static void covariances(const adcs_t *s, adcs_mat3_t *p_att, adcs_vec3_t *var_second, adcs_mat3_t *p_gyro_bias,
-                        adcs_mat3_t *p_mag_bias, bool euler_ekf)
+/**
+ * The running filter's attitude block, the variances of its second block (the rate's in the EKFs, the
+ * gyro bias's in the MEKF) and of the magnetometer bias it uses (the bias KF's beside the EKFs, its own
+ * in the MEKF), and the MEKF's gyro-bias block (the tracker's beside the EKFs).
+ */
+static void covariances(const adcs_t *s, bool euler_ekf, adcs_mat3_t *p_att, adcs_vec3_t *var_second,
+                        adcs_vec3_t *var_mag_bias, adcs_mat3_t *p_gyro_bias)
 {
     (void)adcs_mekf_covariance_block(&s->mekf, 3U, p_gyro_bias);
-    (void)adcs_mekf_covariance_block(&s->mekf, 6U, p_mag_bias);
     if (euler_ekf) {
         const double *p = (s->estimator == ADCS_EST_SVD_EKF) ? s->ekf.svd.core.P : s->ekf.conv.core.P;
         for (size_t i = 0U; i < 3U; i++) {
@@ -20,11 +23,15 @@ static void covariances(const adcs_t *s, adcs_mat3_t *p_att, adcs_vec3_t *var_se
                 p_att->m[i][j] = p[(i * ADCS_EKF_EULER_NX) + j]; /* the attitude block leads in every filter */
             }
             var_second->v[i] = p[(i + 3U) * (ADCS_EKF_EULER_NX + 1U)];
+            var_mag_bias->v[i] = s->biaskf.P_nT2.m[i][i];
         }
     } else {
+        adcs_mat3_t p_mag_bias;
         (void)adcs_mekf_covariance_block(&s->mekf, 0U, p_att);
+        (void)adcs_mekf_covariance_block(&s->mekf, 6U, &p_mag_bias);
         for (size_t i = 0U; i < 3U; i++) {
             var_second->v[i] = p_gyro_bias->m[i][i];
+            var_mag_bias->v[i] = p_mag_bias.m[i][i];
         }
     }
 }
@@ -33,13 +40,13 @@ void adcs_output_fill(const adcs_t *s, const adcs_wheels_cmd_t *cmd, const bool 
                       adcs_output_t *out)
 {
     adcs_output_t *o = out; /* written in place, every field: nothing of an earlier step is left */
-    adcs_mat3_t p_gyro_bias; /* the MEKF's gyro-bias block */
-    adcs_mat3_t p_att;       /* the attitude block of the filter that runs */
-    adcs_vec3_t var_second;  /* the diagonal of its second block: the rate's (EKFs), the gyro bias's (MEKF) */
-    adcs_mat3_t p_mag_bias;  /* the MEKF's magnetometer-bias block */
     const bool euler_ekf = (s->estimator == ADCS_EST_SVD_EKF) || (s->estimator == ADCS_EST_CONV_EKF);
+    adcs_mat3_t p_att;
+    adcs_vec3_t var_second;
+    adcs_vec3_t var_mag_bias;
+    adcs_mat3_t p_gyro_bias;
 
-    covariances(s, &p_att, &var_second, &p_gyro_bias, &p_mag_bias, euler_ekf);
+    covariances(s, euler_ekf, &p_att, &var_second, &var_mag_bias, &p_gyro_bias);
     (void)memset(o, 0, sizeof(*o));
     (void)memcpy(o->wheel_torque_Nm, cmd->torque_Nm, sizeof(o->wheel_torque_Nm));
     (void)memcpy(o->wheel_radps, s->wheel_radps, sizeof(o->wheel_radps));
@@ -53,13 +60,8 @@ void adcs_output_fill(const adcs_t *s, const adcs_wheels_cmd_t *cmd, const bool 
     for (size_t i = 0U; i < 3U; i++) {
         o->att_sigma_rad.v[i] = sqrt(p_att.m[i][i]);
         o->rate_sigma_radps.v[i] = sqrt(var_second.v[i]);
-        if (euler_ekf) {
-            o->mag_bias_B_nT.v[i] = s->biaskf.bias_B_nT.v[i];
-            o->mag_bias_sigma_nT.v[i] = sqrt(s->biaskf.P_nT2.m[i][i]);
-        } else {
-            o->mag_bias_B_nT.v[i] = s->mekf.bias_mag_nT.v[i];
-            o->mag_bias_sigma_nT.v[i] = sqrt(p_mag_bias.m[i][i]);
-        }
+        o->mag_bias_B_nT.v[i] = euler_ekf ? s->biaskf.bias_B_nT.v[i] : s->mekf.bias_mag_nT.v[i];
+        o->mag_bias_sigma_nT.v[i] = sqrt(var_mag_bias.v[i]);
         o->com_sigma_m.v[i] = sqrt(s->com.P_m2.m[i][i]);
         o->gyro_bias_sigma_radps.v[i] = s->mekf.started ? sqrt(p_gyro_bias.m[i][i]) : 0.0;
     }
