@@ -376,9 +376,12 @@ sim:
 	@$(MAKE) -s $(HOST_PROGS:%=$(BUILD)/bin/%) $(LCM_PROGS:%=$(BUILD)/bin/%)
 	@tools/sim_suite.sh $(BUILD) out
 
+# the worst-case stack budgets met so far (doc/performance.md): make size fails above them
+STACK_BUDGETS = --stack-budget adcs_init=2048
+
 size: cross
-	@$(PYTHON) tools/size_report.py --target M7 --build $(BUILD)/m7 --cc "$(CROSS_CC) $(M7_ARCH) $(CROSS_OPT) $(CROSS_DEFS) $(INC)" --headers inc/adcs
-	@$(PYTHON) tools/size_report.py --target M4 --build $(BUILD)/m4 --cc "$(CROSS_CC) $(M4_ARCH) $(CROSS_OPT) $(CROSS_DEFS) $(INC)" --headers inc/adcs
+	@$(PYTHON) tools/size_report.py --target M7 --build $(BUILD)/m7 --cc "$(CROSS_CC) $(M7_ARCH) $(CROSS_OPT) $(CROSS_DEFS) $(INC)" --headers inc/adcs $(STACK_BUDGETS)
+	@$(PYTHON) tools/size_report.py --target M4 --build $(BUILD)/m4 --cc "$(CROSS_CC) $(M4_ARCH) $(CROSS_OPT) $(CROSS_DEFS) $(INC)" --headers inc/adcs $(STACK_BUDGETS)
 
 # ---- checks -------------------------------------------------------------------
 

@@ -16,7 +16,20 @@
 #include "adcs_exec.h"
 
 #include <math.h>
+#include <stddef.h>
 #include <string.h>
+
+/**
+ * Zero the whole state but its configuration, the first member (which may be the configuration
+ * adcs_init() was given).
+ */
+static void zero_but_config(adcs_t *self)
+{
+    unsigned char *bytes = (unsigned char *)self; /* the state's own bytes */
+    const size_t start = (size_t)offsetof(adcs_t, config) + sizeof(self->config);
+
+    (void)memset(&bytes[start], 0, sizeof(*self) - start);
+}
 
 adcs_status_t adcs_init(adcs_t *self, const adcs_config_t *config, adcs_config_field_t *bad_field)
 {
@@ -26,25 +39,31 @@ adcs_status_t adcs_init(adcs_t *self, const adcs_config_t *config, adcs_config_f
     if (self == NULL) {
         st = ADCS_ERR_NULL;
     } else {
-        /* the configuration validated first, no second state built: nothing changes on failure */
-        adcs_config_t cfg;
         if (config != NULL) {
-            cfg = *config;
-        } else {
-            adcs_config_defaults(&cfg);
+            /* validated where it is, before anything is written: nothing changes on failure */
+            st = adcs_config_check(config, NULL, &bad);
         }
-        st = adcs_config_check(&cfg, NULL, &bad);
         if (st == ADCS_OK) {
-            adcs_config_field_t again = ADCS_CFG_OK;
-            (void)memset(self, 0, sizeof(*self));
-            self->config = cfg;
+            if (config == NULL) {
+                adcs_config_defaults(&self->config); /* valid by construction, checked below */
+            } else if (config != &self->config) {
+                self->config = *config;
+            } else {
+                /* re-initialised from its own configuration */
+            }
+            zero_but_config(self);
+            /* the one inertia in the estimators' configurations, as they were validated */
+            self->config.ekf_svd.core.J_B_kgm2 = self->config.J_B_kgm2;
+            self->config.ekf_conv.core.J_B_kgm2 = self->config.J_B_kgm2;
             /* the same configuration again, now into the state's own modules: it cannot fail */
-            (void)adcs_config_check(&self->config, self, &again);
+            st = adcs_config_check(&self->config, self, &bad);
+        }
+        if (st == ADCS_OK) {
             self->ready = true;
             self->mode = ADCS_MODE_STANDBY;
             self->estimator = self->config.estimator;
             if (self->estimator == ADCS_EST_SVD_EKF) {
-                /* both EKFs were checked in one storage, the conventional last: the SVD-aided one again */
+                /* both EKFs were initialised in one storage, the conventional last: the SVD-aided one again */
                 (void)adcs_ekf_svd_init(&self->ekf.svd, &self->config.ekf_svd);
             }
             self->slew_rate_radps = self->config.slew_rate_radps;

@@ -5,6 +5,7 @@
  *        by initialising it).
  */
 #include "adcs_exec.h"
+#include "adcs_kalman.h"
 
 #include <math.h>
 
@@ -15,60 +16,59 @@
 void adcs_config_defaults(adcs_config_t *config)
 {
     if (config != NULL) {
-        adcs_config_t c;
-        (void)memset(&c, 0, sizeof(c));
-        c.site.lat_rad = 41.1055 * DEG;
-        c.site.lon_rad = 29.0235 * DEG;
-        c.site.alt_m = 100.0;
-        c.J_B_kgm2 = adcs_ekf_euler_config_default.J_B_kgm2;
-        c.control_period_s = 0.1;
-        c.estimator_period_s = 1.0;
-        c.estimator = ADCS_EST_SVD_EKF;
-        c.sigma_mag_dir_rad = 0.01;
-        c.sigma_sun_dir_rad = 0.005;
-        c.sigma_grav_dir_rad = 0.005;
-        c.slew_rate_radps = 1.0 * DEG;
-        c.slew_accel_radps2 = 0.5 * DEG;
-        c.com_feedforward = true;
-        c.disturbance_observer = true;
-        c.earth_rate_radps = ADCS_EARTH_RATE_RADPS;
-        c.gyro_cal.duration_s = 10.0;
-        c.gyro_cal.rest_tol_rad = 0.03;
-        c.balance.tilt_rad = 10.0 * DEG;
-        c.balance.hold_s = 15.0;
-        c.balance.roll_hold_s = 30.0;
-        c.balance.tol_m = 0.2e-6;
-        c.balance.masses_speed_mmps = 2.0;
-        c.balance.settle_s = 2.0;
-        c.balance.max_torque_fraction = 0.8;
-        c.balance.max_error_rad = 20.0 * DEG;
-        c.balance.max_moves = 20U;
-        c.dob = adcs_dob_config_default;
-        c.wahba = adcs_wahba_config_default;
-        c.biaskf = adcs_biaskf_config_default;
-        c.ekf_svd = adcs_ekf_svd_config_default;
-        c.ekf_conv = adcs_ekf_conv_config_default;
-        c.mekf = adcs_mekf_config_default;
-        c.com = adcs_com_config_default;
-        c.pd = adcs_pd_config_default;
-        c.wheels = adcs_wheels_config_default;
-        c.limits.gyro_max_radps = 5.0;
-        c.limits.accel_max_mps2 = 50.0;
-        c.limits.mag_max_nT = 100000.0;
-        c.limits.sun_norm_tol = 0.1;
-        c.limits.max_time_jump_s = 10.0;
-        c.limits.safe_after_invalid_steps = 20U;
-        c.limits.safe_after_invalid_estimates = 30U;
-        c.limits.safe_wheel_fraction = 0.95;
-        c.limits.max_slew_rate_radps = 5.0 * DEG;
-        c.limits.max_target_tilt_rad = 42.0 * DEG;
-        c.limits.max_sample_age_s = 1.0;
-        c.limits.max_sample_lead_s = 0.1;
-        c.limits.stamp_resync_samples = 5U;
-        c.limits.safe_recover_s = 10.0;
-        c.limits.safe_after_no_tach_s = 600.0;
-        c.limits.masses_travel_mm = 1000.0;
-        *config = c;
+        adcs_config_t *c = config; /* written in place: every field is set, nothing is read */
+        (void)memset(c, 0, sizeof(*c));
+        c->site.lat_rad = 41.1055 * DEG;
+        c->site.lon_rad = 29.0235 * DEG;
+        c->site.alt_m = 100.0;
+        c->J_B_kgm2 = adcs_ekf_euler_config_default.J_B_kgm2;
+        c->control_period_s = 0.1;
+        c->estimator_period_s = 1.0;
+        c->estimator = ADCS_EST_SVD_EKF;
+        c->sigma_mag_dir_rad = 0.01;
+        c->sigma_sun_dir_rad = 0.005;
+        c->sigma_grav_dir_rad = 0.005;
+        c->slew_rate_radps = 1.0 * DEG;
+        c->slew_accel_radps2 = 0.5 * DEG;
+        c->com_feedforward = true;
+        c->disturbance_observer = true;
+        c->earth_rate_radps = ADCS_EARTH_RATE_RADPS;
+        c->gyro_cal.duration_s = 10.0;
+        c->gyro_cal.rest_tol_rad = 0.03;
+        c->balance.tilt_rad = 10.0 * DEG;
+        c->balance.hold_s = 15.0;
+        c->balance.roll_hold_s = 30.0;
+        c->balance.tol_m = 0.2e-6;
+        c->balance.masses_speed_mmps = 2.0;
+        c->balance.settle_s = 2.0;
+        c->balance.max_torque_fraction = 0.8;
+        c->balance.max_error_rad = 20.0 * DEG;
+        c->balance.max_moves = 20U;
+        c->dob = adcs_dob_config_default;
+        c->wahba = adcs_wahba_config_default;
+        c->biaskf = adcs_biaskf_config_default;
+        c->ekf_svd = adcs_ekf_svd_config_default;
+        c->ekf_conv = adcs_ekf_conv_config_default;
+        c->mekf = adcs_mekf_config_default;
+        c->com = adcs_com_config_default;
+        c->pd = adcs_pd_config_default;
+        c->wheels = adcs_wheels_config_default;
+        c->limits.gyro_max_radps = 5.0;
+        c->limits.accel_max_mps2 = 50.0;
+        c->limits.mag_max_nT = 100000.0;
+        c->limits.sun_norm_tol = 0.1;
+        c->limits.max_time_jump_s = 10.0;
+        c->limits.safe_after_invalid_steps = 20U;
+        c->limits.safe_after_invalid_estimates = 30U;
+        c->limits.safe_wheel_fraction = 0.95;
+        c->limits.max_slew_rate_radps = 5.0 * DEG;
+        c->limits.max_target_tilt_rad = 42.0 * DEG;
+        c->limits.max_sample_age_s = 1.0;
+        c->limits.max_sample_lead_s = 0.1;
+        c->limits.stamp_resync_samples = 5U;
+        c->limits.safe_recover_s = 10.0;
+        c->limits.safe_after_no_tach_s = 600.0;
+        c->limits.masses_travel_mm = 1000.0;
     }
 }
 
@@ -115,17 +115,23 @@ static bool balance_ok(const adcs_balance_config_t *b, const adcs_limits_t *l)
            (b->max_moves >= 1U);
 }
 
+/** Every real-valued limit finite (no array of them on the stack). */
+static bool limits_finite(const adcs_limits_t *l)
+{
+    return adcs_isfinite(l->gyro_max_radps) && adcs_isfinite(l->accel_max_mps2) && adcs_isfinite(l->mag_max_nT) &&
+           adcs_isfinite(l->sun_norm_tol) && adcs_isfinite(l->max_time_jump_s) &&
+           adcs_isfinite(l->safe_wheel_fraction) && adcs_isfinite(l->max_slew_rate_radps) &&
+           adcs_isfinite(l->max_target_tilt_rad) && adcs_isfinite(l->max_sample_age_s) &&
+           adcs_isfinite(l->max_sample_lead_s) && adcs_isfinite(l->safe_recover_s) &&
+           adcs_isfinite(l->safe_after_no_tach_s) && adcs_isfinite(l->masses_travel_mm);
+}
+
 /** The executive's own fields. */
 static adcs_status_t check_own(const adcs_config_t *c, adcs_config_field_t *bad)
 {
     adcs_status_t st = ADCS_OK;
     adcs_vec3_t r;
     const adcs_limits_t *l = &c->limits;
-    const double lim[13] = {l->gyro_max_radps,     l->accel_max_mps2,      l->mag_max_nT,
-                            l->sun_norm_tol,       l->max_time_jump_s,     l->safe_wheel_fraction,
-                            l->max_slew_rate_radps, l->max_target_tilt_rad, l->max_sample_age_s,
-                            l->max_sample_lead_s,  l->safe_recover_s,      l->safe_after_no_tach_s,
-                            l->masses_travel_mm};
 
     if ((adcs_frames_geodetic_to_ecef(c->site, &r) != ADCS_OK) || !(fabs(c->site.lon_rad) <= (2.0 * ADCS_PI)) ||
         !(c->site.alt_m >= ADCS_SITE_ALT_MIN_M) || !(c->site.alt_m <= ADCS_SITE_ALT_MAX_M)) {
@@ -146,7 +152,7 @@ static adcs_status_t check_own(const adcs_config_t *c, adcs_config_field_t *bad)
                !adcs_isfinite(c->sigma_grav_dir_rad)) {
         st = ADCS_ERR_RANGE;
         *bad = ADCS_CFG_SIGMA_DIRECTIONS;
-    } else if (!adcs_array_isfinite(lim, 13U) || !(l->masses_travel_mm > 0.0) || !(l->masses_travel_mm <= 1000.0) ||
+    } else if (!limits_finite(l) || !(l->masses_travel_mm > 0.0) || !(l->masses_travel_mm <= 1000.0) ||
                !(l->gyro_max_radps > 0.0) || !(l->accel_max_mps2 > 0.0) ||
                !(l->mag_max_nT > 0.0) || !(l->sun_norm_tol > 0.0) ||
                !(l->max_time_jump_s >= c->estimator_period_s) || !(l->safe_wheel_fraction > 0.0) ||
@@ -186,7 +192,8 @@ static adcs_status_t noted(adcs_status_t st, adcs_config_field_t field, adcs_con
 /**
  * The estimation modules' configurations in c, validated by initialising them: into `into`'s own
  * modules, or (into NULL: validation only, no second state on the stack) each into a local of its
- * own type in a scope of its own, which the compiler may lay over the others'.
+ * own type in a scope of its own, which the compiler may lay over the others'. The two EKFs are given
+ * the executive's inertia, each from a copy of its own configuration (c is not written).
  */
 static adcs_status_t init_estimation(const adcs_config_t *c, adcs_t *into, adcs_config_field_t *bad)
 {
@@ -198,11 +205,17 @@ static adcs_status_t init_estimation(const adcs_config_t *c, adcs_t *into, adcs_
     }
     if (st == ADCS_OK) {
         adcs_ekf_svd_t t;
-        st = noted(adcs_ekf_svd_init((into != NULL) ? &into->ekf.svd : &t, &c->ekf_svd), ADCS_CFG_EKF_SVD, bad);
+        adcs_ekf_svd_config_t e;
+        e = c->ekf_svd;
+        e.core.J_B_kgm2 = c->J_B_kgm2;
+        st = noted(adcs_ekf_svd_init((into != NULL) ? &into->ekf.svd : &t, &e), ADCS_CFG_EKF_SVD, bad);
     }
     if (st == ADCS_OK) {
         adcs_ekf_conv_t t;
-        st = noted(adcs_ekf_conv_init((into != NULL) ? &into->ekf.conv : &t, &c->ekf_conv), ADCS_CFG_EKF_CONV, bad);
+        adcs_ekf_conv_config_t e;
+        e = c->ekf_conv;
+        e.core.J_B_kgm2 = c->J_B_kgm2;
+        st = noted(adcs_ekf_conv_init((into != NULL) ? &into->ekf.conv : &t, &e), ADCS_CFG_EKF_CONV, bad);
     }
     if (st == ADCS_OK) {
         adcs_mekf_t t;
@@ -242,27 +255,29 @@ static bool symmetric(adcs_mat3_t a)
            (fabs(a.m[1][2] - a.m[2][1]) <= tol);
 }
 
-/** Validate every module's configuration by initialising it into `next`. */
-static adcs_status_t init_modules(adcs_config_t *c, adcs_t *into, adcs_config_field_t *bad)
+/** The executive's inertia: finite, positive definite and symmetric. */
+static adcs_status_t inertia_check(const adcs_mat3_t *j)
 {
     adcs_status_t st = ADCS_OK;
     double l[9];
 
-    if (!adcs_mat3_isfinite(c->J_B_kgm2)) {
+    if (!adcs_mat3_isfinite(*j)) {
         st = ADCS_ERR_NANINF;
-        *bad = ADCS_CFG_INERTIA;
-    } else if (adcs_matn_cholesky(&c->J_B_kgm2.m[0][0], 3U, l) != ADCS_OK) {
+    } else if (adcs_kalman_cholesky(&j->m[0][0], 3U, l) != ADCS_OK) {
         st = ADCS_ERR_SINGULAR;
-        *bad = ADCS_CFG_INERTIA;
-    } else if (!symmetric(c->J_B_kgm2)) {
+    } else if (!symmetric(*j)) {
         st = ADCS_ERR_RANGE; /* the factorisation reads one triangle: the other would be ignored */
-        *bad = ADCS_CFG_INERTIA;
     } else {
         /* valid */
     }
-    /* the one inertia into the estimators */
-    c->ekf_svd.core.J_B_kgm2 = c->J_B_kgm2;
-    c->ekf_conv.core.J_B_kgm2 = c->J_B_kgm2;
+    return st;
+}
+
+/** Validate every module's configuration by initialising it (into `into`'s modules when not NULL). */
+static adcs_status_t init_modules(const adcs_config_t *c, adcs_t *into, adcs_config_field_t *bad)
+{
+    adcs_status_t st = noted(inertia_check(&c->J_B_kgm2), ADCS_CFG_INERTIA, bad);
+
     if (st == ADCS_OK) {
         st = init_estimation(c, into, bad);
     }
@@ -276,7 +291,7 @@ static adcs_status_t init_modules(adcs_config_t *c, adcs_t *into, adcs_config_fi
     return st;
 }
 
-adcs_status_t adcs_config_check(adcs_config_t *config, adcs_t *into, adcs_config_field_t *bad)
+adcs_status_t adcs_config_check(const adcs_config_t *config, adcs_t *into, adcs_config_field_t *bad)
 {
     adcs_status_t st = check_own(config, bad);
 

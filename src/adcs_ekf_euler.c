@@ -31,7 +31,7 @@ static adcs_status_t euler_check_config(const adcs_ekf_euler_config_t *c, adcs_m
     } else {
         /* positive definite (Cholesky), then the inverse */
         double l[9];
-        st = adcs_matn_cholesky(&c->J_B_kgm2.m[0][0], 3U, l);
+        st = adcs_kalman_cholesky(&c->J_B_kgm2.m[0][0], 3U, l);
         if (st == ADCS_OK) {
             st = adcs_mat3_inverse(c->J_B_kgm2, j_inv);
         }

@@ -30,13 +30,14 @@
 /**
  * @brief Validate a configuration (the executive's own fields, then each module's by initialising
  *        it): the whole of adcs_init()'s check, and with `into` the initialisation of its modules.
- * @param[in,out] config the configuration; the inertia is written into the estimators' configs
- * @param[out]    into   a zeroed state whose modules are initialised from config, or NULL: each module
- *                       is then initialised into a local of its own type, to be validated only
- * @param[out]    bad    the first bad field, set only on failure
+ * The two EKFs are initialised with the executive's inertia J_B_kgm2, whatever their own configs hold.
+ * @param[in]  config the configuration (not written; it may be into's own)
+ * @param[out] into   a zeroed state whose modules are initialised from config, or NULL: each module
+ *                    is then initialised into a local of its own type, to be validated only
+ * @param[out] bad    the first bad field, set only on failure
  * @return ADCS_OK, or the status of the first check that failed
  */
-adcs_status_t adcs_config_check(adcs_config_t *config, adcs_t *into, adcs_config_field_t *bad);
+adcs_status_t adcs_config_check(const adcs_config_t *config, adcs_t *into, adcs_config_field_t *bad);
 
 /* ---- adcs_gate.c ------------------------------------------------------------------ */
 

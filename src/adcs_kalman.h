@@ -31,4 +31,12 @@ adcs_status_t adcs_kalman_joseph(const double *p, const double *k, const double 
  */
 adcs_status_t adcs_kalman_symmetrise(double *p, size_t n);
 
+/**
+ * The Cholesky factor of a finite n x n a into l (its upper triangle zero), adcs_matn_cholesky()'s
+ * numbers and status (ADCS_ERR_SINGULAR when a is not positive definite) without its n x n copy on the
+ * stack: l is written on failure too (the caller's scratch) and may be a itself. The validation of
+ * the configurations uses it to ask whether a matrix is positive definite.
+ */
+adcs_status_t adcs_kalman_cholesky(const double *a, size_t n, double *l);
+
 #endif /* ADCS_KALMAN_H */

@@ -792,6 +792,12 @@ static void add_krk_row(const double *k, const double *r, size_t n, size_t m, si
     }
 }
 
+adcs_status_t adcs_kalman_cholesky(const double *a, size_t n, double *l)
+{
+    /* for a finite a, a non-finite element of the factor makes a later pivot fail: the same status */
+    return cholesky_into(a, n, l);
+}
+
 adcs_status_t adcs_kalman_symmetrise(double *p, size_t n)
 {
     symmetrise_in_place(p, n);

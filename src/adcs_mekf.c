@@ -106,7 +106,7 @@ adcs_status_t adcs_mekf_start(adcs_mekf_t *self, adcs_quat_t q_BN, adcs_mat3_t P
     }
     if (st == ADCS_OK) {
         double l[9];
-        st = adcs_matn_cholesky(&P_B_rad2.m[0][0], 3U, l); /* SPD? */
+        st = adcs_kalman_cholesky(&P_B_rad2.m[0][0], 3U, l); /* SPD? (finite) */
     }
     if (st == ADCS_OK) {
         const double sb = self->config.sigma_gyro_bias0_radps;
@@ -177,7 +177,7 @@ adcs_status_t adcs_mekf_set_mag_bias(adcs_mekf_t *self, adcs_vec3_t bias_nT, adc
         st = ADCS_ERR_NANINF;
     } else {
         double l[9];
-        st = adcs_matn_cholesky(&P_b_nT2.m[0][0], 3U, l); /* SPD? */
+        st = adcs_kalman_cholesky(&P_b_nT2.m[0][0], 3U, l); /* SPD? (finite) */
     }
     if ((st == ADCS_OK) &&
         (((P_b_nT2.m[0][0] + P_b_nT2.m[1][1]) + P_b_nT2.m[2][2]) <

@@ -57,11 +57,10 @@ static adcs_status_t wheels_check_config(const adcs_wheels_config_t *cfg, adcs_w
 }
 
 /** -A^T (A A^T)^-1 into alloc (N x 3); SINGULAR when the axes do not span three dimensions. */
-static adcs_status_t allocation_matrix(const adcs_wheels_config_t *c, double *alloc)
+/** (A A^T)^-1 of the spin axes of a checked configuration (A: 3 x N, the axes its columns). */
+static adcs_status_t axes_gram_inverse(const adcs_wheels_config_t *c, adcs_mat3_t *inv)
 {
     adcs_mat3_t aat;
-    adcs_mat3_t inv;
-    adcs_status_t st;
 
     (void)memset(&aat, 0, sizeof(aat));
     for (size_t i = 0U; i < c->n; i++) {
@@ -71,33 +70,29 @@ static adcs_status_t allocation_matrix(const adcs_wheels_config_t *c, double *al
             }
         }
     }
-    st = adcs_mat3_inverse(aat, &inv);
-    if (st == ADCS_OK) {
-        (void)memset(alloc, 0, sizeof(double) * ADCS_WHEELS_MAX * 3U);
-        for (size_t i = 0U; i < c->n; i++) {
-            adcs_vec3_t row = adcs_mat3_mul_vec(inv, c->axis_B[i]); /* (A A^T)^-1 is symmetric */
-            for (size_t k = 0U; k < 3U; k++) {
-                alloc[(i * 3U) + k] = -row.v[k];
-            }
-        }
-    }
-    return st;
+    return adcs_mat3_inverse(aat, inv);
 }
 
 adcs_status_t adcs_wheels_init(adcs_wheels_t *self, const adcs_wheels_config_t *config)
 {
     const adcs_wheels_config_t *cfg = (config != NULL) ? config : &adcs_wheels_config_default;
     adcs_wheels_config_t c;
-    double alloc[ADCS_WHEELS_MAX * 3U];
+    adcs_mat3_t inv;
     adcs_status_t st = (self == NULL) ? ADCS_ERR_NULL : wheels_check_config(cfg, &c);
 
     if (st == ADCS_OK) {
-        st = allocation_matrix(&c, alloc);
+        st = axes_gram_inverse(&c, &inv);
     }
     if (st == ADCS_OK) {
         (void)memset(self, 0, sizeof(*self));
         self->config = c;
-        (void)memcpy(self->alloc, alloc, sizeof(alloc));
+        /* the allocation -A^T (A A^T)^-1, a row per wheel ((A A^T)^-1 is symmetric) */
+        for (size_t i = 0U; i < c.n; i++) {
+            adcs_vec3_t row = adcs_mat3_mul_vec(inv, c.axis_B[i]);
+            for (size_t k = 0U; k < 3U; k++) {
+                self->alloc[(i * 3U) + k] = -row.v[k];
+            }
+        }
         self->ready = true;
     }
     return st;

@@ -180,7 +180,19 @@ static void test_every_bound_of_the_configuration_refused(void **state)
         XR(sigma_mag_dir_rad, INFINITY, ADCS_CFG_SIGMA_DIRECTIONS),
         XR(sigma_sun_dir_rad, INFINITY, ADCS_CFG_SIGMA_DIRECTIONS),
         XR(sigma_grav_dir_rad, INFINITY, ADCS_CFG_SIGMA_DIRECTIONS),
-        XR(limits.gyro_max_radps, INFINITY, ADCS_CFG_LIMITS),
+        XR(limits.gyro_max_radps, INFINITY, ADCS_CFG_LIMITS), /* each real-valued limit infinite */
+        XR(limits.accel_max_mps2, INFINITY, ADCS_CFG_LIMITS),
+        XR(limits.mag_max_nT, INFINITY, ADCS_CFG_LIMITS),
+        XR(limits.sun_norm_tol, INFINITY, ADCS_CFG_LIMITS),
+        XR(limits.max_time_jump_s, INFINITY, ADCS_CFG_LIMITS),
+        XR(limits.safe_wheel_fraction, INFINITY, ADCS_CFG_LIMITS),
+        XR(limits.max_slew_rate_radps, INFINITY, ADCS_CFG_LIMITS),
+        XR(limits.max_target_tilt_rad, INFINITY, ADCS_CFG_LIMITS),
+        XR(limits.max_sample_age_s, INFINITY, ADCS_CFG_LIMITS),
+        XR(limits.max_sample_lead_s, INFINITY, ADCS_CFG_LIMITS),
+        XR(limits.safe_recover_s, INFINITY, ADCS_CFG_LIMITS),
+        XR(limits.safe_after_no_tach_s, INFINITY, ADCS_CFG_LIMITS),
+        XR(limits.masses_travel_mm, INFINITY, ADCS_CFG_LIMITS),
         XR(limits.masses_travel_mm, 0.0, ADCS_CFG_LIMITS),
         XR(limits.masses_travel_mm, 1000.5, ADCS_CFG_LIMITS),
         XR(limits.gyro_max_radps, 0.0, ADCS_CFG_LIMITS),
@@ -274,6 +286,50 @@ static void test_every_bound_of_the_configuration_refused(void **state)
         }
     }
     adcs_config_defaults(NULL); /* nothing to fill, and no crash */
+}
+
+/*
+ * The executive's inertia is the one its EKFs use, whatever their own configurations hold (a zero and
+ * a NaN one here, which the EKFs alone refuse); the caller's configuration is not written; and a state
+ * initialised again from its own configuration is byte for byte a fresh one (or, refused, untouched).
+ */
+static void test_init_inertia_and_its_own_configuration(void **state)
+{
+    static adcs_t a;
+    static adcs_t fresh;
+    static adcs_t before;
+    adcs_config_t c;
+    adcs_config_t c_copy;
+    adcs_config_field_t bad = ADCS_CFG_LIMITS;
+    (void)state;
+
+    adcs_config_defaults(&c);
+    c.J_B_kgm2 = adcs_mat3_scale(c.J_B_kgm2, 1.3);
+    c.estimator = ADCS_EST_CONV_EKF;
+    (void)memset(&c.ekf_svd.core.J_B_kgm2, 0, sizeof(c.ekf_svd.core.J_B_kgm2));
+    c.ekf_conv.core.J_B_kgm2.m[1][2] = NAN;
+    c_copy = c;
+    assert_status(adcs_init(&fresh, &c, &bad), ADCS_OK);
+    assert_int_equal(bad, ADCS_CFG_OK);
+    assert_memory_equal(&c, &c_copy, sizeof(c));
+    assert_memory_equal(&fresh.config.ekf_svd.core.J_B_kgm2, &c.J_B_kgm2, sizeof(c.J_B_kgm2));
+    assert_memory_equal(&fresh.config.ekf_conv.core.J_B_kgm2, &c.J_B_kgm2, sizeof(c.J_B_kgm2));
+    assert_memory_equal(&fresh.ekf.conv.core.config.J_B_kgm2, &c.J_B_kgm2, sizeof(c.J_B_kgm2));
+
+    a = fresh;
+    a.mode = ADCS_MODE_SAFE; /* a state that has run: the re-initialisation must clear it */
+    a.t_last_s = 12.5;
+    a.ekf.conv.core.x[0] = 0.3;
+    a.counters.gyro = 40U;
+    assert_status(adcs_init(&a, &a.config, &bad), ADCS_OK);
+    assert_memory_equal(&a, &fresh, sizeof(a));
+
+    a.t_last_s = 3.0;
+    a.config.control_period_s = 0.0; /* its own configuration, now bad: refused, nothing changed */
+    before = a;
+    assert_status(adcs_init(&a, &a.config, &bad), ADCS_ERR_RANGE);
+    assert_int_equal(bad, ADCS_CFG_CONTROL_PERIOD);
+    assert_memory_equal(&a, &before, sizeof(a));
 }
 
 /* every field has a name of its own, and a value that is none has "unknown" */
@@ -2468,6 +2524,7 @@ int main(void)
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_config_validation),
         cmocka_unit_test(test_every_bound_of_the_configuration_refused),
+        cmocka_unit_test(test_init_inertia_and_its_own_configuration),
         cmocka_unit_test(test_config_field_names),
         cmocka_unit_test(test_time_rules),
         cmocka_unit_test(test_names),

@@ -657,6 +657,61 @@ static void test_kalman_kernels_check_their_results(void **state)
     assert_true((sym[1] == 0.5) && (sym[2] == 0.5));
 }
 
+/*
+ * adcs_kalman_cholesky() is adcs_matn_cholesky() for a finite matrix: the same status and, where it
+ * succeeds, the same factor bit for bit (the validation of the configurations asks it alone). Seeded
+ * cases of every size: positive definite, indefinite, with zeros, scaled to 1e+-300, and with a
+ * pivot of 1e-300 under an element of 1e300, whose factor element overflows (an infinite element of
+ * the factor must fail a later pivot, as the public function's check of its result does).
+ */
+static void test_kalman_cholesky_is_the_public_ones(void **state)
+{
+    static const double SCALE[4] = {1.0, 1e300, 1e-300, 1e150};
+    sim_rng_t rng;
+    size_t ok = 0U;
+    size_t refused = 0U;
+    (void)state;
+
+    sim_rng_seed(&rng, 20261218U);
+    for (size_t c = 0U; c < 800U; c++) {
+        const size_t n = 1U + (c % 9U);
+        double a[81];
+        double l_public[81];
+        double l_kernel[81];
+        random_spd(&rng, n, a);
+        for (size_t i = 0U; i < (n * n); i++) {
+            a[i] *= SCALE[(c / 9U) % 4U];
+        }
+        if ((c % 3U) == 1U) { /* indefinite: one diagonal element made negative */
+            const size_t d = (c / 3U) % n;
+            a[(d * n) + d] = -a[(d * n) + d];
+        }
+        if ((c % 5U) == 2U) { /* an off-diagonal pair far larger than the diagonal (not SPD), or zeros */
+            const size_t i = n - 1U;
+            a[i] = (c % 2U == 0U) ? 1e3 * a[0] : 0.0;
+            a[i * n] = a[i];
+        }
+        if (((c % 7U) == 3U) && (n > 1U)) { /* 1e300 / sqrt(1e-300): an infinite factor element */
+            a[0] = 1e-300;
+            a[n - 1U] = 1e300;
+            a[(n - 1U) * n] = 1e300;
+        }
+        (void)memset(l_public, 0, sizeof(l_public));
+        const adcs_status_t want = adcs_matn_cholesky(a, n, l_public);
+        const adcs_status_t got = adcs_kalman_cholesky(a, n, l_kernel);
+        if (got != want) {
+            fail_msg("case %zu (n = %zu): kernel %d, public %d", c, n, (int)got, (int)want);
+        }
+        if (want == ADCS_OK) {
+            assert_memory_equal(l_kernel, l_public, n * n * sizeof(double));
+            ok++;
+        } else {
+            refused++;
+        }
+    }
+    assert_true((ok > 200U) && (refused > 200U)); /* both sides of the check were taken */
+}
+
 /* a non-finite element anywhere in a matrix makes it non-finite, whichever element it is */
 static void test_mat3_isfinite_every_element(void **state)
 {
@@ -693,6 +748,7 @@ int main(void)
         cmocka_unit_test(test_adcs_matn_joseph_any_gain),
         cmocka_unit_test(test_kalman_kernels_bit_for_bit),
         cmocka_unit_test(test_kalman_kernels_check_their_results),
+        cmocka_unit_test(test_kalman_cholesky_is_the_public_ones),
         cmocka_unit_test(test_mat3_isfinite_every_element),
     };
 

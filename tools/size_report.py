@@ -8,6 +8,7 @@ Prints, each line starting with the target name:
   M7 igrf table: N B for 1900-2030 (full), M B for the build's epochs
   M7 sizeof TYPE: N B                     every public struct in the headers
   M7 stack FUNCTION: N B (call chain)     every public function in the headers
+  M7 stack FUNCTION: N B over its budget of B B   and exit 1, for a --stack-budget FUNCTION=B
 
 The stack depth of a library function comes from the compiler: its own frame
 from -fstack-usage (.su) and its callees from -fcallgraph-info (.ci). A callee
@@ -249,7 +250,15 @@ def main():
     ap.add_argument("--cc", required=True, help="cross compiler and its flags")
     ap.add_argument("--headers", required=True, help="directory of the public headers")
     ap.add_argument("--tool-prefix", default="arm-none-eabi-")
+    ap.add_argument("--stack-budget", action="append", default=[], metavar="FUNCTION=BYTES",
+                    help="fail when FUNCTION's worst-case stack exceeds BYTES (repeatable)")
     args = ap.parse_args()
+    budgets = {}
+    for b in args.stack_budget:
+        name, _, limit = b.partition("=")
+        if not limit.isdigit():
+            ap.error("--stack-budget wants FUNCTION=BYTES, not '%s'" % b)
+        budgets[name] = int(limit)
     t = args.target
     elf = os.path.join(args.build, "obc.elf")
 
@@ -280,6 +289,9 @@ def main():
     frames, calls, globals_ = load_callgraph(ci_files)
     disasm = load_disassembly(args.tool_prefix + "objdump", args.tool_prefix + "nm", elf)
     status = 0
+    for f in sorted(set(budgets) - set(funcs)):
+        print("%s stack %s: ERROR: a budget for a function the headers do not declare" % (t, f))
+        status = 1
     for f in funcs:
         if f not in globals_:
             print("%s stack %s: ERROR: declared but not in the call graph" % (t, f))
@@ -288,6 +300,9 @@ def main():
         try:
             depth, chain = worst_case(globals_[f], frames, calls, globals_, disasm)
             print("%s stack %s: %d B (%s)" % (t, f, depth, " > ".join(chain)))
+            if f in budgets and depth > budgets[f]:
+                print("%s stack %s: %d B over its budget of %d B" % (t, f, depth, budgets[f]))
+                status = 1
         except StackError as e:
             print("%s stack %s: ERROR: %s" % (t, f, e))
             status = 1

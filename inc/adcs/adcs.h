@@ -467,8 +467,12 @@ typedef struct {
 
 /**
  * @brief Validate a configuration and initialise the executive.
+ *
+ * The configuration is validated where it is, before anything is written; it may be self's own
+ * (self->config: initialised again from it). The two EKFs take the executive's J_B_kgm2 whatever
+ * their own configurations hold (self->config keeps it in them).
  * @param[out] self      executive state; untouched on failure
- * @param[in]  config    configuration, or NULL for the defaults (adcs_config_defaults())
+ * @param[in]  config    configuration, or NULL for the defaults (adcs_config_defaults(), valid)
  * @param[out] bad_field the first bad field (ADCS_CFG_OK on success); may be NULL
  * @return ADCS_OK; ADCS_ERR_NULL; the status of the first check that failed
  *         (ADCS_ERR_NANINF, ADCS_ERR_RANGE, ADCS_ERR_SINGULAR), its field in bad_field
