@@ -385,6 +385,12 @@ size: cross
 
 # ---- checks -------------------------------------------------------------------
 
+# Frama-C's EVA over adcs_init and adcs_step (doc/proof.md): fails on an alarm test/proof/alarms.txt lacks
+.PHONY: proof
+proof:
+	@sh tools/deps.sh
+	@PROOF_DEFS="$(CROSS_DEFS)" $(PYTHON) tools/proof.py $(BUILD)
+
 .PHONY: deps symcheck lint cppcheck tidy target-test test igrf-table igrf-check
 deps:
 	@sh tools/deps.sh
@@ -462,6 +468,8 @@ help:
 	@echo "make uninstall   remove exactly what make install wrote"
 	@echo "make doc         the API reference (doxygen) in build/doc/html; warnings are errors"
 	@echo "make links       every path the docs and source comments name, and every relative link, exists"
+	@echo "make proof       Frama-C EVA over adcs_init and adcs_step for every input (doc/proof.md); fails"
+	@echo "                 on an alarm that test/proof/alarms.txt does not list, or one it lists and is gone"
 	@echo "make mutate      every mutant of test/mutants/mutants.txt must be killed by its tests (mutate-fast: the gate's set)"
 	@echo "make figures     every figure the docs quote (test/doc_figures.txt) measured again by its"
 	@echo "                 command, the 1,000-run campaigns included; make figures-check: the rest"

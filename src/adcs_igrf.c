@@ -40,6 +40,7 @@ adcs_status_t adcs_igrf_set_time(adcs_igrf_coeffs_t *coeffs, double decimal_year
             /* 2025.0 .. 2030.0: main field plus secular variation */
             const int32_t *g0 = adcs_igrf_main_cnT[ADCS_IGRF_N_EPOCHS - 1];
             double dt = decimal_year - last;
+            /*@ loop unroll ADCS_IGRF_NGH; */ /* make proof: every coefficient written (doc/proof.md) */
             for (size_t k = 0U; k < ADCS_IGRF_NGH; k++) {
                 coeffs->gh_nT[k] =
                     ((double)g0[k] + ((double)adcs_igrf_sv_cnT_per_yr[k] * dt)) / 100.0;
@@ -51,6 +52,7 @@ adcs_status_t adcs_igrf_set_time(adcs_igrf_coeffs_t *coeffs, double decimal_year
             double f = x - (double)i;
             const int32_t *g0 = adcs_igrf_main_cnT[i];
             const int32_t *g1 = adcs_igrf_main_cnT[i + 1U];
+            /*@ loop unroll ADCS_IGRF_NGH; */
             for (size_t k = 0U; k < ADCS_IGRF_NGH; k++) {
                 coeffs->gh_nT[k] =
                     (((1.0 - f) * (double)g0[k]) + (f * (double)g1[k])) / 100.0;

@@ -13,8 +13,8 @@ set -eu
 # parallel (GNU parallel) runs a Monte Carlo campaign's shards (doc/campaigns.md, test/cli/campaign.sh);
 # libmicrohttpd-dev serves the browser ground station (adcs-ground serve) and libjs-chart.js its plots;
 # chromium (headless), python3-websocket (its DevTools protocol), curl and fonts-dejavu-core test it
-# (test/cli/ground_serve.sh).
-PKGS="libcmocka-dev pkg-config gcovr parallel cppcheck clang-tidy-14 gcc-arm-none-eabi libnewlib-arm-none-eabi qemu-system-arm python3 valgrind gnuplot-nox doxygen clang-14 libclang-rt-14-dev liblcm-dev liblcm-bin libglib2.0-dev libsodium-dev libmicrohttpd-dev libjs-chart.js chromium python3-websocket curl fonts-dejavu-core"
+# (test/cli/ground_serve.sh); frama-c-base (Frama-C 25 with its EVA plug-in) runs `make proof`.
+PKGS="libcmocka-dev pkg-config gcovr parallel cppcheck clang-tidy-14 gcc-arm-none-eabi libnewlib-arm-none-eabi qemu-system-arm python3 valgrind gnuplot-nox doxygen clang-14 libclang-rt-14-dev liblcm-dev liblcm-bin libglib2.0-dev libsodium-dev libmicrohttpd-dev libjs-chart.js chromium python3-websocket curl fonts-dejavu-core frama-c-base"
 
 missing=""
 for p in $PKGS; do

@@ -142,6 +142,7 @@ counted fuzz "^pass  fuzz " "^FAIL  fuzz " "$MAKE" -s fuzz FUZZ_SECONDS=6 FUZZ_D
 stage "static analysis (cppcheck MISRA C:2012, clang-tidy-14, the API reference with doxygen, the links)"
 check cppcheck-misra "$MAKE" -s cppcheck
 check clang-tidy "$MAKE" -s tidy
+check proof-eva "$MAKE" -s proof # Frama-C EVA: no alarm beyond test/proof/alarms.txt (doc/proof.md)
 check api-reference "$MAKE" -s doc
 check links "$MAKE" -s links
 check docs-current "$MAKE" -s docs-check
