@@ -50,15 +50,23 @@ static adcs_cmd_result_t gate_mode(adcs_t *s, adcs_mode_t mode)
 
 static adcs_cmd_result_t gate_quat(adcs_t *s, adcs_quat_t q_target)
 {
+    const double *c = q_target.q;
     adcs_cmd_result_t r = ADCS_CMD_ACCEPTED;
-    adcs_quat_t q;
 
-    if (!adcs_array_isfinite(q_target.q, 4U)) {
+    /* the bounds as comparisons, not fabs(): make proof follows them (doc/proof.md) */
+    if (!adcs_array_isfinite(c, 4U)) {
         r = ADCS_CMD_REJ_NANINF;
-    } else if (!(fabs(adcs_quat_norm(q_target) - 1.0) <= 1e-6) || (adcs_quat_normalise(q_target, &q) != ADCS_OK)) {
-        r = ADCS_CMD_REJ_QUAT_NORM;
+    } else if (!((c[0] <= 2.0) && (c[0] >= -2.0) && (c[1] <= 2.0) && (c[1] >= -2.0) && (c[2] <= 2.0) &&
+                 (c[2] >= -2.0) && (c[3] <= 2.0) && (c[3] >= -2.0))) {
+        r = ADCS_CMD_REJ_QUAT_NORM; /* its norm beyond 2: refused before its squares could overflow */
     } else {
-        r = set_target(s, q);
+        const double n = adcs_quat_norm(q_target);
+        if (!(((n - 1.0) <= 1e-6) && ((n - 1.0) >= -1e-6))) {
+            r = ADCS_CMD_REJ_QUAT_NORM;
+        } else {
+            /* adcs_quat_normalise()'s numbers, by the norm just checked */
+            r = set_target(s, adcs_quat(c[0] / n, c[1] / n, c[2] / n, c[3] / n));
+        }
     }
     return r;
 }
@@ -118,16 +126,22 @@ bool adcs_gate_masses_within_travel(const adcs_t *s, adcs_vec3_t total_mm)
 /** The masses moved: within 1000 mm per command and, summed with the moves before, within their travel. */
 static adcs_cmd_result_t gate_masses(adcs_t *s, adcs_vec3_t d_mm)
 {
-    adcs_vec3_t total = adcs_vec3_add(s->masses_B_mm, d_mm);
+    const double *d = d_mm.v;
     adcs_cmd_result_t r = ADCS_CMD_ACCEPTED;
 
     if (!adcs_vec3_isfinite(d_mm)) {
         r = ADCS_CMD_REJ_NANINF;
-    } else if (!adcs_gate_masses_within_travel(s, total) || (adcs_com_masses_moved(&s->com, d_mm) != ADCS_OK)) {
-        r = ADCS_CMD_REJ_MASSES_RANGE;
+    } else if (!((d[0] <= 1e3) && (d[0] >= -1e3) && (d[1] <= 1e3) && (d[1] >= -1e3) && (d[2] <= 1e3) &&
+                 (d[2] >= -1e3))) {
+        r = ADCS_CMD_REJ_MASSES_RANGE; /* what adcs_com_masses_moved refuses, before the sum below */
     } else {
-        s->masses_B_mm = total;
-        s->masses_at_B_mm = adcs_vec3_add(s->masses_at_B_mm, d_mm); /* moved by hand, already */
+        adcs_vec3_t total = adcs_vec3_add(s->masses_B_mm, d_mm);
+        if (!adcs_gate_masses_within_travel(s, total) || (adcs_com_masses_moved(&s->com, d_mm) != ADCS_OK)) {
+            r = ADCS_CMD_REJ_MASSES_RANGE;
+        } else {
+            s->masses_B_mm = total;
+            s->masses_at_B_mm = adcs_vec3_add(s->masses_at_B_mm, d_mm); /* moved by hand, already */
+        }
     }
     return r;
 }

@@ -826,6 +826,18 @@ static void test_command_gate_each_term(void **state)
         {gate_case(ADCS_CMD_TARGET_QUAT, 0.0, 0.0, 0.0, 1.0 + 2e-6), ADCS_CMD_REJ_QUAT_NORM},
         {gate_case(ADCS_CMD_TARGET_QUAT, 0.0, 0.0, 0.0, 1.0 - 2e-6), ADCS_CMD_REJ_QUAT_NORM},
         {gate_case(ADCS_CMD_TARGET_QUAT, 0.0, 0.0, 0.0, 1.0 + 5e-7), ADCS_CMD_ACCEPTED},
+        {gate_case(ADCS_CMD_TARGET_QUAT, 0.0, 0.0, 0.0, 1.0 - 5e-7), ADCS_CMD_ACCEPTED},
+        /* a component beyond +-2 alone (its norm beyond 2), and one whose square overflows */
+        {gate_case(ADCS_CMD_TARGET_QUAT, 2.5, 0.0, 0.0, 0.0), ADCS_CMD_REJ_QUAT_NORM},
+        {gate_case(ADCS_CMD_TARGET_QUAT, -2.5, 0.0, 0.0, 0.0), ADCS_CMD_REJ_QUAT_NORM},
+        {gate_case(ADCS_CMD_TARGET_QUAT, 0.0, 2.5, 0.0, 0.0), ADCS_CMD_REJ_QUAT_NORM},
+        {gate_case(ADCS_CMD_TARGET_QUAT, 0.0, -2.5, 0.0, 0.0), ADCS_CMD_REJ_QUAT_NORM},
+        {gate_case(ADCS_CMD_TARGET_QUAT, 0.0, 0.0, 2.5, 0.0), ADCS_CMD_REJ_QUAT_NORM},
+        {gate_case(ADCS_CMD_TARGET_QUAT, 0.0, 0.0, -2.5, 0.0), ADCS_CMD_REJ_QUAT_NORM},
+        {gate_case(ADCS_CMD_TARGET_QUAT, 0.0, 0.0, 0.0, 2.5), ADCS_CMD_REJ_QUAT_NORM},
+        {gate_case(ADCS_CMD_TARGET_QUAT, 0.0, 0.0, 0.0, -2.5), ADCS_CMD_REJ_QUAT_NORM},
+        {gate_case(ADCS_CMD_TARGET_QUAT, 0.0, 1e200, 0.0, 1.0), ADCS_CMD_REJ_QUAT_NORM},
+        {gate_case(ADCS_CMD_TARGET_QUAT, 0.0, 0.0, 2.0, 0.0), ADCS_CMD_REJ_QUAT_NORM}, /* within 2, norm 2 */
         {gate_case(ADCS_CMD_SLEW_RATE, NAN, 0.0, 0.0, 0.0), ADCS_CMD_REJ_NANINF},
         {gate_case(ADCS_CMD_SLEW_RATE, 0.0, 0.0, 0.0, 0.0), ADCS_CMD_REJ_SLEW_RANGE},
         {gate_case(ADCS_CMD_SLEW_RATE, -1e-3, 0.0, 0.0, 0.0), ADCS_CMD_REJ_SLEW_RANGE},
@@ -834,6 +846,10 @@ static void test_command_gate_each_term(void **state)
         {gate_case(ADCS_CMD_MASSES_MOVED, 1000.5, 0.0, 0.0, 0.0), ADCS_CMD_REJ_MASSES_RANGE},
         {gate_case(ADCS_CMD_MASSES_MOVED, 0.0, -1000.5, 0.0, 0.0), ADCS_CMD_REJ_MASSES_RANGE},
         {gate_case(ADCS_CMD_MASSES_MOVED, 0.0, 0.0, 1000.5, 0.0), ADCS_CMD_REJ_MASSES_RANGE},
+        {gate_case(ADCS_CMD_MASSES_MOVED, -1000.5, 0.0, 0.0, 0.0), ADCS_CMD_REJ_MASSES_RANGE},
+        {gate_case(ADCS_CMD_MASSES_MOVED, 0.0, 1000.5, 0.0, 0.0), ADCS_CMD_REJ_MASSES_RANGE},
+        {gate_case(ADCS_CMD_MASSES_MOVED, 0.0, 0.0, -1000.5, 0.0), ADCS_CMD_REJ_MASSES_RANGE},
+        {gate_case(ADCS_CMD_MASSES_MOVED, 0.0, 0.0, -1e300, 0.0), ADCS_CMD_REJ_MASSES_RANGE},
         {gate_case(ADCS_CMD_MASSES_MOVED, 0.0, 0.0, INFINITY, 0.0), ADCS_CMD_REJ_NANINF},
     };
     world_t w;

@@ -6,7 +6,7 @@
  * proof_main() initialises an adcs_t with the defaults and runs adcs_step() once on an input whose
  * every field ranges over all its values: each double over every finite double (and, with
  * PROOF_NONFINITE defined, over NaN and both infinities too), each flag over both values, each
- * enumeration and counter over every value of its storage. tools/proof.sh runs it twice: finite inputs
+ * enumeration and counter over every value of its storage. tools/proof.py runs it twice: finite inputs
  * with an alarm for every non-finite result, and non-finite inputs without that alarm (EVA takes the
  * mere reading of a NaN for an alarm when it is on).
  */
