@@ -14,7 +14,8 @@
 
 #include "__fc_builtin.h"
 
-double fmax(double x, double y)
+/** C99's choice for fmin and fmax: the other for a NaN argument, either of two equal ones, else x when x_wins. */
+static double pick(double x, double y, int x_wins)
 {
     double r;
 
@@ -25,25 +26,19 @@ double fmax(double x, double y)
     } else if (x == y) {
         r = (Frama_C_nondet(0, 1) != 0) ? x : y;
     } else {
-        r = (x > y) ? x : y;
+        r = (x_wins != 0) ? x : y;
     }
     return r;
 }
 
+double fmax(double x, double y)
+{
+    return pick(x, y, x > y);
+}
+
 double fmin(double x, double y)
 {
-    double r;
-
-    if (isnan(x)) {
-        r = y;
-    } else if (isnan(y)) {
-        r = x;
-    } else if (x == y) {
-        r = (Frama_C_nondet(0, 1) != 0) ? x : y;
-    } else {
-        r = (x < y) ? x : y;
-    }
-    return r;
+    return pick(x, y, x < y);
 }
 
 double hypot(double x, double y)
