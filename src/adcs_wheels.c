@@ -56,8 +56,10 @@ static adcs_status_t wheels_check_config(const adcs_wheels_config_t *cfg, adcs_w
     return st;
 }
 
-/** -A^T (A A^T)^-1 into alloc (N x 3); SINGULAR when the axes do not span three dimensions. */
-/** (A A^T)^-1 of the spin axes of a checked configuration (A: 3 x N, the axes its columns). */
+/**
+ * (A A^T)^-1 of the spin axes of a checked configuration (A: 3 x N, the axes its columns), for the
+ * allocation -A^T (A A^T)^-1; SINGULAR when the axes do not span three dimensions.
+ */
 static adcs_status_t axes_gram_inverse(const adcs_wheels_config_t *c, adcs_mat3_t *inv)
 {
     adcs_mat3_t aat;
