@@ -333,6 +333,9 @@ int sim_table_sample(sim_table_t *tab, adcs_input_t *in)
             adcs_vec3_t d = (sc->events[ev].kind == SIM_EV_BALANCE) ? tab->out.balance_mm : sc->events[ev].masses_mm;
             in->command.masses_moved_mm = d;
             sim_plant_move_balance(&tab->plant, d);
+            for (size_t k = 0U; k < 3U; k++) {
+                tab->sum.masses_moved_mm[k] += d.v[k];
+            }
         }
         if (sc->events[ev].kind == SIM_EV_TARGET) {
             tab->t_target_s = t;
@@ -935,6 +938,13 @@ void sim_summary_print(FILE *f, const sim_scenario_t *sc, const sim_summary_t *s
     (void)fprintf(f, "com_initial_um: %.3f\n", s->com_initial_um);
     (void)fprintf(f, "com_residual_um: %.3f\n", s->com_residual_um);
     (void)fprintf(f, "com_est_um: %.3f %.3f %.3f\n", s->com_est_um[0], s->com_est_um[1], s->com_est_um[2]);
+    for (uint32_t k = 0U; k < sc->n_events; k++) {
+        if ((sc->events[k].kind == SIM_EV_BALANCE) || (sc->events[k].kind == SIM_EV_MASSES)) {
+            (void)fprintf(f, "masses_moved_mm: %.3f %.3f %.3f\n", s->masses_moved_mm[0], s->masses_moved_mm[1],
+                          s->masses_moved_mm[2]);
+            break;
+        }
+    }
     (void)fprintf(f, "touched_down: %d\n", s->touched_down);
     (void)fprintf(f, "touchdown_time_s: %.2f\n", s->touchdown_time_s);
     (void)fprintf(f, "final_mode: %s\n", adcs_mode_name((adcs_mode_t)s->final_mode));

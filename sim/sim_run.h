@@ -32,6 +32,8 @@ typedef struct {
     double com_initial_um;       /**< [um] |CoM offset| at the start */
     double com_residual_um;      /**< [um] |CoM offset| at the end (after any balance events) */
     double com_est_um[3];        /**< [um] the executive's CoM estimate at the end */
+    double masses_moved_mm[3];   /**< [mm] the fine masses' moves the scenario's balance and masses events
+                                      made, summed, along the body axes (printed when it has such an event) */
     int touched_down;            /**< 1 when the bearing reached its tilt limit (Monte Carlo: the runs that did) */
     double touchdown_time_s;     /**< [s] when (-1: never) */
     int final_mode;              /**< adcs_mode_t at the end */

@@ -245,6 +245,13 @@ static void test_balance(void **state)
     /* after the correction the estimate followed the masses: it is near the residual */
     assert_true(sqrt((s.com_est_um[0] * s.com_est_um[0]) + (s.com_est_um[1] * s.com_est_um[1]) +
                      (s.com_est_um[2] * s.com_est_um[2])) < 4.0);
+    /* the masses moved by the recommendation: M / m_b = 226.1 (mm of travel per mm of offset), against the offset
+       (-6.331, -4.974, -3.844) mm, to the estimate's error (0.75 um of offset is 0.17 mm) */
+    print_message("balance: masses moved (%.3f, %.3f, %.3f) mm\n", s.masses_moved_mm[0], s.masses_moved_mm[1],
+                  s.masses_moved_mm[2]);
+    assert_close(s.masses_moved_mm[0], -6.331, 0.17);
+    assert_close(s.masses_moved_mm[1], -4.974, 0.17);
+    assert_close(s.masses_moved_mm[2], -3.844, 0.17);
 }
 
 static void test_masses_moved_by_hand(void **state)
@@ -258,6 +265,10 @@ static void test_masses_moved_by_hand(void **state)
     assert_int_equal(sim_scenario_set(&sc, "event", "1 masses -6.3308 0 0", err, sizeof(err)), 0);
     assert_int_equal(sim_run(&sc, NULL, &s, err, sizeof(err)), 0);
     assert_close(s.com_residual_um, sqrt((22.0 * 22.0) + (17.0 * 17.0)), 1e-3);
+    /* the summary says what the operator moved */
+    assert_close(s.masses_moved_mm[0], -6.3308, 1e-12);
+    assert_close(s.masses_moved_mm[1], 0.0, 0.0);
+    assert_close(s.masses_moved_mm[2], 0.0, 0.0);
 }
 
 static void test_monte_carlo(void **state)
