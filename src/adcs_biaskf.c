@@ -47,6 +47,7 @@ adcs_status_t adcs_biaskf_init(adcs_biaskf_t *self, const adcs_biaskf_config_t *
         self->bias_B_nT = cfg->bias0_B_nT;
         self->P_nT2 = adcs_mat3_scale(adcs_mat3_identity(), cfg->p0_nT2);
         self->ready = true;
+        self->anchored = false;
     }
     return st;
 }
@@ -96,16 +97,20 @@ adcs_status_t adcs_biaskf_update(adcs_biaskf_t *self, adcs_vec3_t mag_meas_B_nT,
                 adcs_mat3_mul(i_k, adcs_mat3_mul(p_pred, adcs_mat3_transpose(i_k))),
                 adcs_mat3_scale(adcs_mat3_mul(k, adcs_mat3_transpose(k)), r));
             st = biaskf_commit(self, adcs_vec3_add(self->bias_B_nT, adcs_mat3_mul_vec(k, innov)), p_new);
+            if (st == ADCS_OK) {
+                self->anchored = true;
+            }
         }
     }
     return st;
 }
 
-/** The prediction's covariance over dt: P + dt^2 Q_ub I. */
+/** The attitude-free updates' prediction over dt: P + dt^2 Q_ub I, or P once anchored (no random walk). */
 static adcs_mat3_t predicted(const adcs_biaskf_t *self, double dt_s)
 {
-    return adcs_mat3_add(self->P_nT2,
-                         adcs_mat3_scale(adcs_mat3_identity(), dt_s * dt_s * self->config.q_ub_nT2_per_s2));
+    return self->anchored ? self->P_nT2
+                          : adcs_mat3_add(self->P_nT2, adcs_mat3_scale(adcs_mat3_identity(),
+                                                                       dt_s * dt_s * self->config.q_ub_nT2_per_s2));
 }
 
 /**

@@ -266,6 +266,84 @@ static void test_night_without_attitude(void **state)
     assert_true(adcs_vec3_norm(err) < 500.0); /* the turning table makes it observable, more slowly */
 }
 
+/*
+ * Once a measurement against an attitude has anchored the filter, the attitude-free updates add no
+ * random walk: an anchored update over dt is exactly an unanchored one over 0 s. A table at rest
+ * sees the bias along the field and the vertical only; through a night of 7 h at 1 Hz the third
+ * component's variance does not grow and its estimate stays where the day left it, while the
+ * random walk (an unanchored filter from the same state) takes its sigma from 34 to 908 nT
+ * (the magnitude update's direction, jittered by the noise, sees a little of it) and the
+ * estimate 316 nT away.
+ */
+static void test_anchored_night_holds_the_unseen_component(void **state)
+{
+    const adcs_vec3_t b = {{2000.0, 3000.0, 1000.0}};
+    const adcs_vec3_t B_N = {{24605.1, 2576.5, 41180.6}}; /* the lab's IGRF field, NED [nT]; level, heading 0 */
+    const adcs_vec3_t up = {{0.0, 0.0, -1.0}};
+    adcs_vec3_t unseen; /* square to the field and the vertical */
+    adcs_biaskf_t kf;
+    adcs_biaskf_t walking;
+    adcs_biaskf_t a;
+    adcs_biaskf_t w;
+    sim_rng_t rng;
+    double var0;
+    double est0;
+    (void)state;
+    assert_status(adcs_vec3_normalise(adcs_vec3_cross(up, B_N), &unseen), ADCS_OK);
+    assert_status(adcs_biaskf_init(&kf, NULL), ADCS_OK);
+    assert_false(kf.anchored);
+    sim_rng_seed(&rng, 11U);
+    for (int k = 0; k < 600; k++) { /* the day: the attitude known */
+        adcs_vec3_t m = adcs_vec3_add(B_N, b);
+        for (size_t i = 0U; i < 3U; i++) {
+            m.v[i] += 100.0 * sim_rng_normal(&rng);
+        }
+        assert_status(adcs_biaskf_update(&kf, m, B_N, 1.0), ADCS_OK);
+    }
+    assert_true(kf.anchored);
+    /* one anchored update over 1 s is an unanchored one over 0 s, bit for bit */
+    a = kf;
+    w = kf;
+    w.anchored = false;
+    assert_status(adcs_biaskf_update_along(&a, adcs_vec3_add(B_N, b), up, -B_N.v[2], 50.0, 1.0), ADCS_OK);
+    assert_status(adcs_biaskf_update_along(&w, adcs_vec3_add(B_N, b), up, -B_N.v[2], 50.0, 0.0), ADCS_OK);
+    w.anchored = true;
+    assert_memory_equal(&a, &w, sizeof(a));
+    a = kf;
+    w = kf;
+    w.anchored = false;
+    assert_status(adcs_biaskf_update_magnitude(&a, adcs_vec3_add(B_N, b), adcs_vec3_norm(B_N), 1.0), ADCS_OK);
+    assert_status(adcs_biaskf_update_magnitude(&w, adcs_vec3_add(B_N, b), adcs_vec3_norm(B_N), 0.0), ADCS_OK);
+    w.anchored = true;
+    assert_memory_equal(&a, &w, sizeof(a));
+    /* the night */
+    walking = kf;
+    walking.anchored = false;
+    var0 = adcs_vec3_dot(unseen, adcs_mat3_mul_vec(kf.P_nT2, unseen));
+    est0 = adcs_vec3_dot(unseen, kf.bias_B_nT);
+    for (int k = 0; k < 7 * 3600; k++) {
+        adcs_vec3_t m = adcs_vec3_add(B_N, b);
+        for (size_t i = 0U; i < 3U; i++) {
+            m.v[i] += 100.0 * sim_rng_normal(&rng);
+        }
+        assert_status(adcs_biaskf_update_along(&kf, m, up, -B_N.v[2], 200.0, 1.0), ADCS_OK);
+        assert_status(adcs_biaskf_update_magnitude(&kf, m, adcs_vec3_norm(B_N), 1.0), ADCS_OK);
+        assert_status(adcs_biaskf_update_along(&walking, m, up, -B_N.v[2], 200.0, 1.0), ADCS_OK);
+        assert_status(adcs_biaskf_update_magnitude(&walking, m, adcs_vec3_norm(B_N), 1.0), ADCS_OK);
+    }
+    {
+        double var_held = adcs_vec3_dot(unseen, adcs_mat3_mul_vec(kf.P_nT2, unseen));
+        double var_walked = adcs_vec3_dot(unseen, adcs_mat3_mul_vec(walking.P_nT2, unseen));
+        print_message("night at rest: unseen component's sigma %.1f nT at dusk, %.1f held, %.1f with the walk; "
+                      "its estimate moved %.1f and %.1f nT\n",
+                      sqrt(var0), sqrt(var_held), sqrt(var_walked), adcs_vec3_dot(unseen, kf.bias_B_nT) - est0,
+                      adcs_vec3_dot(unseen, walking.bias_B_nT) - est0);
+        assert_true(var_held <= var0 * (1.0 + 1e-9));
+        assert_true(fabs(adcs_vec3_dot(unseen, kf.bias_B_nT) - est0) < 3.0 * sqrt(var0));
+        assert_true(var_walked > 100.0 * var0); /* the walk, seen by almost nothing: sigma 27 times dusk's */
+    }
+}
+
 static void test_attitude_free_updates_statuses(void **state)
 {
     adcs_biaskf_t kf;
@@ -405,6 +483,7 @@ int main(void)
         cmocka_unit_test(test_correct_and_errors),
         cmocka_unit_test(test_process_noise_grows_with_dt_squared),
         cmocka_unit_test(test_night_without_attitude),
+        cmocka_unit_test(test_anchored_night_holds_the_unseen_component),
         cmocka_unit_test(test_attitude_free_updates_statuses),
     };
 

@@ -123,8 +123,9 @@ static void test_faults(void **state)
         {"sun_off 1", NULL, 1.0, 0, 0.25, 0.0},
         /* without the Sun the Wahba solution is the magnetometer's and gravity's */
         {"sun_off 60", NULL, 60.0, 0, 0.25, 0.0},
-        /* and without gravity too, one vector: no attitude measurement, SAFE (as mag_off 60: seeds 1-20
-         * 0.18-1.15 deg, 0-30.2 s; seed 1: 0.83 deg, 22.6 s) */
+        /* and without gravity too, one vector: no attitude measurement, SAFE (as mag_off 60; seed 1: 0.82
+         * deg, 21.9 s; seeds 1-20 reached 0.18-1.15 deg, 0-30.2 s before the bias KF held its bias without
+         * an attitude once anchored) */
         {"sun_off 60", "accel_off 60", 60.0, 1, 1.3, 31.0},
         {"tach_off 1", NULL, 1.0, 0, 0.25, 0.0},
         {"tach_off 60", NULL, 60.0, 0, 0.25, 0.0},
@@ -301,8 +302,9 @@ static void test_failed_wheel_detected(void **state)
         assert_int_equal(sim_scenario_set(&sc, "event", "120 fault wheel_fail x", err, sizeof(err)), 0);
         assert_int_equal(sim_run_observed(&sc, NULL, &sum, observe_wheel_fail, &o, err, sizeof(err)), 0);
         print_message("wheel x failed at 120 s, %s: flagged at %.1f s (%.1f s after), SAFE at %.1f s, touched down %d "
-                      "(at %.1f s)\n",
-                      settings[k], o.t_flag_s, o.t_flag_s - 120.0, o.t_safe_s, sum.touched_down, sum.touchdown_time_s);
+                      "(at %.1f s), peak %.2f deg\n",
+                      settings[k], o.t_flag_s, o.t_flag_s - 120.0, o.t_safe_s, sum.touched_down, sum.touchdown_time_s,
+                      sum.max_point_err_deg);
         assert_true((o.t_flag_s > 120.0) && (o.t_flag_s < (120.0 + max_detect_s[k])));
         assert_true((o.t_safe_s >= o.t_flag_s) && (o.t_safe_s < (o.t_flag_s + 0.2)));
         assert_int_equal(sum.final_mode, ADCS_MODE_SAFE);

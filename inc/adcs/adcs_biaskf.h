@@ -46,6 +46,9 @@ typedef struct {
     adcs_vec3_t bias_B_nT;       /**< [nT] bias estimate, body frame */
     adcs_mat3_t P_nT2;           /**< [nT^2] its covariance */
     bool ready;                  /**< set by a successful adcs_biaskf_init() */
+    bool anchored;               /**< set by the first successful adcs_biaskf_update() (a measurement
+                                      against an attitude); from then on the attitude-free updates
+                                      hold the bias constant (no random walk) */
 } adcs_biaskf_t;
 
 /**
@@ -81,8 +84,14 @@ adcs_status_t adcs_biaskf_update(adcs_biaskf_t *self, adcs_vec3_t mag_meas_B_nT,
  *   R = 4 |B_m - b^|^2 sigma^2 + 2 tr P^2
  * (the estimate's error e enters as H e - |e|^2, whose variance 2 tr P^2 is taken into R; the
  * noise's own sigma^4 term is dropped),
- * with the same prediction and Joseph form as adcs_biaskf_update(). One sample sees the
- * bias along the field only; the table's turning makes the other two components observable.
+ * with the same Joseph form as adcs_biaskf_update(), and its prediction until the filter is
+ * anchored: once a measurement against an attitude has set `anchored`, the attitude-free updates
+ * add no random walk (dt is checked, not used). One sample sees the bias along the field only,
+ * and a table at rest sees it along the field and the vertical only: a random walk would let the
+ * third component wander as far as the walk allows, and the heading with it (a night of 7 h at
+ * the lab took it 1,100 nT and 2.6 deg), while before any attitude has measured the bias the walk
+ * lets the extended update recover from a large initial error. The table's turning makes the
+ * other components observable.
  * @param[in,out] self          filter state; untouched on failure
  * @param[in]     mag_meas_B_nT magnetometer measurement B_m, body frame [nT]
  * @param[in]     ref_norm_nT   the reference field's magnitude |B_o| [nT], > 0
@@ -99,7 +108,8 @@ adcs_status_t adcs_biaskf_update_magnitude(adcs_biaskf_t *self, adcs_vec3_t mag_
  *        with no attitude: (B_m - b) . u = c, for example u gravity's up from the accelerometer
  *        and c the reference field's up component (the dip of the field, which a rotation about
  *        the vertical does not change). Linear in b: H = u^T, nu = (B_m - b^) . u - c,
- *        R = sigma^2 + sigma_c^2.
+ *        R = sigma^2 + sigma_c^2. Once `anchored`, no random walk, as for
+ *        adcs_biaskf_update_magnitude().
  * @param[in,out] self          filter state; untouched on failure
  * @param[in]     mag_meas_B_nT magnetometer measurement B_m, body frame [nT]
  * @param[in]     u_B           the direction, body frame, unit
