@@ -450,6 +450,30 @@ static int observe_balance(void *ctx, const sim_plant_t *plant, const adcs_t *a,
 }
 
 /*
+ * The soak on the realistic table (soak_realistic.scn): balanced first by mode BALANCE, then 6 hours
+ * of POINT at 78 N. Seeds 1-4: pointing from 3,700 s 0.218-0.256 deg, wheels 3,150-3,611 RPM,
+ * residual 0.086-0.310 um; the bounds are those with room for the seed (about 35%), not the
+ * scenario's 0.5 deg.
+ */
+static void test_soak_realistic(void **state)
+{
+    char err[256];
+    sim_summary_t sum;
+    (void)state;
+    load_shipped("soak_realistic");
+    assert_int_equal(sim_run(&sc, NULL, &sum, err, sizeof(err)), 0);
+    print_message("realistic soak, 6 h: pointing <= %.3f deg from 3700 s, wheels <= %.0f RPM, residual %.3f um, "
+                  "SAFE entries %u\n",
+                  sum.max_point_err_deg, sum.max_wheel_rpm, sum.com_residual_um, sum.safe_entries);
+    assert_int_equal(sum.touched_down, 0);
+    assert_int_equal(sum.safe_entries, 0U);
+    assert_int_equal(sum.final_mode, ADCS_MODE_POINT);
+    assert_true(sum.com_residual_um <= 1.0);
+    assert_true(sum.max_point_err_deg <= 0.35);
+    assert_true(sum.max_wheel_rpm <= 4500.0);
+}
+
+/*
  * Automatic balancing (auto_balance.scn): from (60, 60, 200) um on the realistic table, and from
  * the top-heavy (-60, 60, -200) um, the executive balances by itself to a true residual within
  * 1 um, the table never touching down, and ends in POINT holding level with health BALANCED. From (250, 0, 0) um, whose gravity
@@ -628,6 +652,7 @@ int main(void)
         cmocka_unit_test(test_monte_carlo_mekf_and_ideal),
         cmocka_unit_test(test_monte_carlo_turn_on_bias),
         cmocka_unit_test(test_automatic_balancing),
+        cmocka_unit_test(test_soak_realistic),
         cmocka_unit_test(test_night_with_the_papers_bias),
         cmocka_unit_test(test_night_mekf_heading_holds),
         cmocka_unit_test(test_deterministic_and_seeded),
