@@ -64,7 +64,7 @@ static const mag_preset_t MAG_PRESETS[] = {
     /* HMC5883L: gain 1370 LSB/G (+-0.88 G, 0.73 mG/LSB), noise floor 2 mG, 75 Hz, cross-axis 0.2 % FS */
     {"hmc5883l", true, 75.0, 200.0, 73.0, 88000.0, 0.0, 0.0, 0.002},
     /* LIS3MDL: +-4 G, 6842 LSB/G, RMS noise 3.2 mG (x, y; z 4.1), 80 Hz, zero-gauss level +-1 G */
-    {"lis3mdl", true, 80.0, 320.0, 14.6, 400000.0, 100000.0, 0.0, 0.0},
+    {"lis3mdl", true, 80.0, 320.0, 100000.0 / 6842.0, 400000.0, 100000.0, 0.0, 0.0},
     /* RM3100 at cycle count 200: 13 nT resolution, 15 nT noise, +-800 uT, 100 Hz (the three axes in turn) */
     {"rm3100", true, 100.0, 15.0, 13.0, 800000.0, 0.0, 0.0, 0.0},
 };

@@ -1,0 +1,126 @@
+#!/usr/bin/env python3
+"""Check sim/README.md's table of sensor presets against the simulator's own presets.
+
+Usage: preset_table.py BUILD_DIR
+
+For each row of the table "Sensor presets (the datasheets)" (mpu6050 gyro, hmc5883l, fine Sun sensor,
+...), runs `adcs-sim --scenario maneuver --set PRESET_KEY=PRESET --print-config` and compares every
+number of the row's cells (rate, filter, noise, resolution, range, turn-on bias, scale factor and
+cross-axis, bias instability) with the configuration in effect, converted to the key's unit, within
+0.1% (the table rounds). A cell that names no number ("—") is checked to be zero or absent where the
+simulator has a key for it. Exit 1, naming the row, the cell and both values, when one differs.
+"""
+import math
+import re
+import subprocess
+import sys
+
+DEG = math.pi / 180.0
+G = 9.80665
+
+# the unit words of the table's cells, as factors to the keys' SI units
+UNITS = [
+    (r"°/s/√Hz", DEG), (r"µg/√Hz", G * 1e-6), (r"°/s", DEG), (r"°/h", DEG / 3600.0), (r"kHz", 1e3), (r"Hz", 1.0),
+    (r"mg", G * 1e-3), (r"mG", 100.0), (r"µT", 1e3), (r"nT", 1.0), (r"G", 1e5), (r"g", G), (r"%", 1.0), (r"°", 1.0),
+]
+
+
+def quantity(text):
+    """The first number of a cell with its unit, in SI (a fraction a/b is a/b); None when it has none."""
+    text = text.replace("−", "-").replace(",", "")
+    m = re.search(r"(\d+(?:\.\d+)?)\s*/\s*(\d+(?:\.\d+)?)\s*(\S+)", text)
+    if m and not m.group(3).startswith("2"):
+        value, unit = float(m.group(1)) / float(m.group(2)), m.group(3)
+    else:
+        m = re.search(r"(\d+(?:\.\d+)?(?:e-?\d+)?)\s*(°/s/√Hz|µg/√Hz|°/s|°/h|kHz|Hz|mg|mG|µT|nT|G|g|%|°)", text)
+        if not m:
+            return None
+        value, unit = float(m.group(1)), m.group(2)
+    for word, factor in UNITS:
+        if unit.startswith(word):
+            return value * factor
+    return None
+
+
+def config(build, key, preset):
+    out = subprocess.run([f"{build}/bin/adcs-sim", "--scenario", "maneuver", "--set", f"{key}={preset}",
+                          "--print-config"], capture_output=True, text=True, check=True).stdout
+    values = {}
+    for line in out.splitlines():
+        m = re.match(r"^(\w+) = (.*)$", line)
+        if m:
+            try:
+                values[m.group(1)] = float(m.group(2).split()[0])
+            except ValueError:
+                pass
+    return values
+
+
+def main():
+    if len(sys.argv) != 2 or sys.argv[1] in ("-h", "--help"):
+        print(__doc__.strip())
+        return 0 if sys.argv[1:2] in (["-h"], ["--help"]) else 2
+    build = sys.argv[1]
+    text = open("sim/README.md", encoding="utf-8").read()
+    section = text[text.index("## Sensor presets"):text.index("## The table's disturbances")]
+    rows = [l for l in section.splitlines() if l.startswith("| `")]
+    bad = 0
+    checked = 0
+    for row in rows:
+        cells = [c.strip() for c in row.strip().strip("|").split("|")]
+        name = cells[0].strip("`").split("`")[0]
+        kind = cells[0].split("`")[-1].strip()
+        if kind == "gyro":
+            key, prefix = "imu", "gyro_"
+        elif kind == "accelerometer":
+            key, prefix = "imu", "accel_"
+        elif kind == "Sun sensor":
+            key, prefix = "sun_sensor", "sun_"
+        else:
+            key, prefix = "magnetometer", "mag_"
+        cfg = config(build, key, name)
+        # column: (the key, how the cell's quantity converts to it)
+        noise = {"gyro_": "gyro_noise_density_radps_rthz", "accel_": "accel_noise_density_mps2_rthz",
+                 "mag_": "mag_noise_nT", "sun_": "sun_noise_rad"}[prefix]
+        checks = [(1, prefix + "rate_hz", 1.0), (2, prefix + "dlpf_hz", 1.0), (3, noise, DEG if prefix == "sun_" else 1.0),
+                  (4, prefix + "lsb_" + {"gyro_": "radps", "accel_": "mps2", "mag_": "nT", "sun_": ""}[prefix], 1.0),
+                  (5, prefix + "range_" + {"gyro_": "radps", "accel_": "mps2", "mag_": "nT", "sun_": ""}[prefix], 1.0),
+                  (6, prefix + "turn_on_bias_" + {"gyro_": "radps", "accel_": "mps2", "mag_": "nT", "sun_": ""}[prefix], 1.0),
+                  (8, prefix + "bias_instability_radps", 1.0)]
+        if prefix == "sun_":
+            checks = [(1, "sun_rate_hz", 1.0), (3, "sun_noise_rad", DEG), (5, "sun_fov_deg", 1.0)]
+        for col, k, scale in checks:
+            cell = cells[col]
+            if k not in cfg:
+                continue
+            if "√2 ×" in cell or "2¹⁶" in cell or "per-sample" in cell:
+                continue  # a cell the table states as a formula (the ADIS16470's VRW, a 32-bit resolution)
+            q = quantity(cell)
+            want = cfg[k]
+            if q is None:
+                ok = (cell in ("—", "-")) and want == 0.0
+                said = cell
+            else:
+                q *= scale
+                ok = abs(q - want) <= 1e-3 * max(abs(want), 1e-300)
+                said = f"{q:.6g}"
+            checked += 1
+            if not ok:
+                print(f"preset_table: sim/README.md, {name} {kind}: '{cell}' is {said}, the simulator's {k} is {want:.6g}")
+                bad += 1
+        if prefix != "sun_":
+            m = re.findall(r"±?(\d+(?:\.\d+)?) %", cells[7])
+            for k, v in zip((prefix + "scale_error_pct", prefix + "cross_axis_pct"),
+                            m if len(m) == 2 else ([None] + m if "cross-axis" in cells[7] else m)):
+                if v is None or k not in cfg:
+                    continue
+                checked += 1
+                if abs(float(v) - cfg[k]) > 1e-9:
+                    print(f"preset_table: sim/README.md, {name} {kind}: '{cells[7]}' says {v}, the simulator's {k} is {cfg[k]:g}")
+                    bad += 1
+    print(f"preset_table: {len(rows)} presets, {checked} figures checked, {bad} differ")
+    return 1 if bad else 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
