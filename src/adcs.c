@@ -233,9 +233,10 @@ static void apply_gyro_calibration(adcs_t *s)
         adcs_vec3_add(s->gyro_cal_B_radps, adcs_vec3_scale(s->cal_sum_B_radps, 1.0 / (double)s->cal_n));
     s->gyro_calibrated = true;
     s->cal_n = 0U;
-    /* the tracker's bias, the magnetometer bias, the CoM and the disturbance were learnt on the old gyro */
+    /* the tracker, the CoM and the disturbance were learnt on the old gyro; the magnetometer bias KF is
+     * kept: no gyro fed it (while the calibration was awaited the interval means were not carried by the
+     * gyro, and its attitudes are the Sun's and gravity's or none) */
     (void)adcs_mekf_init(&s->mekf, &s->config.mekf);
-    (void)adcs_biaskf_init(&s->biaskf, &s->config.biaskf);
     (void)adcs_com_init(&s->com, &s->config.com);
     (void)adcs_dob_init(&s->dob, &s->config.dob);
     adcs_estimate_reset(s);
@@ -334,7 +335,7 @@ static void step_body(adcs_t *s, const adcs_input_t *raw, double dt, adcs_output
         adcs_gate_command(s, &in->command);
     }
     rate = adcs_estimate_integrate_gyro(s, in, valid, dt);
-    adcs_estimate_accumulate(s, in, valid, rate, dt);
+    adcs_estimate_accumulate(s, in, valid, adcs_estimate_awaiting_gyro_cal(s) ? adcs_vec3(0.0, 0.0, 0.0) : rate, dt);
     if (estimated) {
         double dt_est = s->have_time ? (in->t_s - s->t_last_est_s) : s->config.estimator_period_s;
         s->dq_gyro_ok = s->dq_gyro_ok && s->have_time;

@@ -253,6 +253,11 @@ static void track_gyro_bias(adcs_t *s, const bool *valid, const adcs_wahba_resul
     }
 }
 
+bool adcs_estimate_awaiting_gyro_cal(const adcs_t *s)
+{
+    return (s->config.gyro_cal.duration_s > 0.0) && !s->gyro_calibrated && (s->mode == ADCS_MODE_STANDBY);
+}
+
 /** The gyro bias estimate in use [rad/s]: the MEKF's (as the estimator or beside the Euler-angle EKFs), else zero. */
 adcs_vec3_t adcs_estimate_gyro_bias(const adcs_t *s)
 {
@@ -261,8 +266,9 @@ adcs_vec3_t adcs_estimate_gyro_bias(const adcs_t *s)
 
 /**
  * The magnetometer bias KF's step, and the measurement corrected by it into *mag: measured
- * against the calibration attitude when there is one; else, while the Sun is seen, against
- * the filter's estimate (the paper's scheme); else (night) with no attitude at all: the
+ * against the calibration attitude when there is one; else, while the Sun is seen and no turn-on
+ * gyro calibration is awaited, against the filter's estimate (the paper's scheme); else (night, or
+ * the gyro's turn-on bias unknown) with no attitude at all: the
  * field's up component along gravity's up (up_B, when the accelerometer has it) and the
  * field's magnitude.
  */
@@ -271,12 +277,13 @@ static void mag_bias_step(adcs_t *s, const adcs_input_t *in, bool sun_usable, co
 {
     if (cal != NULL) {
         (void)adcs_biaskf_update(&s->biaskf, in->mag_B_nT, adcs_mat3_mul_vec(cal->A_BN, s->mag_N_nT), dt);
-    } else if (s->estimate_ok && sun_usable) {
+    } else if (s->estimate_ok && sun_usable && !adcs_estimate_awaiting_gyro_cal(s)) {
         adcs_vec3_t model = adcs_mat3_mul_vec(adcs_quat_to_dcm(s->q_est_BN), s->mag_N_nT);
         (void)adcs_biaskf_update(&s->biaskf, in->mag_B_nT, model, dt);
     } else {
         /* no attitude yet, or one made of the magnetometer and gravity alone (no Sun), against
-         * which the bias would wander unobserved: what needs no attitude */
+         * which the bias would wander unobserved, or one the uncalibrated gyro carried: what needs
+         * no attitude */
         double dt_mag = dt;
         if (up_B != NULL) {
             double field = adcs_vec3_norm(s->mag_N_nT);

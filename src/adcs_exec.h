@@ -122,6 +122,16 @@ void adcs_estimate_propagate(adcs_t *s, const adcs_input_t *in, const bool *vali
 adcs_vec3_t adcs_estimate_gyro_bias(const adcs_t *s);
 
 /**
+ * @brief Whether the turn-on gyro calibration is still to run (configured, not yet done, STANDBY):
+ *        the gyro's bias is unknown (the MPU-6050 allows 20 deg/s) and the table held at rest, so
+ *        that nothing the magnetometer bias KF learns may come through that gyro (the interval means
+ *        are not carried by it, and the filter's estimate is not its attitude).
+ * @param[in] s executive state
+ * @return true while it is awaited
+ */
+bool adcs_estimate_awaiting_gyro_cal(const adcs_t *s);
+
+/**
  * @brief Whether the attitude estimator in use has started.
  * @param[in] s executive state
  * @return true once it has

@@ -1324,6 +1324,46 @@ static void test_gyro_turn_on_calibration(void **state)
     assert_false(standby_calibrates(&a, &w, &cfg, 200, &out));
 }
 
+/*
+ * At night, resting in STANDBY with a turn-on gyro bias of 0.3 rad/s and the paper's magnetometer bias:
+ * while the calibration is awaited the interval means are not carried by that gyro, so the bias KF's
+ * attitude-free updates (the field's magnitude, its up component) are sound, and the calibration's end
+ * keeps what they learnt; the bias along the field and along the vertical (what a table at rest shows)
+ * is known when the table is lifted. (Carried by the uncalibrated gyro and reset at the calibration's end,
+ * it was learnt again from the prior.)
+ */
+static void test_gyro_calibration_keeps_the_magnetometer_bias(void **state)
+{
+    static adcs_t a;
+    adcs_config_t cfg;
+    adcs_output_t out;
+    world_t w;
+    adcs_vec3_t err;
+    adcs_vec3_t field_B;
+    adcs_vec3_t up_B;
+    (void)state;
+    adcs_config_defaults(&cfg);
+    world_init(&w, adcs_vec3(0.0, 0.0, 0.0), 35U);
+    w.plant.p.rest_s = 1e12;
+    w.gyro_bias_radps = adcs_vec3(0.3, -0.25, 0.2);
+    w.mag_bias_nT = adcs_vec3(2000.0, 3000.0, 1000.0);
+    w.sun_hidden = true;
+    assert_true(standby_calibrates(&a, &w, &cfg, 125, &out));
+    err = adcs_vec3_sub(a.biaskf.bias_B_nT, w.mag_bias_nT);
+    assert_status(adcs_vec3_normalise(adcs_mat3_mul_vec(adcs_quat_to_dcm(w.plant.q_BN), w.mag_N_nT), &field_B), ADCS_OK);
+    up_B = adcs_mat3_mul_vec(adcs_quat_to_dcm(w.plant.q_BN), adcs_vec3(0.0, 0.0, -1.0));
+    print_message("night turn-on: the bias KF at the calibration's end %.0f nT off along the field, %.0f nT along the "
+                  "vertical (sigma %.1f, %.1f nT)\n",
+                  adcs_vec3_dot(err, field_B), adcs_vec3_dot(err, up_B),
+                  sqrt(adcs_vec3_dot(field_B, adcs_mat3_mul_vec(a.biaskf.P_nT2, field_B))),
+                  sqrt(adcs_vec3_dot(up_B, adcs_mat3_mul_vec(a.biaskf.P_nT2, up_B))));
+    /* measured: 73 and -12 nT, sigma 288 and 42 nT; carried by the uncalibrated gyro the field's component
+     * came out 205 nT off, and reset at the calibration's end the vertical's sigma was 89 nT (one update) */
+    assert_true(fabs(adcs_vec3_dot(err, field_B)) < 150.0);
+    assert_true(fabs(adcs_vec3_dot(err, up_B)) < 100.0);
+    assert_true(adcs_vec3_dot(up_B, adcs_mat3_mul_vec(a.biaskf.P_nT2, up_B)) < 60.0 * 60.0);
+}
+
 /** A fresh executive (cfg, or NULL for the defaults) on a world with CoM offset r_cm, put in BALANCE. */
 static adcs_output_t balance_started(world_t *w, adcs_t *a, adcs_vec3_t r_cm, unsigned int seed,
                                      const adcs_config_t *cfg)
@@ -1554,6 +1594,41 @@ static adcs_output_t loop_step_with(world_t *w, adcs_t *adcs, bool gyro, bool ac
     in.mag_valid = in.mag_valid && mag;
     in.sun_valid = in.sun_valid && sun;
     return step_on(w, adcs, &in);
+}
+
+/*
+ * By day without the accelerometer (no gravity: no Sun-and-gravity attitude, and no calibration, which
+ * needs it), resting in STANDBY with a turn-on gyro bias of 0.3 rad/s: the filter's estimate, carried by
+ * that gyro, is not the bias KF's attitude; it measures the field's magnitude alone, and nothing it
+ * learns is the spinning estimate's.
+ */
+static void test_bias_kf_not_taught_by_an_uncalibrated_gyro(void **state)
+{
+    static adcs_t a;
+    adcs_config_t cfg;
+    adcs_output_t out;
+    world_t w;
+    adcs_vec3_t err;
+    adcs_vec3_t field_B;
+    int k;
+    (void)state;
+    adcs_config_defaults(&cfg);
+    world_init(&w, adcs_vec3(0.0, 0.0, 0.0), 36U);
+    w.plant.p.rest_s = 1e12;
+    w.gyro_bias_radps = adcs_vec3(0.3, -0.25, 0.2);
+    w.mag_bias_nT = adcs_vec3(2000.0, 3000.0, 1000.0);
+    assert_status(adcs_init(&a, &cfg, NULL), ADCS_OK);
+    for (k = 0; k < 200; k++) {
+        out = loop_step_with(&w, &a, true, false, true, true);
+    }
+    assert_int_equal(out.mode, ADCS_MODE_STANDBY);
+    assert_true((out.health & ADCS_HEALTH_GYRO_CALIBRATED) == 0U);
+    err = adcs_vec3_sub(a.biaskf.bias_B_nT, w.mag_bias_nT);
+    assert_status(adcs_vec3_normalise(adcs_mat3_mul_vec(adcs_quat_to_dcm(w.plant.q_BN), w.mag_N_nT), &field_B), ADCS_OK);
+    print_message("day, no accelerometer, uncalibrated gyro: the bias KF %.0f nT off along the field, %.0f nT in all\n",
+                  adcs_vec3_dot(err, field_B), adcs_vec3_norm(err));
+    assert_true(fabs(adcs_vec3_dot(err, field_B)) < 200.0);
+    assert_true(adcs_vec3_norm(err) <= adcs_vec3_norm(w.mag_bias_nT) * 1.01); /* nothing learnt across the field */
 }
 
 /* the MEKF with nothing to start from has no estimate (and says so); started, it carries the
@@ -2555,6 +2630,8 @@ int main(void)
         cmocka_unit_test(test_output_covariance_and_estimator_instants),
         cmocka_unit_test(test_gyro_bias_learnt_in_the_loop),
         cmocka_unit_test(test_gyro_turn_on_calibration),
+        cmocka_unit_test(test_gyro_calibration_keeps_the_magnetometer_bias),
+        cmocka_unit_test(test_bias_kf_not_taught_by_an_uncalibrated_gyro),
         cmocka_unit_test(test_balance_mode),
         cmocka_unit_test(test_balance_top_heavy_moves_the_vertical_first),
         cmocka_unit_test(test_balance_through_a_commanded_target),

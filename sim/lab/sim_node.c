@@ -26,8 +26,16 @@ static void on_stop_signal(int sig)
 
 void sim_node_stop_on_signals(void)
 {
-    (void)signal(SIGINT, on_stop_signal);
-    (void)signal(SIGTERM, on_stop_signal);
+    /* sigaction, not signal(): under -std=c99 glibc's signal() has System V semantics, the handler
+     * reset after one delivery, and timeout(1) sends its signal twice (to the process and to its
+     * group): a second one arriving after the first was handled killed the node (exit 130) */
+    struct sigaction sa;
+    (void)memset(&sa, 0, sizeof(sa));
+    sa.sa_handler = on_stop_signal;
+    (void)sigemptyset(&sa.sa_mask);
+    sa.sa_flags = SA_RESTART;
+    (void)sigaction(SIGINT, &sa, NULL);
+    (void)sigaction(SIGTERM, &sa, NULL);
 }
 
 bool sim_node_stop_requested(void)
