@@ -1324,6 +1324,16 @@ static void test_gyro_turn_on_calibration(void **state)
     assert_false(standby_calibrates(&a, &w, &cfg, 200, &out));
 }
 
+/* a table resting on its supports at turn-on: a MEMS gyro's turn-on bias (0.3 rad/s), the paper's
+ * magnetometer bias */
+static void resting_at_turn_on(world_t *w, unsigned int seed)
+{
+    world_init(w, adcs_vec3(0.0, 0.0, 0.0), seed);
+    w->plant.p.rest_s = 1e12;
+    w->gyro_bias_radps = adcs_vec3(0.3, -0.25, 0.2);
+    w->mag_bias_nT = adcs_vec3(2000.0, 3000.0, 1000.0);
+}
+
 /*
  * At night, resting in STANDBY with a turn-on gyro bias of 0.3 rad/s and the paper's magnetometer bias:
  * while the calibration is awaited the interval means are not carried by that gyro, so the bias KF's
@@ -1343,10 +1353,7 @@ static void test_gyro_calibration_keeps_the_magnetometer_bias(void **state)
     adcs_vec3_t up_B;
     (void)state;
     adcs_config_defaults(&cfg);
-    world_init(&w, adcs_vec3(0.0, 0.0, 0.0), 35U);
-    w.plant.p.rest_s = 1e12;
-    w.gyro_bias_radps = adcs_vec3(0.3, -0.25, 0.2);
-    w.mag_bias_nT = adcs_vec3(2000.0, 3000.0, 1000.0);
+    resting_at_turn_on(&w, 35U);
     w.sun_hidden = true;
     assert_true(standby_calibrates(&a, &w, &cfg, 125, &out));
     err = adcs_vec3_sub(a.biaskf.bias_B_nT, w.mag_bias_nT);
@@ -1613,10 +1620,7 @@ static void test_bias_kf_not_taught_by_an_uncalibrated_gyro(void **state)
     int k;
     (void)state;
     adcs_config_defaults(&cfg);
-    world_init(&w, adcs_vec3(0.0, 0.0, 0.0), 36U);
-    w.plant.p.rest_s = 1e12;
-    w.gyro_bias_radps = adcs_vec3(0.3, -0.25, 0.2);
-    w.mag_bias_nT = adcs_vec3(2000.0, 3000.0, 1000.0);
+    resting_at_turn_on(&w, 36U);
     assert_status(adcs_init(&a, &cfg, NULL), ADCS_OK);
     for (k = 0; k < 200; k++) {
         out = loop_step_with(&w, &a, true, false, true, true);
