@@ -335,7 +335,7 @@ static void step_body(adcs_t *s, const adcs_input_t *raw, double dt, adcs_output
         adcs_gate_command(s, &in->command);
     }
     rate = adcs_estimate_integrate_gyro(s, in, valid, dt);
-    adcs_estimate_accumulate(s, in, valid, adcs_estimate_awaiting_gyro_cal(s) ? adcs_vec3(0.0, 0.0, 0.0) : rate, dt);
+    adcs_estimate_accumulate(s, in, valid, rate, dt);
     if (estimated) {
         double dt_est = s->have_time ? (in->t_s - s->t_last_est_s) : s->config.estimator_period_s;
         s->dq_gyro_ok = s->dq_gyro_ok && s->have_time;

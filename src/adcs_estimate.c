@@ -466,7 +466,14 @@ void adcs_estimate_accumulate(adcs_t *s, const adcs_input_t *in, const bool *val
 {
     const uint32_t sensor[2] = {S_ACCEL, S_MAG};
     adcs_vec3_t x[2];
-    adcs_mat3_t a_step = adcs_quat_to_dcm(adcs_quat_from_rotvec(adcs_vec3_scale(rate, dt)));
+    adcs_mat3_t a_step;
+
+    /* while the turn-on calibration is awaited the table rests and the gyro's bias is unknown: not carried */
+    if (adcs_estimate_awaiting_gyro_cal(s)) {
+        a_step = adcs_mat3_identity();
+    } else {
+        a_step = adcs_quat_to_dcm(adcs_quat_from_rotvec(adcs_vec3_scale(rate, dt)));
+    }
 
     x[0] = in->accel_B_mps2;
     x[1] = adcs_vec3_sub(in->mag_B_nT, mag_bias(s));

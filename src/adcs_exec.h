@@ -93,7 +93,8 @@ adcs_vec3_t adcs_estimate_integrate_gyro(adcs_t *s, const adcs_input_t *in, cons
  * @brief Every step, after the gyro's integration: the accelerometer's and the magnetometer's valid sample added to
  *        its sum since the last estimator step, the sum first carried into this step's body
  *        frame by the step's gyro rotation (the magnetometer's less its bias estimate, which is
- *        fixed in the body); a step without the gyro starts the sums again.
+ *        fixed in the body), not carried while the turn-on gyro calibration is awaited (the table
+ *        rests; adcs_estimate_awaiting_gyro_cal); a step without the gyro starts the sums again.
  * @param[in,out] s     executive state
  * @param[in]     in    this step's samples
  * @param[in]     valid each sensor's validity this step
