@@ -4,7 +4,7 @@
 #   doc/csv.md         the CSV log's columns (adcs-sim --csv-markdown, from the writer's own table)
 #   doc/validation.md  every scenario in the ideal and the realistic setting (tools/scenario_table.sh)
 #   README.md          make sim's summary table, its maneuver row (tools/summary_row.awk)
-# and checks (never rewrites) sim/README.md's table of sensor presets against the simulator's (tools/preset_table.py)
+# and checks (never rewrites) sim/README.md's tables of presets, sensors, motor and disturbances (tools/preset_table.py)
 # Usage: tools/gen_docs.sh BUILD_DIR          rewrite them in place (make docs)
 #        tools/gen_docs.sh BUILD_DIR --check  exit 1, naming the file, when one is stale (make test)
 set -u
@@ -41,6 +41,6 @@ sh tools/scenario_table.sh "$build" | splice doc/validation.md scenario-table
 { awk -v header=1 -f tools/summary_row.awk /dev/null; awk -v n=maneuver -f tools/summary_row.awk "$tmp.run/maneuver.summary"; } |
     sed 's/^/    /' | splice README.md readme-summary-table
 rm -rf "$tmp.run"
-# sim/README.md's table of sensor presets is written by hand: checked against the presets, never rewritten
+# sim/README.md's tables of figures are written by hand: checked against the simulator's, never rewritten
 python3 tools/preset_table.py "$build" > "$tmp" || { cat "$tmp"; status=1; }
 exit $status

@@ -1,5 +1,6 @@
 #!/usr/bin/env python3
-"""Check sim/README.md's table of sensor presets against the simulator's own presets.
+"""Check sim/README.md's tables of figures (the sensor presets, the ideal sensors, the wheel motor, the
+realistic disturbances) against the simulator's own.
 
 Usage: preset_table.py BUILD_DIR
 
@@ -8,7 +9,9 @@ For each row of the table "Sensor presets (the datasheets)" (mpu6050 gyro, hmc58
 number of the row's cells (rate, filter, noise, resolution, range, turn-on bias, scale factor and
 cross-axis, bias instability) with the configuration in effect, converted to the key's unit, within
 0.1% (the table rounds). A cell that names no number ("—") is checked to be zero or absent where the
-simulator has a key for it. Exit 1, naming the row, the cell and both values, when one differs.
+simulator has a key for it. The other tables' figures are checked the same way against the configuration
+of `--set setting=ideal` (the ideal sensors, the motor) or `--set setting=realistic` (the disturbances).
+Exit 1, naming the row, the cell and both values, when one differs.
 """
 import math
 import re
@@ -118,7 +121,59 @@ def main():
                 if abs(float(v) - cfg[k]) > 1e-9:
                     print(f"preset_table: sim/README.md, {name} {kind}: '{cells[7]}' says {v}, the simulator's {k} is {cfg[k]:g}")
                     bad += 1
-    print(f"preset_table: {len(rows)} presets, {checked} figures checked, {bad} differ")
+    # the other tables of figures: (section, the row's first cell, the cell, the key, the setting, the factor)
+    others = [
+        ("## The wheel motor", "torque constant k_t", 1, "motor_kt_NmpA", "ideal", 1e-3, r"= ([\d.]+) mN m/A"),
+        ("## The wheel motor", "supply", 1, "motor_bus_V", "ideal", 1.0, None),
+        ("## The wheel motor", "winding resistance", 1, "motor_resistance_ohm", "ideal", 1e-3, None),
+        ("## The wheel motor", "current limit", 1, "motor_current_max_A", "ideal", 1.0, None),
+        ("## The wheel motor", "rotor inertia", 1, "wheel_inertia_kgm2", "ideal", 1.0, None),
+        ("## The wheel motor", "torque response", 1, "motor_time_constant_s", "ideal", 1e-3, None),
+        ("## The wheel motor", "viscous friction", 1, "wheel_viscous_Nmsprad", "ideal", 1.0, None),
+        ("## The wheel motor", "Coulomb friction", 1, "wheel_coulomb_Nm", "ideal", 1.0, None),
+        ("## The wheel motor", "Coulomb friction", 1, "wheel_coulomb_smooth_radps", "ideal", 1.0, r"over ([\d.]+) rad/s"),
+        ("## The wheel motor", "tachometer", 1, "tach_quantum_rpm", "ideal", 1.0, None),
+        ("## The wheel motor", "tachometer", 1, "tach_rate_hz", "ideal", 1.0, r"([\d.]+) Hz"),
+        ("## Sensor defaults", "gyro", 1, "gyro_rate_hz", "ideal", 1.0, None),
+        ("## Sensor defaults", "gyro", 2, "gyro_noise_radps", "ideal", 1.0, None),
+        ("## Sensor defaults", "gyro", 3, "gyro_lsb_radps", "ideal", 1.0, r"([\d.e-]+) rad/s LSB"),
+        ("## Sensor defaults", "gyro", 3, "gyro_range_radps", "ideal", 1.0, r"±([\d.]+) rad/s"),
+        ("## Sensor defaults", "accelerometer", 1, "accel_rate_hz", "ideal", 1.0, None),
+        ("## Sensor defaults", "accelerometer", 2, "accel_noise_mps2", "ideal", 1.0, None),
+        ("## Sensor defaults", "magnetometer", 1, "mag_rate_hz", "ideal", 1.0, None),
+        ("## Sensor defaults", "magnetometer", 2, "mag_noise_nT", "ideal", 1.0, None),
+        ("## Sensor defaults", "Sun sensor", 1, "sun_rate_hz", "ideal", 1.0, None),
+        ("## Sensor defaults", "Sun sensor", 2, "sun_noise_rad", "ideal", 1.0, None),
+        ("## Sensor defaults", "Sun sensor", 3, "sun_fov_deg", "ideal", 1.0, r"beyond ([\d.]+)°"),
+        ("## The table's disturbances", "`drag_Nms2`", 1, "drag_Nms2", "realistic", 1.0, None),
+        ("## The table's disturbances", "`bearing_torque_Nm`", 1, "bearing_torque_Nm", "realistic", 1.0, None),
+        ("## The table's disturbances", "`wheel_mag_nT_per_A`", 1, "wheel_mag_nT_per_A", "realistic", 1.0, None),
+        ("## The table's disturbances", "`motor_deadband_rpm`", 1, "motor_deadband_rpm", "realistic", 1.0, None),
+        ("## The table's disturbances", "`motor_deadband_rpm`", 1, "motor_deadband_gain", "realistic", 1.0, r", ([\d.]+)$"),
+        ("## The table's disturbances", "`wheel_coulomb_smooth_radps`", 1, "wheel_coulomb_smooth_radps", "realistic", 1.0, None),
+        ("## The table's disturbances", "`wheel_coulomb_Nm`", 1, "wheel_coulomb_Nm", "realistic", 1.0, None),
+        ("## The table's disturbances", "`wheel_coulomb_Nm`", 1, "wheel_viscous_Nmsprad", "realistic", 1.0, r", ([\d.e-]+) N m s/rad"),
+    ]
+    cfgs = {}
+    for head, first, col, key, setting, factor, pattern in others:
+        part = text[text.index(head):]
+        part = part[:part.index("\n## ", 4)] if "\n## " in part[4:] else part
+        row = next((l for l in part.splitlines() if l.startswith("| " + first + " |") or l.startswith("| " + first + ", ")), None)
+        if setting not in cfgs:
+            cfgs[setting] = config(build, "setting", setting)
+        want = cfgs[setting].get(key)
+        checked += 1
+        if row is None or want is None:
+            print(f"preset_table: sim/README.md, {head[3:]}: no row '{first}' or no key {key}")
+            bad += 1
+            continue
+        cell = [c.strip() for c in row.strip().strip("|").split("|")][col]
+        m = re.search(pattern, cell) if pattern else re.search(r"([\d.]+(?:e-?\d+)?)", cell)
+        said = float(m.group(1)) * factor if m else None
+        if said is None or abs(said - want) > 1e-3 * max(abs(want), 1e-300):
+            print(f"preset_table: sim/README.md, {head[3:]}, {first}: '{cell}' is {said}, the simulator's {key} is {want:.6g}")
+            bad += 1
+    print(f"preset_table: {len(rows)} presets and {len(others)} other figures, {checked} checked, {bad} differ")
     return 1 if bad else 0
 
 
