@@ -32,7 +32,7 @@ def quantity(text):
     """The first number of a cell with its unit, in SI (a fraction a/b is a/b); None when it has none."""
     text = text.replace("−", "-").replace(",", "")
     m = re.search(r"(\d+(?:\.\d+)?)\s*/\s*(\d+(?:\.\d+)?)\s*(\S+)", text)
-    if m and not m.group(3).startswith("2"):
+    if m:
         value, unit = float(m.group(1)) / float(m.group(2)), m.group(3)
     else:
         m = re.search(r"(\d+(?:\.\d+)?(?:e-?\d+)?)\s*(°/s/√Hz|µg/√Hz|°/s|°/h|kHz|Hz|mg|mG|µT|nT|G|g|%|°)", text)
@@ -43,6 +43,20 @@ def quantity(text):
         if unit.startswith(word):
             return value * factor
     return None
+
+
+# each kind of row: the preset's key, and (column, the simulator's key, the factor from the cell's SI quantity)
+KINDS = {
+    "gyro": ("imu", [(1, "gyro_rate_hz", 1.0), (2, "gyro_dlpf_hz", 1.0), (3, "gyro_noise_density_radps_rthz", 1.0),
+                     (4, "gyro_lsb_radps", 1.0), (5, "gyro_range_radps", 1.0), (6, "gyro_turn_on_bias_radps", 1.0),
+                     (8, "gyro_bias_instability_radps", 1.0)]),
+    "accelerometer": ("imu", [(1, "accel_rate_hz", 1.0), (2, "accel_dlpf_hz", 1.0),
+                              (3, "accel_noise_density_mps2_rthz", 1.0), (4, "accel_lsb_mps2", 1.0),
+                              (5, "accel_range_mps2", 1.0), (6, "accel_turn_on_bias_mps2", 1.0)]),
+    "": ("magnetometer", [(1, "mag_rate_hz", 1.0), (3, "mag_noise_nT", 1.0), (4, "mag_lsb_nT", 1.0),
+                          (5, "mag_range_nT", 1.0), (6, "mag_turn_on_bias_nT", 1.0)]),
+    "Sun sensor": ("sun_sensor", [(1, "sun_rate_hz", 1.0), (3, "sun_noise_rad", DEG), (5, "sun_fov_deg", 1.0)]),
+}
 
 
 def config(build, key, preset):
@@ -73,50 +87,32 @@ def main():
         cells = [c.strip() for c in row.strip().strip("|").split("|")]
         name = cells[0].strip("`").split("`")[0]
         kind = cells[0].split("`")[-1].strip()
-        if kind == "gyro":
-            key, prefix = "imu", "gyro_"
-        elif kind == "accelerometer":
-            key, prefix = "imu", "accel_"
-        elif kind == "Sun sensor":
-            key, prefix = "sun_sensor", "sun_"
-        else:
-            key, prefix = "magnetometer", "mag_"
+        key, columns = KINDS[kind]
+        kind = kind or "magnetometer"
         cfg = config(build, key, name)
-        # column: (the key, how the cell's quantity converts to it)
-        noise = {"gyro_": "gyro_noise_density_radps_rthz", "accel_": "accel_noise_density_mps2_rthz",
-                 "mag_": "mag_noise_nT", "sun_": "sun_noise_rad"}[prefix]
-        checks = [(1, prefix + "rate_hz", 1.0), (2, prefix + "dlpf_hz", 1.0), (3, noise, DEG if prefix == "sun_" else 1.0),
-                  (4, prefix + "lsb_" + {"gyro_": "radps", "accel_": "mps2", "mag_": "nT", "sun_": ""}[prefix], 1.0),
-                  (5, prefix + "range_" + {"gyro_": "radps", "accel_": "mps2", "mag_": "nT", "sun_": ""}[prefix], 1.0),
-                  (6, prefix + "turn_on_bias_" + {"gyro_": "radps", "accel_": "mps2", "mag_": "nT", "sun_": ""}[prefix], 1.0),
-                  (8, prefix + "bias_instability_radps", 1.0)]
-        if prefix == "sun_":
-            checks = [(1, "sun_rate_hz", 1.0), (3, "sun_noise_rad", DEG), (5, "sun_fov_deg", 1.0)]
-        for col, k, scale in checks:
+        for col, k, scale in columns:
             cell = cells[col]
-            if k not in cfg:
-                continue
-            if "√2 ×" in cell or "2¹⁶" in cell or "per-sample" in cell:
+            if "√2 ×" in cell or "2¹⁶" in cell:
                 continue  # a cell the table states as a formula (the ADIS16470's VRW, a 32-bit resolution)
             q = quantity(cell)
-            want = cfg[k]
-            if q is None:
-                ok = (cell in ("—", "-")) and want == 0.0
-                said = cell
+            want = cfg.get(k)
+            if want is None:
+                ok, said = False, "a key the simulator does not have"
+            elif q is None:
+                ok, said = (cell in ("—", "-")) and want == 0.0, cell
             else:
-                q *= scale
-                ok = abs(q - want) <= 1e-3 * max(abs(want), 1e-300)
-                said = f"{q:.6g}"
+                ok, said = abs(q * scale - want) <= 1e-3 * max(abs(want), 1e-300), f"{q * scale:.6g}"
             checked += 1
             if not ok:
-                print(f"preset_table: sim/README.md, {name} {kind}: '{cell}' is {said}, the simulator's {k} is {want:.6g}")
+                print(f"preset_table: sim/README.md, {name} {kind}: '{cell}' is {said}, the simulator's {k} is {want}")
                 bad += 1
-        if prefix != "sun_":
-            m = re.findall(r"±?(\d+(?:\.\d+)?) %", cells[7])
-            for k, v in zip((prefix + "scale_error_pct", prefix + "cross_axis_pct"),
-                            m if len(m) == 2 else ([None] + m if "cross-axis" in cells[7] else m)):
-                if v is None or k not in cfg:
-                    continue
+        if kind != "Sun sensor":
+            # "±3 %, ±2 %" is the scale factor and the cross-axis; "cross-axis 0.2 %" the cross-axis alone
+            pcts = re.findall(r"±?(\d+(?:\.\d+)?) %", cells[7])
+            prefix = columns[0][1].split("_")[0] + "_"
+            keys = [prefix + "cross_axis_pct"] if cells[7].startswith("cross-axis") else [prefix + "scale_error_pct",
+                                                                                         prefix + "cross_axis_pct"]
+            for k, v in zip(keys, pcts):
                 checked += 1
                 if abs(float(v) - cfg[k]) > 1e-9:
                     print(f"preset_table: sim/README.md, {name} {kind}: '{cells[7]}' says {v}, the simulator's {k} is {cfg[k]:g}")
