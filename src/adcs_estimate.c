@@ -299,7 +299,11 @@ static void mag_bias_step(adcs_t *s, const adcs_input_t *in, bool sun_usable, co
 /**
  * The attitude measurement, a Wahba solution: the corrected magnetometer and the Sun (the
  * paper's pair; sun_N NULL when the Sun is not usable), else the magnetometer and gravity
- * (up_B NULL without it). Sets svd_degenerate when the gate refused the pair.
+ * (up_B NULL without it). The magnetometer and gravity are also the fallback when the gate
+ * refuses the Sun's pair: where the Sun stands along the field (at mid-southern latitudes the
+ * noon Sun can stand within a few degrees of a field that points north and up) the pair holds
+ * no rotation about it. Sets svd_degenerate when the gate refused a pair (the Sun's, even when
+ * gravity's then gave the solution).
  */
 static bool attitude_measurement(adcs_t *s, const adcs_input_t *in, adcs_vec3_t mag, const adcs_vec3_t *sun_N,
                                  const adcs_vec3_t *up_B, adcs_wahba_result_t *svd)
@@ -318,12 +322,11 @@ static bool attitude_measurement(adcs_t *s, const adcs_input_t *in, adcs_vec3_t 
         st = adcs_wahba_solve(&s->config.wahba, b, r, sig, 2U, svd);
         have = (st == ADCS_OK);
         s->svd_degenerate = (st == ADCS_ERR_DEGENERATE);
-    } else if (up_B != NULL) {
-        /* without the Sun (night, an outage) */
+    }
+    if (!have && (up_B != NULL)) {
+        /* without the Sun (night, an outage), or with the Sun along the field */
         have = with_gravity(s, mag, s->mag_N_nT, dir_sigma(s, 1U), *up_B, svd);
-        s->svd_degenerate = !have;
-    } else {
-        /* one vector: no attitude measurement */
+        s->svd_degenerate = s->svd_degenerate || !have;
     }
     return have;
 }

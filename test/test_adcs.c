@@ -1893,6 +1893,22 @@ static void test_estimator_corners(void **state)
         out = loop_step(&w, &a, NULL);
     }
     assert_true((out.health & ADCS_HEALTH_SVD_DEGENERATE) == 0U);
+    /* the same Sun from the first step (as the noon Sun standing along a field that points north and
+     * up): the estimator starts from the magnetometer and gravity, which the gate lets through, and
+     * health still says the Sun's pair was refused; without that fallback nothing ever started */
+    world_init(&w, adcs_vec3(0.0, 0.0, 0.0), 71U);
+    assert_status(adcs_init(&a, &cfg, NULL), ADCS_OK);
+    for (k = 0; k < 30; k++) {
+        adcs_input_t in;
+        adcs_vec3_t field_B = adcs_mat3_mul_vec(adcs_quat_to_dcm(w.plant.q_BN), w.mag_N_nT);
+        sense(&w, &in);
+        in.mag_B_nT = field_B;
+        in.sun_B = adcs_vec3_scale(field_B, 1.0 / adcs_vec3_norm(field_B));
+        out = step_on(&w, &a, &in);
+    }
+    assert_true((out.health & ADCS_HEALTH_SVD_DEGENERATE) != 0U);
+    assert_true((out.health & ADCS_HEALTH_ESTIMATE_OK) != 0U);
+    assert_true(adcs_quat_angle_between(w.plant.q_BN, out.q_BN) < 1.0 * DEG);
 
     /* the sample stamps: a NaN stamp, a refused stamp seen again, and two refused stamps of
      * different offsets (the resync's run starts again): each sample refused and counted, nothing

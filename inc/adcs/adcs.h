@@ -299,7 +299,7 @@ typedef struct {
 #define ADCS_HEALTH_SUN_OK 0x08U         /**< Sun sensor sample valid this step (used while the Sun is up) */
 #define ADCS_HEALTH_WHEELS_OK 0x10U      /**< tachometers valid this step */
 #define ADCS_HEALTH_ESTIMATE_OK 0x20U    /**< the estimator is started and finite */
-#define ADCS_HEALTH_SVD_DEGENERATE 0x40U /**< the last Wahba solution was refused by its gate */
+#define ADCS_HEALTH_SVD_DEGENERATE 0x40U /**< the gate refused a Wahba pair at the last estimator step */
 #define ADCS_HEALTH_TORQUE_LIMITED 0x80U /**< the wheel command was scaled down this step */
 #define ADCS_HEALTH_GYRO_CALIBRATED 0x100U /**< the turn-on gyro calibration has run (adcs_gyro_cal_config_t) */
 #define ADCS_HEALTH_WHEEL_FAILED 0x200U  /**< a wheel is failed (adcs_wheels_t.failed; latched, a SAFE cause) */
@@ -453,7 +453,8 @@ typedef struct {
     bool gyro_prev_ok;             /**< the previous step had a valid gyro sample */
     bool dq_gyro_ok;               /**< every step since the last estimator step had one */
     bool estimate_ok;              /**< an estimate exists and is finite */
-    bool svd_degenerate;           /**< the last Wahba solution was refused */
+    bool svd_degenerate;           /**< the last estimator step's gate refused a Wahba pair (the Sun's,
+                                        even when gravity's then gave the solution) */
     bool stamp_refused;            /**< this step refused a sample said valid for its time stamp */
     bool gyro_calibrated;          /**< the turn-on gyro calibration has run */
     bool bal_done;                 /**< the last BALANCE ended balanced */
