@@ -322,7 +322,7 @@ mutate-fast:
 	@sh tools/mutate.sh $(BUILD) fast
 
 # every path into the tree that the docs and the source comments name, and every relative link, exists
-.PHONY: links docs docs-check figures figures-check
+.PHONY: links docs docs-check figures figures-check variants
 links:
 	@$(PYTHON) tools/check_links.py
 
@@ -334,10 +334,15 @@ docs-check: $(BUILD)/bin/adcs-sim
 	@sh tools/gen_docs.sh $(BUILD) --check
 # the figures the docs quote (test/doc_figures.txt) against the commands that produce them: figures-check
 # (make test) every one but the 1,000-run campaigns', figures all (about 20 minutes on 2 cores)
-figures-check: $(BUILD)/bin/adcs-sim $(BUILD)/bin/adcs-pil $(BUILD)/m7/pil.elf
+figures-check: $(BUILD)/bin/adcs-sim $(BUILD)/bin/adcs-env $(BUILD)/bin/adcs-pil $(BUILD)/m7/pil.elf
 	@$(PYTHON) tools/doc_figures.py $(BUILD) test/doc_figures.txt
-figures: $(BUILD)/bin/adcs-sim $(BUILD)/bin/adcs-pil $(BUILD)/m7/pil.elf
+figures: $(BUILD)/bin/adcs-sim $(BUILD)/bin/adcs-env $(BUILD)/bin/adcs-pil $(BUILD)/m7/pil.elf
 	@$(PYTHON) tools/doc_figures.py $(BUILD) test/doc_figures.txt --all --list
+# the maneuver at random sites, dates and targets that no scenario file holds (doc/validation.md,
+# "Random variants"); VARIANTS="N SEED" (300 1)
+VARIANTS ?= 300 1
+variants: $(BUILD)/bin/adcs-sim $(BUILD)/bin/adcs-env
+	@$(PYTHON) tools/variants.py $(BUILD) $(VARIANTS)
 
 # ---- reports ------------------------------------------------------------------
 
@@ -471,6 +476,8 @@ help:
 	@echo "make proof       Frama-C EVA over adcs_init and adcs_step for every input (doc/proof.md); fails"
 	@echo "                 on an alarm that test/proof/alarms.txt does not list, or one it lists and is gone"
 	@echo "make mutate      every mutant of test/mutants/mutants.txt must be killed by its tests (mutate-fast: the gate's set)"
+	@echo "make variants    the maneuver at 300 random sites, dates and targets with each estimator; failed"
+	@echo "                 runs and the pass counts (VARIANTS=\"N SEED\", default 300 1)"
 	@echo "make figures     every figure the docs quote (test/doc_figures.txt) measured again by its"
 	@echo "                 command, the 1,000-run campaigns included; make figures-check: the rest"
 	@echo "make docs        rewrite the docs' generated parts (doc/scenarios.md's keys); make docs-check: stale?"
