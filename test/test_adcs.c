@@ -1909,6 +1909,19 @@ static void test_estimator_corners(void **state)
     assert_true((out.health & ADCS_HEALTH_SVD_DEGENERATE) != 0U);
     assert_true((out.health & ADCS_HEALTH_ESTIMATE_OK) != 0U);
     assert_true(adcs_quat_angle_between(w.plant.q_BN, out.q_BN) < 1.0 * DEG);
+    /* and at a dip pole without the Sun (the field along gravity): the gate refuses the magnetometer's
+     * and gravity's pair too, health says so, and no estimator starts (doc/validation.md) */
+    world_init(&w, adcs_vec3(0.0, 0.0, 0.0), 72U);
+    assert_status(adcs_init(&a, &cfg, NULL), ADCS_OK);
+    for (k = 0; k < 30; k++) {
+        adcs_input_t in;
+        sense(&w, &in);
+        in.mag_B_nT = adcs_vec3_scale(in.accel_B_mps2, -50000.0 / adcs_vec3_norm(in.accel_B_mps2));
+        in.sun_valid = false;
+        out = step_on(&w, &a, &in);
+    }
+    assert_true((out.health & ADCS_HEALTH_SVD_DEGENERATE) != 0U);
+    assert_true((out.health & ADCS_HEALTH_ESTIMATE_OK) == 0U);
 
     /* the sample stamps: a NaN stamp, a refused stamp seen again, and two refused stamps of
      * different offsets (the resync's run starts again): each sample refused and counted, nothing
