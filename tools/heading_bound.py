@@ -121,7 +121,7 @@ def main(argv):
         res = subprocess.run([sim] + args + ["--out", out], capture_output=True, text=True, check=False)
         if res.returncode != 0:
             sys.exit(f"heading_bound: adcs-sim failed: {res.stderr.strip()}")
-        name = [f for f in os.listdir(out) if f.endswith(".csv") and not f.endswith("_events.csv")][0]
+        name = [f for f in os.listdir(out) if f.endswith(".csv") and not f.endswith(("_events.csv", "_runs.csv"))][0]
         rows = list(csv.DictReader(open(os.path.join(out, name), encoding="utf-8")))
     n = 9
     prior = (1e4, 1e4, 1e4, 0.5, 0.5, 0.5) + (opts["--gyro-bias-sigma"],) * 3  # b [nT], dtheta [rad], beta [rad/s]

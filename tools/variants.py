@@ -11,15 +11,22 @@ touch-down, pointing error <= 1 deg from 60 s (max_point_err_deg), estimate RMS 
 failures: within DIP_POLE_DEG of vertical the field gives no heading that the magnetometer and
 gravity can resolve (doc/validation.md, "Near the dip poles").
 
+With --scenario monte_carlo each variant is one run of the Monte Carlo instead (its seed drawing its
+initial attitude within 10 deg, a magnetometer bias within 3,000 nT per axis, a gyro bias and the
+inertia's error, as its runs do), the same site, time and target overridden.
+
 Prints one line per failed run, then per estimator
   ESTIMATOR_pass: PASSED of N
   ESTIMATOR_fail_dip_pole: FAILED runs whose site's dip is within DIP_POLE_DEG of vertical
   ESTIMATOR_fail_elsewhere: the other failed runs
   ESTIMATOR_worst_point_elsewhere_deg: the largest max_point_err_deg of those
+  ESTIMATOR_fail_sun_up: the failed runs with the Sun more than 30 deg up at the start (within the fine
+                         sensor's 60-deg half-angle of a level table's up: the day's path)
 and dip_pole_sites: how many of the N sites are within DIP_POLE_DEG of vertical, touchdowns: how many
 of the 2 N runs touched down.
 
-Usage: tools/variants.py BUILD_DIR [N [SEED]]   (defaults 300 and 1; in test/doc_figures.txt)
+Usage: tools/variants.py [--scenario maneuver|monte_carlo] BUILD_DIR [N [SEED]]
+       (defaults maneuver, 300 and 1; in test/doc_figures.txt)
 """
 import math
 import shlex
@@ -30,6 +37,7 @@ import tempfile
 
 DIP_POLE_DEG = 85.0
 ESTIMATORS = ("svd_ekf", "mekf")
+SCENARIO = ["maneuver"]  # or monte_carlo (--scenario): one run of it, with its draws
 
 
 def draw(rng):
@@ -59,10 +67,17 @@ def dips(build, variants):
     return result
 
 
+def sun_elevation(build, variant):
+    """The Sun's elevation [deg] at the variant's site at its start (adcs-env sun --site)."""
+    out = subprocess.run([f"{build}/bin/adcs-env", "sun", "--site", f"{variant[0]:.2f},{variant[1]:.2f},0"],
+                         input=variant[2] + "\n", capture_output=True, text=True, check=True).stdout
+    return float(out.splitlines()[-1].split(",")[5])
+
+
 def run(build, out_dir, variant, estimator):
     """(max_point_err_deg, rms_att_err_est_deg, touched_down, final_mode, arguments) of one run."""
     lat, lon, utc, _, (roll, pitch, yaw), seed = variant
-    args = ["--scenario", "maneuver", "--set", f"site_lat_deg={lat:.2f}", "--set", f"site_lon_deg={lon:.2f}",
+    args = ["--scenario", SCENARIO[0]] + (["--runs", "1"] if SCENARIO[0] == "monte_carlo" else []) + ["--set", f"site_lat_deg={lat:.2f}", "--set", f"site_lon_deg={lon:.2f}",
             "--set", f"start_utc={utc}", "--set", f"event=0 target {roll:.1f} {pitch:.1f} {yaw:.1f}",
             "--seed", str(seed), "--set", f"estimator={estimator}"]
     res = subprocess.run([f"{build}/bin/adcs-sim"] + args + ["--no-csv", "--out", out_dir], capture_output=True,
@@ -79,8 +94,11 @@ def main():
     if len(sys.argv) > 1 and sys.argv[1] in ("-h", "--help"):
         print(__doc__.strip())
         return 0
-    if not 2 <= len(sys.argv) <= 4:
-        print("usage: tools/variants.py BUILD_DIR [N [SEED]] (--help says more)", file=sys.stderr)
+    if len(sys.argv) > 2 and sys.argv[1] == "--scenario":
+        SCENARIO[0] = sys.argv[2]
+        del sys.argv[1:3]
+    if not 2 <= len(sys.argv) <= 4 or SCENARIO[0] not in ("maneuver", "monte_carlo"):
+        print("usage: tools/variants.py [--scenario maneuver|monte_carlo] BUILD_DIR [N [SEED]] (--help says more)", file=sys.stderr)
         return 2
     build = sys.argv[1]
     n = int(sys.argv[2]) if len(sys.argv) > 2 else 300
@@ -88,7 +106,7 @@ def main():
     variants = [draw(rng) for _ in range(n)]
     dip = dips(build, variants)
     at_pole = [abs(d) >= DIP_POLE_DEG for d in dip]
-    summary = {e: {"pass": 0, "pole": 0, "else": 0, "worst": 0.0} for e in ESTIMATORS}
+    summary = {e: {"pass": 0, "pole": 0, "else": 0, "worst": 0.0, "sun": 0} for e in ESTIMATORS}
     touchdowns = 0
     with tempfile.TemporaryDirectory() as out_dir:
         for i, v in enumerate(variants):
@@ -99,16 +117,19 @@ def main():
                     summary[e]["pass"] += 1
                     continue
                 where = "pole" if at_pole[i] else "else"
+                elevation = sun_elevation(build, v)
+                summary[e]["sun"] += int(elevation > 30.0)
                 summary[e][where] += 1
                 if where == "else":
                     summary[e]["worst"] = max(summary[e]["worst"], point)
                 print(f"failed {i} {e}: point {point:.2f} deg, rms {rms:.2f} deg, touched down {int(touched)}, "
-                      f"final mode {mode}, dip {dip[i]:.1f} deg | adcs-sim {shlex.join(args)}")
+                      f"final mode {mode}, dip {dip[i]:.1f} deg, Sun {elevation:.1f} deg up | adcs-sim {shlex.join(args)}")
     for e in ESTIMATORS:
         print(f"{e}_pass: {summary[e]['pass']} of {n}")
         print(f"{e}_fail_dip_pole: {summary[e]['pole']}")
         print(f"{e}_fail_elsewhere: {summary[e]['else']}")
         print(f"{e}_worst_point_elsewhere_deg: {summary[e]['worst']:.2f}")
+        print(f"{e}_fail_sun_up: {summary[e]['sun']}")
     print(f"dip_pole_sites: {sum(at_pole)}")
     print(f"touchdowns: {touchdowns}")
     return 0

@@ -1,9 +1,9 @@
 #!/bin/sh
-# cases: 5 (the gate fails the stage on fewer: tools/gate.sh)
+# cases: 6 (the gate fails the stage on fewer: tools/gate.sh)
 # tools/heading_bound.py, the Cramer-Rao bound of a night run's heading: a table held still and level
 # leaves the heading to the bias's prior, the maneuver's turn makes it observable; a noisier
-# magnetometer or gyro raises the bound; a noise-free magnetometer has no bound; --help and a missing
-# argument answer as the help says.
+# magnetometer or gyro raises the bound; a noise-free magnetometer has no bound; a one-run Monte Carlo is
+# bounded on that run's log (not its table of runs); --help and a missing argument answer as the help says.
 # Usage: test/cli/heading_bound.sh BUILD_DIR
 set -u
 build=$1
@@ -23,6 +23,8 @@ noisy=$(sigma $polar --set mag_noise_nT=400)
 if above "$noisy" "$base"; then ok "noisier-magnetometer"; else bad "noisier-magnetometer" "400 nT ${noisy}°, 200 nT ${base}°"; fi
 walk=$(sigma --gyro-arw 1e-3 $polar)
 if above "$walk" "$base"; then ok "noisier-gyro"; else bad "noisier-gyro" "ARW 1e-3 ${walk}°, default ${base}°"; fi
+mc=$(sigma --scenario monte_carlo --runs 1 --seed 1)
+if above 1 "$mc"; then ok "one-run-monte-carlo"; else bad "one-run-monte-carlo" "got '$mc' (expected a bound < 1 deg)"; fi
 python3 tools/heading_bound.py "$build" --scenario mag_calibration > /dev/null 2>&1
 rc=$?
 if [ $rc -eq 2 ]; then ok "noise-free-refused"; else bad "noise-free-refused" "exit $rc"; fi
