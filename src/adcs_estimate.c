@@ -188,16 +188,35 @@ static bool mekf_magnetometer(adcs_t *s, const adcs_input_t *in, const bool *val
     return valid[S_MAG];
 }
 
-/** The MEKF's step. */
-static bool run_mekf(adcs_t *s, const adcs_input_t *in, const bool *valid, const adcs_wahba_result_t *svd,
-                     adcs_vec3_t sun_N, bool sun_usable, const adcs_vec3_t *up_B, double dt)
+/**
+ * The MEKF's start: the Wahba solution's attitude with its covariance, which by day (the Sun's
+ * pair) is the attitude's. At night the solution's heading comes from the magnetometer, whose bias
+ * is not yet known: its error is the bias's (up to sigma_mag_bias0_nT over the field's strength,
+ * 0.1 rad for 5,000 nT of 50,000), not the directions' noise, and a start that took the noise's
+ * sigma for it held a wrong heading as certain and learnt a bias to match it (doc/validation.md,
+ * night). That sigma is added on every axis (gravity's first update takes the tilt's back).
+ */
+static void mekf_start(adcs_t *s, const adcs_wahba_result_t *svd, bool sun_usable)
+{
+    adcs_mat3_t p0 = svd->P_B_rad2;
+
+    if (!sun_usable) {
+        double k = s->config.mekf.sigma_mag_bias0_nT / adcs_vec3_norm(s->mag_N_nT);
+        p0 = adcs_mat3_add(p0, adcs_mat3_scale(adcs_mat3_identity(), k * k));
+    }
+    (void)adcs_mekf_start(&s->mekf, svd->q_BN, p0);
+}
+
+/** The MEKF's start, or its propagation and updates; returns whether it was measured. */
+static bool mekf_step(adcs_t *s, const adcs_input_t *in, const bool *valid, const adcs_wahba_result_t *svd,
+                      adcs_vec3_t sun_N, bool sun_usable, const adcs_vec3_t *up_B, double dt)
 {
     bool measured = false;
     bool ok;
 
     if (!s->mekf.started) {
         if (svd != NULL) {
-            (void)adcs_mekf_start(&s->mekf, svd->q_BN, svd->P_B_rad2);
+            mekf_start(s, svd, sun_usable);
             measured = true;
         }
     } else {
@@ -214,6 +233,15 @@ static bool run_mekf(adcs_t *s, const adcs_input_t *in, const bool *valid, const
             measured = true;
         }
     }
+    return measured;
+}
+
+/** The MEKF's step as the estimator. */
+static bool run_mekf(adcs_t *s, const adcs_input_t *in, const bool *valid, const adcs_wahba_result_t *svd,
+                     adcs_vec3_t sun_N, bool sun_usable, const adcs_vec3_t *up_B, double dt)
+{
+    bool measured = mekf_step(s, in, valid, svd, sun_N, sun_usable, up_B, dt);
+
     if (s->mekf.started && adcs_array_isfinite(s->mekf.q_BN.q, 4U)) {
         s->q_est_BN = s->mekf.q_BN;
         if (valid[S_GYRO]) {
@@ -229,19 +257,28 @@ static bool run_mekf(adcs_t *s, const adcs_input_t *in, const bool *valid, const
 /**
  * Beside the Euler-angle EKFs, which have no gyro-bias state, the MEKF tracks the gyro bias:
  * propagated with the gyro, measured by the calibration attitude (the Sun and gravity, which
- * the magnetometer and its bias, still being learnt, do not enter). Without the gyro through
- * the interval it is not propagated (the held rate would be learnt as a bias): its attitude
- * restarts from the next measurement and the bias is kept.
+ * the magnetometer and its bias, still being learnt, do not enter). At night (no calibration
+ * attitude, and no turn-on gyro calibration awaited) it runs as the MEKF does, on the
+ * magnetometer and gravity, so that the gyro's bias is followed through the night too (it waited
+ * for the Sun before, and the Euler-angle EKFs took the raw gyro). Its magnetometer bias is its own:
+ * the Wahba solution's magnetometer stays the bias KF's (taking the tracker's when the more certain
+ * was measured, and lost runs of the Monte Carlo at night). Without the gyro through the interval it
+ * is not propagated (the held rate would be learnt as a bias): its attitude restarts from the next
+ * calibration attitude and the bias is kept.
  */
-static void track_gyro_bias(adcs_t *s, const bool *valid, const adcs_wahba_result_t *cal, double dt)
+static void track_gyro_bias(adcs_t *s, const adcs_input_t *in, const bool *valid, const adcs_wahba_result_t *cal,
+                            const adcs_wahba_result_t *svd, bool night, const adcs_vec3_t *up_B, double dt)
 {
     bool ok;
+    bool gyro = valid[S_GYRO] && s->dq_gyro_ok;
 
-    if (!s->mekf.started) {
+    if (night && (gyro || !s->mekf.started)) {
+        (void)mekf_step(s, in, valid, svd, adcs_vec3(0.0, 0.0, -1.0), false, up_B, dt); /* no Sun to use */
+    } else if (!s->mekf.started) {
         if (cal != NULL) {
             (void)adcs_mekf_start(&s->mekf, cal->q_BN, cal->P_B_rad2);
         }
-    } else if (valid[S_GYRO] && s->dq_gyro_ok) {
+    } else if (gyro) {
         mekf_predict(s, valid, dt);
         if (cal != NULL) {
             (void)adcs_mekf_update_attitude(&s->mekf, cal->q_BN, cal->P_B_rad2, &ok);
@@ -402,6 +439,8 @@ void adcs_estimate_step(adcs_t *s, const adcs_input_t *sample, const bool *valid
     bool have_cal;
     bool have_svd;
     bool measured;
+    /* no Sun, and the gyro's turn-on bias known: the tracker runs on the magnetometer (track_gyro_bias) */
+    bool night = refs && !sun_usable && !adcs_estimate_awaiting_gyro_cal(s);
 
     interval_means(s, &mean);
     mag = in->mag_B_nT;
@@ -420,7 +459,7 @@ void adcs_estimate_step(adcs_t *s, const adcs_input_t *sample, const bool *valid
         have_svd = attitude_measurement(s, in, mag, sun_usable ? &sun_N : NULL, up, &svd);
     }
     if (s->estimator != ADCS_EST_MEKF) {
-        track_gyro_bias(s, valid, cal_p, dt);
+        track_gyro_bias(s, in, valid, cal_p, have_svd ? &svd : NULL, night, up, dt);
     }
     gyro = adcs_vec3_sub(in->gyro_B_radps, adcs_estimate_gyro_bias(s));
     if (s->estimator == ADCS_EST_MEKF) {

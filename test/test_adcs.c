@@ -1665,6 +1665,57 @@ static void test_mekf_without_references_and_through_a_gyro_outage(void **state)
 }
 
 /*
+ * The night's path (no Sun): the MEKF's start takes the bias's prior over the field's strength into its
+ * attitude covariance (the heading comes from a magnetometer whose bias is not yet known); beside the
+ * SVD-aided EKF the gyro-bias tracker, which without the Sun never started before, starts and runs
+ * on the magnetometer and gravity, and the maneuver with the paper's bias holds (test_sim_run's
+ * night runs show what following the gyro's bias at night changes in the realistic setting).
+ */
+static void test_night_start_and_gyro_tied_bias(void **state)
+{
+    static adcs_t a;
+    adcs_config_t cfg;
+    adcs_output_t out;
+    world_t w;
+    double p[ADCS_MEKF_NX * ADCS_MEKF_NX];
+    double k2;
+    double worst = 0.0;
+    int k;
+    (void)state;
+
+    world_init(&w, adcs_vec3(0.0, 0.0, 0.0), 74U);
+    w.sun_hidden = true;
+    adcs_config_defaults(&cfg);
+    cfg.estimator = ADCS_EST_MEKF;
+    assert_status(adcs_init(&a, &cfg, NULL), ADCS_OK);
+    for (k = 0; (k < 30) && !a.mekf.started; k++) {
+        (void)loop_step(&w, &a, NULL);
+    }
+    assert_true(a.mekf.started);
+    assert_status(adcs_mekf_covariance(&a.mekf, p), ADCS_OK);
+    k2 = pow(cfg.mekf.sigma_mag_bias0_nT / adcs_vec3_norm(w.mag_N_nT), 2.0);
+    for (k = 0; k < 3; k++) {
+        assert_true(p[(k * (int)ADCS_MEKF_NX) + k] >= k2);
+    }
+
+    world_init(&w, adcs_vec3(0.0, 0.0, 0.0), 75U);
+    w.sun_hidden = true;
+    w.mag_bias_nT = adcs_vec3(2000.0, 3000.0, 1000.0);
+    adcs_config_defaults(&cfg);
+    assert_status(adcs_init(&a, &cfg, NULL), ADCS_OK);
+    for (k = 0; k < 900; k++) {
+        adcs_command_t c = (k == 0) ? target_cmd(30.0 * DEG, 30.0 * DEG, 0.0, 1U) : mode_cmd(ADCS_MODE_POINT, 2U);
+        out = loop_step(&w, &a, (k < 2) ? &c : NULL);
+        if (k >= 600) {
+            worst = fmax(worst, adcs_quat_angle_between(w.plant.q_BN, out.q_BN));
+        }
+    }
+    assert_true(a.mekf.started);
+    printf("night, SVD-aided EKF, paper's bias: estimate error <= %.2f deg from 60 s\n", worst / DEG);
+    assert_true(worst < 1.0 * DEG);
+}
+
+/*
  * Corners of the executive in the closed loop, each a branch no other test takes: POINT with the
  * CoM feed-forward off still points; SAFE with safe_recover_s = 0 ends only by command; POINT
  * without an estimate damps the rates instead, on the gyro (it damped the estimator's rate, held at
@@ -2671,6 +2722,7 @@ int main(void)
         cmocka_unit_test(test_balance_to_its_tolerance),
         cmocka_unit_test(test_balance_fails_beyond_the_travel),
         cmocka_unit_test(test_mekf_without_references_and_through_a_gyro_outage),
+        cmocka_unit_test(test_night_start_and_gyro_tied_bias),
         cmocka_unit_test(test_executive_corners),
         cmocka_unit_test(test_estimator_corners),
         cmocka_unit_test(test_gyro_calibration_refused_when_the_field_moves),

@@ -552,6 +552,31 @@ static void test_night_with_the_papers_bias(void **state)
 }
 
 /*
+ * The night Monte Carlo's runs in which the SVD-aided EKF took the gyro raw (seeds 6 and 51 of the lab's
+ * night: 0.558 and 0.504 deg from 60 s before): the gyro-bias tracker beside it waited for the Sun to
+ * start; now it runs on the magnetometer and gravity at night and follows the gyro's bias there too
+ * (0.217 and 0.245 deg).
+ */
+static void test_night_svd_tracks_the_gyro_bias(void **state)
+{
+    const char *seeds[2] = {"6", "51"};
+    char err[256];
+    (void)state;
+    for (size_t k = 0U; k < 2U; k++) {
+        sim_summary_t sum;
+        load_realistic("monte_carlo", "svd_ekf");
+        assert_int_equal(sim_scenario_set(&sc, "start_utc", "2024-06-20T23:00:00", err, sizeof(err)), 0);
+        assert_int_equal(sim_scenario_set(&sc, "seed", seeds[k], err, sizeof(err)), 0);
+        assert_int_equal(sim_scenario_set(&sc, "monte_carlo_runs", "1", err, sizeof(err)), 0);
+        assert_int_equal(sim_run(&sc, NULL, &sum, err, sizeof(err)), 0);
+        print_message("night Monte Carlo, seed %s, SVD-aided EKF: pointing <= %.3f deg from 60 s, estimate RMS %.3f deg\n",
+                      seeds[k], sum.max_point_err_deg, sum.rms_att_err_est_deg);
+        assert_true(sum.max_point_err_deg <= 0.35);
+        assert_int_equal(sum.touched_down, 0);
+    }
+}
+
+/*
  * The night Monte Carlo's runs in which the MEKF's heading ran away (seeds 94, 231 and 796 of
  * 1,000: 4.8, 6.1 and 4.4 deg from 60 s before): its own magnetometer-bias states and the
  * heading learnt together settled on a wrong pair while the bias KF's attitude-independent
@@ -655,6 +680,7 @@ int main(void)
         cmocka_unit_test(test_soak_realistic),
         cmocka_unit_test(test_night_with_the_papers_bias),
         cmocka_unit_test(test_night_mekf_heading_holds),
+        cmocka_unit_test(test_night_svd_tracks_the_gyro_bias),
         cmocka_unit_test(test_deterministic_and_seeded),
         cmocka_unit_test(test_csv_log),
     };
