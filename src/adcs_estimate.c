@@ -198,11 +198,14 @@ static bool mekf_magnetometer(adcs_t *s, const adcs_input_t *in, const bool *val
  */
 static void mekf_start(adcs_t *s, const adcs_wahba_result_t *svd, bool sun_usable)
 {
-    adcs_mat3_t p0 = svd->P_B_rad2;
+    adcs_mat3_t p0;
 
+    p0 = svd->P_B_rad2;
     if (!sun_usable) {
         double k = s->config.mekf.sigma_mag_bias0_nT / adcs_vec3_norm(s->mag_N_nT);
-        p0 = adcs_mat3_add(p0, adcs_mat3_scale(adcs_mat3_identity(), k * k));
+        for (size_t i = 0U; i < 3U; i++) {
+            p0.m[i][i] += k * k;
+        }
     }
     (void)adcs_mekf_start(&s->mekf, svd->q_BN, p0);
 }
@@ -236,12 +239,9 @@ static bool mekf_step(adcs_t *s, const adcs_input_t *in, const bool *valid, cons
     return measured;
 }
 
-/** The MEKF's step as the estimator. */
-static bool run_mekf(adcs_t *s, const adcs_input_t *in, const bool *valid, const adcs_wahba_result_t *svd,
-                     adcs_vec3_t sun_N, bool sun_usable, const adcs_vec3_t *up_B, double dt)
+/** The MEKF as the estimator: its attitude and rate into the estimate (after mekf_step). */
+static void mekf_estimate(adcs_t *s, const adcs_input_t *in, const bool *valid)
 {
-    bool measured = mekf_step(s, in, valid, svd, sun_N, sun_usable, up_B, dt);
-
     if (s->mekf.started && adcs_array_isfinite(s->mekf.q_BN.q, 4U)) {
         s->q_est_BN = s->mekf.q_BN;
         if (valid[S_GYRO]) {
@@ -251,34 +251,29 @@ static bool run_mekf(adcs_t *s, const adcs_input_t *in, const bool *valid, const
     } else {
         s->estimate_ok = false;
     }
-    return measured;
 }
 
 /**
  * Beside the Euler-angle EKFs, which have no gyro-bias state, the MEKF tracks the gyro bias:
  * propagated with the gyro, measured by the calibration attitude (the Sun and gravity, which
  * the magnetometer and its bias, still being learnt, do not enter). At night (no calibration
- * attitude, and no turn-on gyro calibration awaited) it runs as the MEKF does, on the
- * magnetometer and gravity, so that the gyro's bias is followed through the night too (it waited
- * for the Sun before, and the Euler-angle EKFs took the raw gyro). Its magnetometer bias is its own:
- * the Wahba solution's magnetometer stays the bias KF's (taking the tracker's when the more certain
- * was measured, and lost runs of the Monte Carlo at night). Without the gyro through the interval it
- * is not propagated (the held rate would be learnt as a bias): its attitude restarts from the next
- * calibration attitude and the bias is kept.
+ * attitude, and no turn-on gyro calibration awaited) it runs instead as the MEKF does, on the
+ * magnetometer and gravity (adcs_estimate_step), so that the gyro's bias is followed through the
+ * night too: it waited for the Sun before, and the Euler-angle EKFs took the gyro raw. Its
+ * magnetometer bias is its own: the Wahba solution's magnetometer stays the bias KF's (taking the
+ * tracker's when the more certain was measured, and lost runs of the Monte Carlo at night).
+ * Without the gyro through the interval it is not propagated (the held rate would be learnt as a
+ * bias): its attitude restarts from the next calibration attitude and the bias is kept.
  */
-static void track_gyro_bias(adcs_t *s, const adcs_input_t *in, const bool *valid, const adcs_wahba_result_t *cal,
-                            const adcs_wahba_result_t *svd, bool night, const adcs_vec3_t *up_B, double dt)
+static void track_gyro_bias(adcs_t *s, const bool *valid, const adcs_wahba_result_t *cal, double dt)
 {
     bool ok;
-    bool gyro = valid[S_GYRO] && s->dq_gyro_ok;
 
-    if (night && (gyro || !s->mekf.started)) {
-        (void)mekf_step(s, in, valid, svd, adcs_vec3(0.0, 0.0, -1.0), false, up_B, dt); /* no Sun to use */
-    } else if (!s->mekf.started) {
+    if (!s->mekf.started) {
         if (cal != NULL) {
             (void)adcs_mekf_start(&s->mekf, cal->q_BN, cal->P_B_rad2);
         }
-    } else if (gyro) {
+    } else if (valid[S_GYRO] && s->dq_gyro_ok) {
         mekf_predict(s, valid, dt);
         if (cal != NULL) {
             (void)adcs_mekf_update_attitude(&s->mekf, cal->q_BN, cal->P_B_rad2, &ok);
@@ -438,8 +433,8 @@ void adcs_estimate_step(adcs_t *s, const adcs_input_t *sample, const bool *valid
     bool have_up;
     bool have_cal;
     bool have_svd;
-    bool measured;
-    /* no Sun, and the gyro's turn-on bias known: the tracker runs on the magnetometer (track_gyro_bias) */
+    bool measured = false;
+    /* no Sun, and the gyro's turn-on bias known: the tracker runs as the MEKF (track_gyro_bias) */
     bool night = refs && !sun_usable && !adcs_estimate_awaiting_gyro_cal(s);
 
     interval_means(s, &mean);
@@ -458,12 +453,16 @@ void adcs_estimate_step(adcs_t *s, const adcs_input_t *sample, const bool *valid
         mag_bias_step(s, in, sun_usable, cal_p, up, dt, &mag);
         have_svd = attitude_measurement(s, in, mag, sun_usable ? &sun_N : NULL, up, &svd);
     }
-    if (s->estimator != ADCS_EST_MEKF) {
-        track_gyro_bias(s, in, valid, cal_p, have_svd ? &svd : NULL, night, up, dt);
+    /* the MEKF: the estimator, or the gyro-bias tracker at night (track_gyro_bias) */
+    if ((s->estimator == ADCS_EST_MEKF) ||
+        (night && ((valid[S_GYRO] && s->dq_gyro_ok) || !s->mekf.started))) {
+        measured = mekf_step(s, in, valid, have_svd ? &svd : NULL, sun_N, sun_usable, up, dt);
+    } else {
+        track_gyro_bias(s, valid, cal_p, dt);
     }
     gyro = adcs_vec3_sub(in->gyro_B_radps, adcs_estimate_gyro_bias(s));
     if (s->estimator == ADCS_EST_MEKF) {
-        measured = run_mekf(s, in, valid, have_svd ? &svd : NULL, sun_N, sun_usable, up, dt);
+        mekf_estimate(s, in, valid);
     } else {
         measured = run_euler_filter(s, in, valid, have_svd ? &svd : NULL, valid[S_GYRO] ? &gyro : NULL, torque,
                                     h_w, dt);

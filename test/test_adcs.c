@@ -1671,7 +1671,7 @@ static void test_mekf_without_references_and_through_a_gyro_outage(void **state)
  * on the magnetometer and gravity, and the maneuver with the paper's bias holds (test_sim_run's
  * night runs show what following the gyro's bias at night changes in the realistic setting).
  */
-static void test_night_start_and_gyro_tied_bias(void **state)
+static void test_night_start_and_tracker(void **state)
 {
     static adcs_t a;
     adcs_config_t cfg;
@@ -2020,6 +2020,26 @@ static void test_estimator_corners(void **state)
         out = step_on(&w, &a, &in);
     }
     assert_int_equal(a.mag_refused_run, 255U);
+    /* the same jump with gravity there, so that a Wahba solution is: the lost filter restarts its
+     * attitude from it after ADCS_MEKF_LOST_STEPS refused samples, and the run starts again */
+    world_init(&w, adcs_vec3(0.0, 0.0, 0.0), 70U);
+    w.t_s += 12.0 * 3600.0;
+    assert_status(adcs_init(&a, &cfg, NULL), ADCS_OK);
+    for (k = 0; k < 600; k++) {
+        out = loop_step(&w, &a, NULL);
+    }
+    {
+        unsigned most = 0U;
+        for (k = 0; k < 300; k++) {
+            adcs_input_t in;
+            sense(&w, &in);
+            in.mag_B_nT.v[0] += 20000.0;
+            out = step_on(&w, &a, &in);
+            most = (a.mag_refused_run > most) ? a.mag_refused_run : most;
+            assert_true(a.mag_refused_run < ADCS_MEKF_LOST_STEPS);
+        }
+        assert_int_equal(most, ADCS_MEKF_LOST_STEPS - 1U);
+    }
 
     /* an estimator switch at the very start, before the tracker has anything */
     world_init(&w, adcs_vec3(0.0, 0.0, 0.0), 62U);
@@ -2722,7 +2742,7 @@ int main(void)
         cmocka_unit_test(test_balance_to_its_tolerance),
         cmocka_unit_test(test_balance_fails_beyond_the_travel),
         cmocka_unit_test(test_mekf_without_references_and_through_a_gyro_outage),
-        cmocka_unit_test(test_night_start_and_gyro_tied_bias),
+        cmocka_unit_test(test_night_start_and_tracker),
         cmocka_unit_test(test_executive_corners),
         cmocka_unit_test(test_estimator_corners),
         cmocka_unit_test(test_gyro_calibration_refused_when_the_field_moves),
