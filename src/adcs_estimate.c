@@ -453,6 +453,8 @@ void adcs_estimate_step(adcs_t *s, const adcs_input_t *sample, const bool *valid
         mag_bias_step(s, in, sun_usable, cal_p, up, dt, &mag);
         have_svd = attitude_measurement(s, in, mag, sun_usable ? &sun_N : NULL, up, &svd);
     }
+    /* the MEKF's gyro bias before its step: the rate the CoM estimator takes with the MEKF */
+    gyro = adcs_vec3_sub(in->gyro_B_radps, adcs_estimate_gyro_bias(s));
     /* the MEKF: the estimator, or the gyro-bias tracker at night (track_gyro_bias) */
     if ((s->estimator == ADCS_EST_MEKF) ||
         (night && ((valid[S_GYRO] && s->dq_gyro_ok) || !s->mekf.started))) {
@@ -460,10 +462,10 @@ void adcs_estimate_step(adcs_t *s, const adcs_input_t *sample, const bool *valid
     } else {
         track_gyro_bias(s, valid, cal_p, dt);
     }
-    gyro = adcs_vec3_sub(in->gyro_B_radps, adcs_estimate_gyro_bias(s));
     if (s->estimator == ADCS_EST_MEKF) {
         mekf_estimate(s, in, valid);
     } else {
+        gyro = adcs_vec3_sub(in->gyro_B_radps, adcs_estimate_gyro_bias(s)); /* the tracker's, after its step */
         measured = run_euler_filter(s, in, valid, have_svd ? &svd : NULL, valid[S_GYRO] ? &gyro : NULL, torque,
                                     h_w, dt);
     }
