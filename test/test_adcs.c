@@ -1590,6 +1590,24 @@ static void test_balance_fails_beyond_the_travel(void **state)
     assert_int_equal(out.balance_moves, 0U);
 }
 
+/* n steps of the loop with a noiseless magnetometer and a Sun sensor that reports the field's direction */
+static adcs_output_t steps_with_the_sun_along_the_field(world_t *w, adcs_t *adcs, int n)
+{
+    adcs_output_t out;
+    int k;
+
+    (void)memset(&out, 0, sizeof(out));
+    for (k = 0; k < n; k++) {
+        adcs_input_t in;
+        adcs_vec3_t field_B = adcs_mat3_mul_vec(adcs_quat_to_dcm(w->plant.q_BN), w->mag_N_nT);
+        sense(w, &in);
+        in.mag_B_nT = field_B;
+        in.sun_B = adcs_vec3_scale(field_B, 1.0 / adcs_vec3_norm(field_B));
+        out = step_on(w, adcs, &in);
+    }
+    return out;
+}
+
 /* one step of the loop with some sensors withheld (false: that sensor's sample invalid) */
 static adcs_output_t loop_step_with(world_t *w, adcs_t *adcs, bool gyro, bool accel, bool mag, bool sun)
 {
@@ -1930,14 +1948,7 @@ static void test_estimator_corners(void **state)
     assert_true((out.health & (ADCS_HEALTH_ESTIMATE_OK | ADCS_HEALTH_SUN_OK)) ==
                 (ADCS_HEALTH_ESTIMATE_OK | ADCS_HEALTH_SUN_OK));
     assert_true((out.health & ADCS_HEALTH_SVD_DEGENERATE) == 0U);
-    for (k = 0; k < 20; k++) { /* two estimator intervals (1 s) of them */
-        adcs_input_t in;
-        adcs_vec3_t field_B = adcs_mat3_mul_vec(adcs_quat_to_dcm(w.plant.q_BN), w.mag_N_nT);
-        sense(&w, &in);
-        in.mag_B_nT = field_B;
-        in.sun_B = adcs_vec3_scale(field_B, 1.0 / adcs_vec3_norm(field_B));
-        out = step_on(&w, &a, &in);
-    }
+    out = steps_with_the_sun_along_the_field(&w, &a, 20); /* two estimator intervals (1 s) of them */
     assert_true((out.health & ADCS_HEALTH_SVD_DEGENERATE) != 0U);
     assert_true((out.health & ADCS_HEALTH_ESTIMATE_OK) != 0U);
     for (k = 0; k < 10; k++) {
@@ -1949,14 +1960,7 @@ static void test_estimator_corners(void **state)
      * health still says the Sun's pair was refused; without that fallback nothing ever started */
     world_init(&w, adcs_vec3(0.0, 0.0, 0.0), 71U);
     assert_status(adcs_init(&a, &cfg, NULL), ADCS_OK);
-    for (k = 0; k < 30; k++) {
-        adcs_input_t in;
-        adcs_vec3_t field_B = adcs_mat3_mul_vec(adcs_quat_to_dcm(w.plant.q_BN), w.mag_N_nT);
-        sense(&w, &in);
-        in.mag_B_nT = field_B;
-        in.sun_B = adcs_vec3_scale(field_B, 1.0 / adcs_vec3_norm(field_B));
-        out = step_on(&w, &a, &in);
-    }
+    out = steps_with_the_sun_along_the_field(&w, &a, 30);
     assert_true((out.health & ADCS_HEALTH_SVD_DEGENERATE) != 0U);
     assert_true((out.health & ADCS_HEALTH_ESTIMATE_OK) != 0U);
     assert_true(adcs_quat_angle_between(w.plant.q_BN, out.q_BN) < 1.0 * DEG);
