@@ -551,6 +551,20 @@ static void test_night_with_the_papers_bias(void **state)
     }
 }
 
+/* one run (seed) of the realistic Monte Carlo started at night at the lab (23:00 UTC), with the estimator */
+static sim_summary_t night_monte_carlo_run(const char *estimator, const char *seed)
+{
+    sim_summary_t sum;
+    char err[256];
+
+    load_realistic("monte_carlo", estimator);
+    assert_int_equal(sim_scenario_set(&sc, "start_utc", "2024-06-20T23:00:00", err, sizeof(err)), 0);
+    assert_int_equal(sim_scenario_set(&sc, "seed", seed, err, sizeof(err)), 0);
+    assert_int_equal(sim_scenario_set(&sc, "monte_carlo_runs", "1", err, sizeof(err)), 0);
+    assert_int_equal(sim_run(&sc, NULL, &sum, err, sizeof(err)), 0);
+    return sum;
+}
+
 /*
  * The night Monte Carlo's runs in which the SVD-aided EKF took the gyro raw (seeds 6 and 51 of the lab's
  * night: 0.558 and 0.504 deg from 60 s before): the gyro-bias tracker beside it waited for the Sun to
@@ -560,15 +574,9 @@ static void test_night_with_the_papers_bias(void **state)
 static void test_night_svd_tracks_the_gyro_bias(void **state)
 {
     const char *seeds[2] = {"6", "51"};
-    char err[256];
     (void)state;
     for (size_t k = 0U; k < 2U; k++) {
-        sim_summary_t sum;
-        load_realistic("monte_carlo", "svd_ekf");
-        assert_int_equal(sim_scenario_set(&sc, "start_utc", "2024-06-20T23:00:00", err, sizeof(err)), 0);
-        assert_int_equal(sim_scenario_set(&sc, "seed", seeds[k], err, sizeof(err)), 0);
-        assert_int_equal(sim_scenario_set(&sc, "monte_carlo_runs", "1", err, sizeof(err)), 0);
-        assert_int_equal(sim_run(&sc, NULL, &sum, err, sizeof(err)), 0);
+        sim_summary_t sum = night_monte_carlo_run("svd_ekf", seeds[k]);
         print_message("night Monte Carlo, seed %s, SVD-aided EKF: pointing <= %.3f deg from 60 s, estimate RMS %.3f deg\n",
                       seeds[k], sum.max_point_err_deg, sum.rms_att_err_est_deg);
         assert_true(sum.max_point_err_deg <= 0.35);
@@ -580,21 +588,16 @@ static void test_night_svd_tracks_the_gyro_bias(void **state)
  * The night Monte Carlo's runs in which the MEKF's heading ran away (seeds 94, 231 and 796 of
  * 1,000: 4.8, 6.1 and 4.4 deg from 60 s before): its own magnetometer-bias states and the
  * heading learnt together settled on a wrong pair while the bias KF's attitude-independent
- * estimate was right; now it takes that estimate over while it is the more certain, and a
- * filter whose every magnetometer sample is refused (seed 94) restarts its attitude.
+ * estimate was right; now it takes that estimate over while it is the more certain. Seed 94's
+ * filter, whose every magnetometer sample was refused, restarted its attitude; since the night's
+ * start holds the bias's uncertainty it no longer loses them (test_adcs takes the restart).
  */
 static void test_night_mekf_heading_holds(void **state)
 {
     const char *seeds[3] = {"94", "231", "796"};
-    char err[256];
     (void)state;
     for (size_t k = 0U; k < 3U; k++) {
-        sim_summary_t sum;
-        load_realistic("monte_carlo", "mekf");
-        assert_int_equal(sim_scenario_set(&sc, "start_utc", "2024-06-20T23:00:00", err, sizeof(err)), 0);
-        assert_int_equal(sim_scenario_set(&sc, "seed", seeds[k], err, sizeof(err)), 0);
-        assert_int_equal(sim_scenario_set(&sc, "monte_carlo_runs", "1", err, sizeof(err)), 0);
-        assert_int_equal(sim_run(&sc, NULL, &sum, err, sizeof(err)), 0);
+        sim_summary_t sum = night_monte_carlo_run("mekf", seeds[k]);
         print_message("night Monte Carlo, seed %s, MEKF: pointing <= %.3f deg from 60 s, estimate RMS %.3f deg\n",
                       seeds[k], sum.max_point_err_deg, sum.rms_att_err_est_deg);
         assert_true(sum.max_point_err_deg <= 0.5);

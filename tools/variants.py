@@ -37,7 +37,7 @@ import tempfile
 
 DIP_POLE_DEG = 85.0
 ESTIMATORS = ("svd_ekf", "mekf")
-SCENARIO = ["maneuver"]  # or monte_carlo (--scenario): one run of it, with its draws
+SCENARIOS = ("maneuver", "monte_carlo")  # monte_carlo: one run of it, with its draws
 
 
 def draw(rng):
@@ -74,10 +74,10 @@ def sun_elevation(build, variant):
     return float(out.splitlines()[-1].split(",")[5])
 
 
-def run(build, out_dir, variant, estimator):
+def run(build, out_dir, scenario, variant, estimator):
     """(max_point_err_deg, rms_att_err_est_deg, touched_down, final_mode, arguments) of one run."""
     lat, lon, utc, _, (roll, pitch, yaw), seed = variant
-    args = ["--scenario", SCENARIO[0]] + (["--runs", "1"] if SCENARIO[0] == "monte_carlo" else []) + ["--set", f"site_lat_deg={lat:.2f}", "--set", f"site_lon_deg={lon:.2f}",
+    args = ["--scenario", scenario] + (["--runs", "1"] if scenario == "monte_carlo" else []) + ["--set", f"site_lat_deg={lat:.2f}", "--set", f"site_lon_deg={lon:.2f}",
             "--set", f"start_utc={utc}", "--set", f"event=0 target {roll:.1f} {pitch:.1f} {yaw:.1f}",
             "--seed", str(seed), "--set", f"estimator={estimator}"]
     res = subprocess.run([f"{build}/bin/adcs-sim"] + args + ["--no-csv", "--out", out_dir], capture_output=True,
@@ -94,10 +94,11 @@ def main():
     if len(sys.argv) > 1 and sys.argv[1] in ("-h", "--help"):
         print(__doc__.strip())
         return 0
+    scenario = "maneuver"
     if len(sys.argv) > 2 and sys.argv[1] == "--scenario":
-        SCENARIO[0] = sys.argv[2]
+        scenario = sys.argv[2]
         del sys.argv[1:3]
-    if not 2 <= len(sys.argv) <= 4 or SCENARIO[0] not in ("maneuver", "monte_carlo"):
+    if not 2 <= len(sys.argv) <= 4 or scenario not in SCENARIOS:
         print("usage: tools/variants.py [--scenario maneuver|monte_carlo] BUILD_DIR [N [SEED]] (--help says more)", file=sys.stderr)
         return 2
     build = sys.argv[1]
@@ -110,14 +111,16 @@ def main():
     touchdowns = 0
     with tempfile.TemporaryDirectory() as out_dir:
         for i, v in enumerate(variants):
+            elevation = None  # asked of adcs-env once per variant, when a run of it fails
             for e in ESTIMATORS:
-                point, rms, touched, mode, args = run(build, out_dir, v, e)
+                point, rms, touched, mode, args = run(build, out_dir, scenario, v, e)
                 touchdowns += int(touched)
                 if point <= 1.0 and rms <= 1.0 and not touched:
                     summary[e]["pass"] += 1
                     continue
                 where = "pole" if at_pole[i] else "else"
-                elevation = sun_elevation(build, v)
+                if elevation is None:
+                    elevation = sun_elevation(build, v)
                 summary[e]["sun"] += int(elevation > 30.0)
                 summary[e][where] += 1
                 if where == "else":
