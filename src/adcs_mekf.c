@@ -448,6 +448,66 @@ static adcs_status_t check_update(const adcs_mekf_t *self, adcs_vec3_t meas, adc
     return st;
 }
 
+/**
+ * The magnetometer's model to second order in the attitude error (adcs_mekf.h): with a_r = A B_N and
+ * P_t the attitude block of P, the predicted measurement's mean a_r + (1/2) (P_t - tr(P_t) I) a_r, its
+ * shift returned in *shift_nT, and the covariance of the second-order term (1/2) [dtheta x]^2 a_r added
+ * to r (3 x 3, row-major). That term's component i is (1/2) dtheta^T M_i dtheta, M_i = sym(e_i a_r^T)
+ * - a_i I, so that Cov_ij = (1/2) tr(M_i P_t M_j P_t), with
+ * (M_i P_t)_xy = (1/2) (delta_xi w_y + a_x P_t,iy) - a_i P_t,xy and w = P_t a_r.
+ */
+/** M_i P_t into mp (3 x 3) for the component i (mag_second_order): (1/2) (delta_xi w_y + a_x P_t,iy) - a_i P_t,xy. */
+static void m_times_p(const adcs_mat3_t *pt, adcs_vec3_t a_r, const double *w, size_t i, adcs_mat3_t *mp)
+{
+    for (size_t x = 0U; x < 3U; x++) {
+        for (size_t y = 0U; y < 3U; y++) {
+            double d = (x == i) ? w[y] : 0.0;
+            mp->m[x][y] = (0.5 * (d + (a_r.v[x] * pt->m[i][y]))) - (a_r.v[i] * pt->m[x][y]);
+        }
+    }
+}
+
+/** tr(A B) of two 3 x 3. */
+static double trace_of_product(const adcs_mat3_t *a, const adcs_mat3_t *b)
+{
+    double t = 0.0;
+
+    for (size_t x = 0U; x < 3U; x++) {
+        for (size_t y = 0U; y < 3U; y++) {
+            t += a->m[x][y] * b->m[y][x];
+        }
+    }
+    return t;
+}
+
+static void mag_second_order(const adcs_mekf_t *self, adcs_vec3_t a_r, adcs_vec3_t *shift_nT, double *r)
+{
+    adcs_mat3_t pt;
+    double w[3];
+    adcs_mat3_t mp[3]; /* M_i P_t for each component i */
+    double tr;
+
+    for (size_t i = 0U; i < 3U; i++) {
+        for (size_t j = 0U; j < 3U; j++) {
+            pt.m[i][j] = self->P_upper[(i <= j) ? upper_index(i, j) : upper_index(j, i)];
+        }
+    }
+    tr = (pt.m[0][0] + pt.m[1][1]) + pt.m[2][2];
+    for (size_t i = 0U; i < 3U; i++) {
+        w[i] = ((pt.m[i][0] * a_r.v[0]) + (pt.m[i][1] * a_r.v[1])) + (pt.m[i][2] * a_r.v[2]);
+        shift_nT->v[i] = 0.5 * (w[i] - (tr * a_r.v[i]));
+    }
+    for (size_t i = 0U; i < 3U; i++) {
+        m_times_p(&pt, a_r, w, i, &mp[i]);
+    }
+    for (size_t i = 0U; i < 3U; i++) {
+        for (size_t j = 0U; j < 3U; j++) {
+            /* symmetric to the bit: the upper triangle's products, mirrored */
+            r[(i * 3U) + j] += 0.5 * ((i <= j) ? trace_of_product(&mp[i], &mp[j]) : trace_of_product(&mp[j], &mp[i]));
+        }
+    }
+}
+
 adcs_status_t adcs_mekf_update_mag(adcs_mekf_t *self, adcs_vec3_t mag_B_nT, adcs_vec3_t mag_N_nT,
                                    bool *accepted)
 {
@@ -456,9 +516,12 @@ adcs_status_t adcs_mekf_update_mag(adcs_mekf_t *self, adcs_vec3_t mag_B_nT, adcs
 
     if (st == ADCS_OK) {
         adcs_vec3_t a_r = adcs_mat3_mul_vec(adcs_quat_to_dcm(self->q_BN), mag_N_nT);
-        adcs_vec3_t nu = adcs_vec3_sub(mag_B_nT, adcs_vec3_add(a_r, self->bias_mag_nT));
+        adcs_vec3_t shift;
+        adcs_vec3_t nu;
         double h[3U * NX];
         adcs_mat3_t r = adcs_mat3_scale(adcs_mat3_identity(), self->config.sigma_mag_nT * self->config.sigma_mag_nT);
+        mag_second_order(self, a_r, &shift, &r.m[0][0]);
+        nu = adcs_vec3_sub(mag_B_nT, adcs_vec3_add(adcs_vec3_add(a_r, shift), self->bias_mag_nT));
         vector_jacobian(a_r, true, h);
         st = gated_update(self, nu.v, h, &r.m[0][0], &ok);
         if ((st == ADCS_OK) && !ok) {

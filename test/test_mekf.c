@@ -150,6 +150,66 @@ static void test_gate_rejects_an_outlier(void **state)
     assert_int_equal(f.rejected_mag, 1U);
 }
 
+/*
+ * The magnetometer's model to second order in the attitude error. With the attitude known to
+ * s = 0.2 rad per axis and the bias to 10 nT, the field a rotated by a random error has the mean
+ * E[exp(-[dtheta x])] a, about (1 - s^2) a (2,000 nT shorter than a here), and a spread along a of
+ * |a| s^2 (1,900 nT), which no first-order term carries (H's attitude columns are [a x], square to a).
+ * Both are measured here by sampling the rotation itself (20,000 draws, seeded), not taken from the
+ * filter's formula: a sample at that mean is taken in (a first-order filter would see a 2,000-nT
+ * innovation against 100 nT of noise and refuse it), so are samples 3 spreads beyond it along a and
+ * 3.5 short of it (without the mean's shift that one would be 4.6 spreads off, past the gate's 4.03),
+ * and one 12 spreads beyond is refused.
+ */
+static void test_mag_second_order_in_the_attitude(void **state)
+{
+    const double s = 0.2;
+    const size_t draws = 20000U;
+    const double spreads[4] = {0.0, 3.0, -3.5, 12.0};
+    const bool taken[4] = {true, true, true, false};
+    adcs_quat_t q = adcs_euler321_to_quat((adcs_euler321_t){0.1, -0.2, 0.7});
+    adcs_vec3_t a = adcs_mat3_mul_vec(adcs_quat_to_dcm(q), mag_n());
+    adcs_vec3_t a_unit;
+    adcs_vec3_t mean = adcs_vec3(0.0, 0.0, 0.0);
+    double var_along = 0.0;
+    sim_rng_t rng;
+    adcs_mekf_config_t c = adcs_mekf_config_default;
+    (void)state;
+    c.sigma_mag_bias0_nT = 10.0;
+    assert_status(adcs_vec3_normalise(a, &a_unit), ADCS_OK);
+    sim_rng_seed(&rng, 7U);
+    for (size_t k = 0U; k < draws; k++) {
+        adcs_vec3_t d = adcs_vec3(s * sim_rng_normal(&rng), s * sim_rng_normal(&rng), s * sim_rng_normal(&rng));
+        /* the true field in the body frame when the estimate is off by d: exp(-[d x]) a */
+        adcs_vec3_t rotated = adcs_mat3_mul_vec(adcs_quat_to_dcm(adcs_quat_from_rotvec(d)), a);
+        double along = adcs_vec3_dot(rotated, a_unit) - adcs_vec3_norm(a);
+        mean = adcs_vec3_add(mean, adcs_vec3_scale(rotated, 1.0 / (double)draws));
+        var_along += (along * along) / (double)draws;
+    }
+    /* the sampled shift along a, and the spread about it */
+    {
+        double shift = adcs_vec3_dot(mean, a_unit) - adcs_vec3_norm(a);
+        double spread = sqrt(var_along - (shift * shift));
+        assert_true(fabs(shift + (s * s * adcs_vec3_norm(a))) < 150.0);
+        assert_true(fabs(spread - (s * s * adcs_vec3_norm(a))) < 150.0);
+        for (size_t i = 0U; i < 4U; i++) {
+            adcs_mekf_t f;
+            bool accepted = !taken[i];
+            adcs_vec3_t z = adcs_vec3_add(mean, adcs_vec3_scale(a_unit, spreads[i] * spread));
+            assert_status(adcs_mekf_init(&f, &c), ADCS_OK);
+            assert_status(adcs_mekf_start(&f, q, adcs_mat3_scale(adcs_mat3_identity(), s * s)), ADCS_OK);
+            assert_status(adcs_mekf_update_mag(&f, z, mag_n(), &accepted), ADCS_OK);
+            assert_int_equal(accepted, taken[i]);
+            if (i == 0U) {
+                /* at the mean: neither the bias nor the attitude is pulled (the first order would take the
+                 * 2,000 nT into them, had the gate let it in) */
+                assert_true(adcs_vec3_norm(f.bias_mag_nT) < 5.0);
+                assert_true(adcs_quat_angle_between(f.q_BN, q) < 0.01);
+            }
+        }
+    }
+}
+
 /* ---- a truth with the filter's own noise model --------------------------------- */
 
 typedef struct {
@@ -814,6 +874,7 @@ int main(void)
         cmocka_unit_test(test_covariance_whole_and_symmetric),
         cmocka_unit_test(test_gate_rejects_an_outlier),
         cmocka_unit_test(test_gate_at_its_chi2),
+        cmocka_unit_test(test_mag_second_order_in_the_attitude),
         cmocka_unit_test(test_nees_static_and_slewing),
         cmocka_unit_test(test_biases_converge_while_slewing),
         cmocka_unit_test(test_gravity_corrects_roll_and_pitch),

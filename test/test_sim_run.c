@@ -569,7 +569,7 @@ static sim_summary_t night_monte_carlo_run(const char *estimator, const char *se
  * The night Monte Carlo's runs in which the SVD-aided EKF took the gyro raw (seeds 6 and 51 of the lab's
  * night: 0.558 and 0.504 deg from 60 s before): the gyro-bias tracker beside it waited for the Sun to
  * start; now it runs on the magnetometer and gravity at night and follows the gyro's bias there too
- * (0.217 and 0.245 deg).
+ * (0.224 and 0.250 deg).
  */
 static void test_night_svd_tracks_the_gyro_bias(void **state)
 {
@@ -582,6 +582,40 @@ static void test_night_svd_tracks_the_gyro_bias(void **state)
         assert_true(sum.max_point_err_deg <= 0.35);
         assert_int_equal(sum.touched_down, 0);
     }
+}
+
+/* one run of the Monte Carlo at a site, a time and a target of tools/variants.py's, with the estimator */
+static sim_summary_t variant_run(const char *estimator, const char *const where[5])
+{
+    static const char *const keys[5] = {"site_lat_deg", "site_lon_deg", "start_utc", "event", "seed"};
+    sim_summary_t sum;
+    char err[256];
+
+    load_realistic("monte_carlo", estimator);
+    for (size_t i = 0U; i < 5U; i++) {
+        assert_int_equal(sim_scenario_set(&sc, keys[i], where[i], err, sizeof(err)), 0);
+    }
+    assert_int_equal(sim_scenario_set(&sc, "monte_carlo_runs", "1", err, sizeof(err)), 0);
+    assert_int_equal(sim_run(&sc, NULL, &sum, err, sizeof(err)), 0);
+    return sum;
+}
+
+/*
+ * Variant 20 of the Monte Carlo variants (tools/variants.py --scenario monte_carlo, seed 1), a Lapland
+ * winter night, with the MEKF (doc/validation.md, "Why the MEKF missed that bound"): its magnetometer
+ * model to second order in the attitude error took it from 1.48 deg from 60 s (the bias 163 nT off in x)
+ * to 0.95 deg (79 nT).
+ */
+static void test_night_variant_mekf(void **state)
+{
+    static const char *const lapland[5] = {"67.58", "25.30", "2022-12-20T16:02:00", "0 target -7.3 -9.2 -70.6", "7094"};
+    sim_summary_t sum = variant_run("mekf", lapland);
+    (void)state;
+    print_message("variant 20, MEKF: pointing <= %.3f deg from 60 s, bias error %.0f %.0f %.0f nT\n",
+                  sum.max_point_err_deg, sum.mag_bias_err_nT[0], sum.mag_bias_err_nT[1], sum.mag_bias_err_nT[2]);
+    assert_true(sum.max_point_err_deg <= 1.0);
+    assert_true(fabs(sum.mag_bias_err_nT[0]) < 120.0);
+    assert_int_equal(sum.touched_down, 0);
 }
 
 /*
@@ -684,6 +718,7 @@ int main(void)
         cmocka_unit_test(test_night_with_the_papers_bias),
         cmocka_unit_test(test_night_mekf_heading_holds),
         cmocka_unit_test(test_night_svd_tracks_the_gyro_bias),
+        cmocka_unit_test(test_night_variant_mekf),
         cmocka_unit_test(test_deterministic_and_seeded),
         cmocka_unit_test(test_csv_log),
     };

@@ -20,7 +20,13 @@
  *
  * Measurements, each a 3-vector processed on its own (so a single vector
  * still corrects the two axes it sees):
- * - magnetometer m_B = A B_N + b + v [nT]: H = [[(A B_N) x], 0, I], R = sm^2 I;
+ * - magnetometer m_B = A B_N + b + v [nT]: H = [[(A B_N) x], 0, I], R = sm^2 I, with the model
+ *   taken to second order in the attitude error (the Gaussian second-order filter, Gelb, "Applied
+ *   Optimal Estimation", 1974, section 6.1): with a = A B_N and P_t the attitude block of P, the
+ *   predicted measurement is a + (1/2) (P_t - tr(P_t) I) a + b, and R adds the covariance of the
+ *   second-order term (1/2) [dtheta x]^2 a, (1/2) tr(M_i P_t M_j P_t) with M_i = sym(e_i a^T) - a_i I.
+ *   Both vanish as the attitude becomes known; at night, with the heading unknown to tens of degrees,
+ *   the first-order model took the circle on which the heading and the bias lie for its tangent;
  * - Sun unit vector s_B = A s_N + v: H = [[(A s_N) x], 0, 0], R = ss^2 I
  *   (Shuster's model; the component along s is second order);
  * - gravity's direction (the accelerometer's specific force, up), the same way;
