@@ -12,6 +12,10 @@
 /** The IGRF field at the site is recomputed when the date moved by a day. */
 #define IGRF_REFRESH_YEARS (1.0 / 365.25)
 
+/** [rad] The MEKF's heading sigma at a night start at most: a Gaussian heading wider than a radian is no
+ *  heading at all (near a dip pole the bias over the field's horizontal component is far beyond it). */
+#define ADCS_NIGHT_HEADING_SIGMA_MAX_RAD 1.0
+
 /**
  * Re-initialise the estimators (SAFE entry, estimator switch, a new time base). Beside an
  * Euler-angle EKF the gyro-bias tracker keeps its bias while its state is finite: a fault of
@@ -191,10 +195,14 @@ static bool mekf_magnetometer(adcs_t *s, const adcs_input_t *in, const bool *val
 /**
  * The MEKF's start: the Wahba solution's attitude with its covariance, which by day (the Sun's
  * pair) is the attitude's. At night the solution's heading comes from the magnetometer, whose bias
- * is not yet known: its error is the bias's (up to sigma_mag_bias0_nT over the field's strength,
- * 0.1 rad for 5,000 nT of 50,000), not the directions' noise, and a start that took the noise's
- * sigma for it held a wrong heading as certain and learnt a bias to match it (doc/validation.md,
- * night). That sigma is added on every axis (gravity's first update takes the tilt's back).
+ * is not yet known: its error is the bias's, not the directions' noise, and a start that took the
+ * noise's sigma for it held a wrong heading as certain and learnt a bias to match it (doc/validation.md,
+ * night). The bias's sigma over the field's strength (sigma_mag_bias0_nT / |B|, 0.1 rad for 5,000 nT of
+ * 50,000) is added on every axis, the tilt's share of the solution's error (gravity's first update
+ * takes it back); about the vertical, where the heading turns, the bias moves the solution by the bias
+ * over the field's horizontal component, and that axis's sigma is sigma_mag_bias0_nT / |B_h|, at most
+ * ADCS_NIGHT_HEADING_SIGMA_MAX_RAD (a field near the vertical gives no heading at all) unless the other
+ * axes' is more.
  */
 static void mekf_start(adcs_t *s, const adcs_wahba_result_t *svd, bool sun_usable)
 {
@@ -202,9 +210,22 @@ static void mekf_start(adcs_t *s, const adcs_wahba_result_t *svd, bool sun_usabl
 
     p0 = svd->P_B_rad2;
     if (!sun_usable) {
-        double k = s->config.mekf.sigma_mag_bias0_nT / adcs_vec3_norm(s->mag_N_nT);
+        const double sb = s->config.mekf.sigma_mag_bias0_nT;
+        const double k = sb / adcs_vec3_norm(s->mag_N_nT);
+        const double horizontal = sqrt((s->mag_N_nT.v[0] * s->mag_N_nT.v[0]) + (s->mag_N_nT.v[1] * s->mag_N_nT.v[1]));
+        /* the vertical in the body frame: NED's down (0, 0, 1) through the solution's attitude */
+        const adcs_vec3_t down_B = adcs_mat3_mul_vec(svd->A_BN, adcs_vec3(0.0, 0.0, 1.0));
+        const double cap = fmax(ADCS_NIGHT_HEADING_SIGMA_MAX_RAD, k); /* never below the other axes' */
+        double k_heading = cap;
+        if ((sb / cap) < horizontal) {
+            k_heading = sb / horizontal;
+        }
         for (size_t i = 0U; i < 3U; i++) {
             p0.m[i][i] += k * k;
+            for (size_t j = 0U; j < 3U; j++) {
+                /* the heading's sigma on the vertical, in place of k there (k_heading >= k: |B_h| <= |B|) */
+                p0.m[i][j] += ((k_heading * k_heading) - (k * k)) * down_B.v[i] * down_B.v[j];
+            }
         }
     }
     (void)adcs_mekf_start(&s->mekf, svd->q_BN, p0);
@@ -224,15 +245,18 @@ static bool mekf_step(adcs_t *s, const adcs_input_t *in, const bool *valid, cons
         }
     } else {
         mekf_predict(s, valid, dt);
-        measured = mekf_magnetometer(s, in, valid, svd, sun_usable);
-        if (sun_usable) {
-            (void)adcs_mekf_update_sun(&s->mekf, in->sun_B, sun_N, &ok);
+        if (up_B != NULL) {
+            /* gravity first: roll and pitch, which the magnetometer's bias does not enter, known before
+             * the magnetometer's model is linearised (after it, a tilt that its first update had moved
+             * was taken back by gravity and the heading took a certainty it did not have: doc/validation.md,
+             * night), and at night (the magnetometer alone leaves the rotation about the field free) the
+             * second vector */
+            (void)adcs_mekf_update_gravity(&s->mekf, *up_B, dir_sigma(s, 0U), &ok);
             measured = true;
         }
-        if (up_B != NULL) {
-            /* gravity: roll and pitch that the magnetometer's bias does not enter, and at night (the
-             * magnetometer alone leaves the rotation about the field free) the second vector */
-            (void)adcs_mekf_update_gravity(&s->mekf, *up_B, dir_sigma(s, 0U), &ok);
+        measured = mekf_magnetometer(s, in, valid, svd, sun_usable) || measured;
+        if (sun_usable) {
+            (void)adcs_mekf_update_sun(&s->mekf, in->sun_B, sun_N, &ok);
             measured = true;
         }
     }
@@ -260,9 +284,8 @@ static void mekf_estimate(adcs_t *s, const adcs_input_t *in, const bool *valid)
  * attitude, and no turn-on gyro calibration awaited) it runs instead as the MEKF does, on the
  * magnetometer and gravity (adcs_estimate_step), so that the gyro's bias is followed through the
  * night too: it waited for the Sun before, and the Euler-angle EKFs took the gyro raw. Its
- * magnetometer bias is its own: the Wahba solution's magnetometer stays the bias KF's (taking the
- * tracker's when the more certain was measured, and lost runs of the Monte Carlo at night).
- * Without the gyro through the interval it is not propagated (the held rate would be learnt as a
+ * magnetometer bias, weighted with the bias KF's, corrects the Wahba solution's magnetometer at night
+ * (mag_bias_step). Without the gyro through the interval it is not propagated (the held rate would be learnt as a
  * bias): its attitude restarts from the next calibration attitude and the bias is kept.
  */
 static void track_gyro_bias(adcs_t *s, const bool *valid, const adcs_wahba_result_t *cal, double dt)
@@ -302,7 +325,10 @@ adcs_vec3_t adcs_estimate_gyro_bias(const adcs_t *s)
  * gyro calibration is awaited, against the filter's estimate (the paper's scheme); else (night, or
  * the gyro's turn-on bias unknown) with no attitude at all: the
  * field's up component along gravity's up (up_B, when the accelerometer has it) and the
- * field's magnitude.
+ * field's magnitude. Without the Sun, beside the Euler-angle EKFs, *mag is corrected instead by the
+ * bias KF's estimate and the gyro-bias tracker's weighted by their covariances (as if independent,
+ * b_K + P_K (P_K + P_T)^-1 (b_T - b_K)): at night the tracker runs as the MEKF, whose samples the gyro
+ * ties together, which the bias KF's attitude-free updates do not (doc/validation.md, night).
  */
 static void mag_bias_step(adcs_t *s, const adcs_input_t *in, bool sun_usable, const adcs_wahba_result_t *cal,
                           const adcs_vec3_t *up_B, double dt, adcs_vec3_t *mag)
@@ -326,6 +352,17 @@ static void mag_bias_step(adcs_t *s, const adcs_input_t *in, bool sun_usable, co
         (void)adcs_biaskf_update_magnitude(&s->biaskf, in->mag_B_nT, adcs_vec3_norm(s->mag_N_nT), dt_mag);
     }
     (void)adcs_biaskf_correct(&s->biaskf, in->mag_B_nT, mag);
+    if (!sun_usable && (s->estimator != ADCS_EST_MEKF) && s->mekf.started) {
+        adcs_mat3_t p_t;
+        adcs_mat3_t inv;
+        (void)adcs_mekf_covariance_block(&s->mekf, 6U, &p_t);
+        if (adcs_mat3_inverse(adcs_mat3_add(s->biaskf.P_nT2, p_t), &inv) == ADCS_OK) {
+            /* b_K + P_K (P_K + P_T)^-1 (b_T - b_K) */
+            adcs_vec3_t d = adcs_vec3_sub(s->mekf.bias_mag_nT, s->biaskf.bias_B_nT);
+            adcs_vec3_t b = adcs_vec3_add(s->biaskf.bias_B_nT, adcs_mat3_mul_vec(adcs_mat3_mul(s->biaskf.P_nT2, inv), d));
+            *mag = adcs_vec3_sub(in->mag_B_nT, b);
+        }
+    }
 }
 
 /**

@@ -448,14 +448,6 @@ static adcs_status_t check_update(const adcs_mekf_t *self, adcs_vec3_t meas, adc
     return st;
 }
 
-/**
- * The magnetometer's model to second order in the attitude error (adcs_mekf.h): with a_r = A B_N and
- * P_t the attitude block of P, the predicted measurement's mean a_r + (1/2) (P_t - tr(P_t) I) a_r, its
- * shift returned in *shift_nT, and the covariance of the second-order term (1/2) [dtheta x]^2 a_r added
- * to r (3 x 3, row-major). That term's component i is (1/2) dtheta^T M_i dtheta, M_i = sym(e_i a_r^T)
- * - a_i I, so that Cov_ij = (1/2) tr(M_i P_t M_j P_t), with
- * (M_i P_t)_xy = (1/2) (delta_xi w_y + a_x P_t,iy) - a_i P_t,xy and w = P_t a_r.
- */
 /** M_i P_t into mp (3 x 3) for the component i (mag_second_order): (1/2) (delta_xi w_y + a_x P_t,iy) - a_i P_t,xy. */
 static void m_times_p(const adcs_mat3_t *pt, adcs_vec3_t a_r, const double *w, size_t i, adcs_mat3_t *mp)
 {
@@ -480,6 +472,14 @@ static double trace_of_product(const adcs_mat3_t *a, const adcs_mat3_t *b)
     return t;
 }
 
+/**
+ * The magnetometer's model to second order in the attitude error (adcs_mekf.h): with a_r = A B_N and
+ * P_t the attitude block of P, the predicted measurement's mean a_r + (1/2) (P_t - tr(P_t) I) a_r, its
+ * shift returned in *shift_nT, and the covariance of the second-order term (1/2) [dtheta x]^2 a_r added
+ * to r (3 x 3, row-major). That term's component i is (1/2) dtheta^T M_i dtheta, M_i = sym(e_i a_r^T)
+ * - a_i I, so that Cov_ij = (1/2) tr(M_i P_t M_j P_t), with
+ * (M_i P_t)_xy = (1/2) (delta_xi w_y + a_x P_t,iy) - a_i P_t,xy and w = P_t a_r.
+ */
 static void mag_second_order(const adcs_mekf_t *self, adcs_vec3_t a_r, adcs_vec3_t *shift_nT, double *r)
 {
     adcs_mat3_t pt;

@@ -29,24 +29,32 @@ typedef struct {
     adcs_vec3_t gyro_bias_radps;
     bool sun_hidden; /* the Sun sensor sees no Sun (night) */
     double t_s;
+    adcs_geodetic_t site; /* the lab's (adcs_config_defaults'), or another's with world_move_to */
 } world_t;
+
+/** The world's field at its site and time. */
+static void world_field(world_t *w)
+{
+    double year = 0.0;
+
+    assert_status(adcs_time_decimal_year(ADCS_JD_J2000 + (w->t_s / 86400.0), &year), ADCS_OK);
+    assert_status(adcs_igrf_set_time(&w->igrf, year), ADCS_OK);
+    assert_status(adcs_igrf_geodetic(&w->igrf, w->site, &w->mag_N_nT), ADCS_OK);
+}
 
 static void world_init(world_t *w, adcs_vec3_t r_cm, unsigned int seed)
 {
-    adcs_geodetic_t site = {41.1055 * DEG, 29.0235 * DEG, 100.0};
-    double year = 0.0;
     sim_plant_params_t pp;
 
     sim_plant_params_ideal(&pp, r_cm);
     assert_int_equal(sim_plant_init(&w->plant, &pp, adcs_quat_identity(), adcs_vec3(0.0, 0.0, 0.0), 500.0 * ADCS_RADPS_PER_RPM), 0);
     sim_rng_seed(&w->rng, seed);
-    assert_status(adcs_time_decimal_year(ADCS_JD_J2000 + (T0_S / 86400.0), &year), ADCS_OK);
-    assert_status(adcs_igrf_set_time(&w->igrf, year), ADCS_OK);
-    assert_status(adcs_igrf_geodetic(&w->igrf, site, &w->mag_N_nT), ADCS_OK);
+    w->site = (adcs_geodetic_t){41.1055 * DEG, 29.0235 * DEG, 100.0};
+    w->t_s = T0_S;
+    world_field(w);
     w->mag_bias_nT = adcs_vec3(0.0, 0.0, 0.0);
     w->gyro_bias_radps = adcs_vec3(0.0, 0.0, 0.0);
     w->sun_hidden = false;
-    w->t_s = T0_S;
 }
 
 static adcs_vec3_t noise3(sim_rng_t *rng, double sigma)
@@ -63,7 +71,7 @@ static adcs_vec3_t noise3(sim_rng_t *rng, double sigma)
 /** This step's samples from the world. */
 static void sense(world_t *w, adcs_input_t *in)
 {
-    adcs_geodetic_t site = {41.1055 * DEG, 29.0235 * DEG, 100.0};
+    adcs_geodetic_t site = w->site;
     adcs_mat3_t a = adcs_quat_to_dcm(w->plant.q_BN);
     adcs_sun_site_t sun;
     size_t i;
@@ -1733,6 +1741,91 @@ static void test_night_start_and_tracker(void **state)
     assert_true(worst < 1.0 * DEG);
 }
 
+/** The MEKF's heading variance [rad^2]: its attitude covariance about the vertical (NED down in the body frame). */
+static double mekf_heading_variance(const adcs_t *a)
+{
+    adcs_mat3_t p;
+    adcs_vec3_t down_B = adcs_mat3_mul_vec(adcs_quat_to_dcm(a->mekf.q_BN), adcs_vec3(0.0, 0.0, 1.0));
+
+    assert_status(adcs_mekf_covariance_block(&a->mekf, 0U, &p), ADCS_OK);
+    return adcs_vec3_dot(down_B, adcs_mat3_mul_vec(p, down_B));
+}
+
+/*
+ * At night, at rest, with the paper's magnetometer bias, at the lab and at Cape Town (a field of
+ * 25,600 nT, 10,000 nT of it horizontal): the heading cannot be known (the magnetometer and gravity fix
+ * the heading and the bias's horizontal part together, and only a turn tells them apart), so the
+ * MEKF's heading sigma must stay the bias's over the field's horizontal component. Its start holds that
+ * sigma about the vertical (sigma_mag_bias0_nT / |B_h|: 11.4 deg at the lab, where over the whole field
+ * it was 6.0 deg), and 30 estimator steps at rest keep at least half of it, the error within 3 of it.
+ * With the magnetometer's update before gravity's, at Cape Town the heading's sigma fell to a fraction
+ * within two steps while the estimate stayed off by what the bias makes it: the tilt that the
+ * magnetometer's first update had moved (a start's tilt sigma of 0.2 rad there), taken back by gravity,
+ * took the heading along.
+ */
+static void test_night_heading_sigma_at_rest(void **state)
+{
+    static adcs_t a;
+    const adcs_geodetic_t cape_town = {-33.92 * DEG, 18.42 * DEG, 0.0};
+    (void)state;
+    for (int site = 0; site < 2; site++) {
+        adcs_config_t cfg;
+        world_t w;
+        double horizontal;
+        double start;
+        double err;
+        int k;
+        world_init(&w, adcs_vec3(0.0, 0.0, 0.0), 76U);
+        w.sun_hidden = true;
+        w.mag_bias_nT = adcs_vec3(2000.0, 3000.0, 1000.0);
+        adcs_config_defaults(&cfg);
+        cfg.estimator = ADCS_EST_MEKF;
+        if (site == 1) {
+            w.site = cape_town;
+            world_field(&w);
+            cfg.site = cape_town;
+        }
+        assert_status(adcs_init(&a, &cfg, NULL), ADCS_OK);
+        for (k = 0; (k < 30) && !a.mekf.started; k++) {
+            (void)loop_step(&w, &a, NULL);
+        }
+        assert_true(a.mekf.started);
+        horizontal = sqrt((w.mag_N_nT.v[0] * w.mag_N_nT.v[0]) + (w.mag_N_nT.v[1] * w.mag_N_nT.v[1]));
+        start = mekf_heading_variance(&a);
+        assert_true(start >= pow(cfg.mekf.sigma_mag_bias0_nT / horizontal, 2.0));
+        for (k = 0; k < 300; k++) { /* 30 estimator steps */
+            (void)loop_step(&w, &a, NULL);
+        }
+        err = adcs_quat_angle_between(w.plant.q_BN, a.mekf.q_BN);
+        print_message("night at rest, %s: heading sigma %.2f deg at the start, %.2f deg after 30 s; error %.2f deg\n",
+                      (site == 0) ? "the lab" : "Cape Town", sqrt(start) / DEG, sqrt(mekf_heading_variance(&a)) / DEG,
+                      err / DEG);
+        assert_true(mekf_heading_variance(&a) >= (0.25 * start));
+        assert_true(err <= (3.0 * sqrt(mekf_heading_variance(&a))));
+    }
+    {
+        /* a bias prior of 50,000 nT: over the lab's horizontal field 2 rad, capped at the other axes'
+         * sigma over the whole field (1.04 rad; the cap alone is 1 rad) */
+        adcs_config_t cfg;
+        world_t w;
+        double k;
+        int n;
+        world_init(&w, adcs_vec3(0.0, 0.0, 0.0), 77U);
+        w.sun_hidden = true;
+        adcs_config_defaults(&cfg);
+        cfg.estimator = ADCS_EST_MEKF;
+        cfg.mekf.sigma_mag_bias0_nT = 50000.0;
+        assert_status(adcs_init(&a, &cfg, NULL), ADCS_OK);
+        for (n = 0; (n < 30) && !a.mekf.started; n++) {
+            (void)loop_step(&w, &a, NULL);
+        }
+        assert_true(a.mekf.started);
+        k = cfg.mekf.sigma_mag_bias0_nT / adcs_vec3_norm(w.mag_N_nT);
+        assert_true(mekf_heading_variance(&a) >= (k * k));
+        assert_true(mekf_heading_variance(&a) < (1.05 * k * k));
+    }
+}
+
 /*
  * Corners of the executive in the closed loop, each a branch no other test takes: POINT with the
  * CoM feed-forward off still points; SAFE with safe_recover_s = 0 ends only by command; POINT
@@ -2747,6 +2840,7 @@ int main(void)
         cmocka_unit_test(test_balance_fails_beyond_the_travel),
         cmocka_unit_test(test_mekf_without_references_and_through_a_gyro_outage),
         cmocka_unit_test(test_night_start_and_tracker),
+        cmocka_unit_test(test_night_heading_sigma_at_rest),
         cmocka_unit_test(test_executive_corners),
         cmocka_unit_test(test_estimator_corners),
         cmocka_unit_test(test_gyro_calibration_refused_when_the_field_moves),

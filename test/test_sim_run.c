@@ -601,21 +601,31 @@ static sim_summary_t variant_run(const char *estimator, const char *const where[
 }
 
 /*
- * Variant 20 of the Monte Carlo variants (tools/variants.py --scenario monte_carlo, seed 1), a Lapland
- * winter night, with the MEKF (doc/validation.md, "Why the MEKF missed that bound"): its magnetometer
- * model to second order in the attitude error took it from 1.48 deg from 60 s (the bias 163 nT off in x)
- * to 0.95 deg (79 nT).
+ * Night variants of the Monte Carlo variants (tools/variants.py --scenario monte_carlo, seed 1;
+ * doc/validation.md, "Why the MEKF missed that bound"). Variant 20, a Lapland winter night: with the
+ * MEKF 1.48 deg from 60 s before its magnetometer model went to second order, its night start's heading
+ * sigma to the bias over the horizontal field and gravity's update before the magnetometer's (0.67 deg
+ * now); with the SVD-aided EKF 1.71 deg before its Wahba solution's magnetometer took the tracker's bias
+ * weighted with the bias KF's (0.46 deg). Variant 124, an Alaskan summer night (the Sun 5.5 deg up,
+ * outside the fine sensor's view), with the SVD-aided EKF: 1.83 deg before, 0.38 deg now.
  */
-static void test_night_variant_mekf(void **state)
+static void test_night_variants(void **state)
 {
     static const char *const lapland[5] = {"67.58", "25.30", "2022-12-20T16:02:00", "0 target -7.3 -9.2 -70.6", "7094"};
-    sim_summary_t sum = variant_run("mekf", lapland);
+    static const char *const alaska[5] = {"64.78", "151.09", "2022-07-24T17:56:00", "0 target -23.9 -28.2 -16.3",
+                                          "6919"};
+    const char *const *where[3] = {lapland, lapland, alaska};
+    const char *est[3] = {"mekf", "svd_ekf", "svd_ekf"};
+    const double bound_deg[3] = {1.0, 0.8, 0.8};
     (void)state;
-    print_message("variant 20, MEKF: pointing <= %.3f deg from 60 s, bias error %.0f %.0f %.0f nT\n",
-                  sum.max_point_err_deg, sum.mag_bias_err_nT[0], sum.mag_bias_err_nT[1], sum.mag_bias_err_nT[2]);
-    assert_true(sum.max_point_err_deg <= 1.0);
-    assert_true(fabs(sum.mag_bias_err_nT[0]) < 120.0);
-    assert_int_equal(sum.touched_down, 0);
+    for (size_t i = 0U; i < 3U; i++) {
+        sim_summary_t sum = variant_run(est[i], where[i]);
+        print_message("variant %s, %s: pointing <= %.3f deg from 60 s, estimate RMS %.3f deg\n",
+                      (i < 2U) ? "20" : "124", est[i], sum.max_point_err_deg, sum.rms_att_err_est_deg);
+        assert_true(sum.max_point_err_deg <= bound_deg[i]);
+        assert_true(sum.rms_att_err_est_deg <= 1.0);
+        assert_int_equal(sum.touched_down, 0);
+    }
 }
 
 /*
@@ -718,7 +728,7 @@ int main(void)
         cmocka_unit_test(test_night_with_the_papers_bias),
         cmocka_unit_test(test_night_mekf_heading_holds),
         cmocka_unit_test(test_night_svd_tracks_the_gyro_bias),
-        cmocka_unit_test(test_night_variant_mekf),
+        cmocka_unit_test(test_night_variants),
         cmocka_unit_test(test_deterministic_and_seeded),
         cmocka_unit_test(test_csv_log),
     };
