@@ -199,6 +199,29 @@ adcs_status_t adcs_biaskf_update_along(adcs_biaskf_t *self, adcs_vec3_t mag_meas
     return st;
 }
 
+adcs_status_t adcs_biaskf_weighted(const adcs_biaskf_t *self, adcs_vec3_t other_B_nT, const adcs_mat3_t *P_other_nT2,
+                                   adcs_vec3_t *bias_B_nT)
+{
+    adcs_status_t st = ADCS_OK;
+    adcs_mat3_t inv;
+
+    if ((self == NULL) || (P_other_nT2 == NULL) || (bias_B_nT == NULL)) {
+        st = ADCS_ERR_NULL;
+    } else if (!self->ready) {
+        st = ADCS_ERR_NOT_INIT;
+    } else if (!adcs_vec3_isfinite(other_B_nT) || !adcs_mat3_isfinite(*P_other_nT2)) {
+        st = ADCS_ERR_NANINF;
+    } else {
+        st = adcs_mat3_inverse(adcs_mat3_add(self->P_nT2, *P_other_nT2), &inv);
+    }
+    if (st == ADCS_OK) {
+        /* b^ + P ((P + P_o)^-1 (b_o - b^)) */
+        adcs_vec3_t w = adcs_mat3_mul_vec(inv, adcs_vec3_sub(other_B_nT, self->bias_B_nT));
+        *bias_B_nT = adcs_vec3_add(self->bias_B_nT, adcs_mat3_mul_vec(self->P_nT2, w));
+    }
+    return st;
+}
+
 adcs_status_t adcs_biaskf_correct(const adcs_biaskf_t *self, adcs_vec3_t mag_meas_B_nT,
                                   adcs_vec3_t *mag_corr_B_nT)
 {

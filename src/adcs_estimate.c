@@ -353,14 +353,11 @@ static void mag_bias_step(adcs_t *s, const adcs_input_t *in, bool sun_usable, co
     }
     (void)adcs_biaskf_correct(&s->biaskf, in->mag_B_nT, mag);
     if (!sun_usable && (s->estimator != ADCS_EST_MEKF) && s->mekf.started) {
-        adcs_mat3_t p_t;
-        adcs_mat3_t inv;
-        (void)adcs_mekf_covariance_block(&s->mekf, 6U, &p_t);
-        if (adcs_mat3_inverse(adcs_mat3_add(s->biaskf.P_nT2, p_t), &inv) == ADCS_OK) {
-            /* b_K + P_K (P_K + P_T)^-1 (b_T - b_K) */
-            adcs_vec3_t d = adcs_vec3_sub(s->mekf.bias_mag_nT, s->biaskf.bias_B_nT);
-            adcs_vec3_t b = adcs_vec3_add(s->biaskf.bias_B_nT, adcs_mat3_mul_vec(adcs_mat3_mul(s->biaskf.P_nT2, inv), d));
-            *mag = adcs_vec3_sub(in->mag_B_nT, b);
+        adcs_mat3_t p_tracker;
+        adcs_vec3_t bias;
+        (void)adcs_mekf_covariance_block(&s->mekf, 6U, &p_tracker);
+        if (adcs_biaskf_weighted(&s->biaskf, s->mekf.bias_mag_nT, &p_tracker, &bias) == ADCS_OK) {
+            *mag = adcs_vec3_sub(in->mag_B_nT, bias);
         }
     }
 }

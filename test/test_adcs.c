@@ -1827,6 +1827,46 @@ static void test_night_heading_sigma_at_rest(void **state)
 }
 
 /*
+ * The MEKF through a magnetometer outage of 5 estimator steps, by day and at night: gravity (and by day
+ * the Sun) still measure it at every step, so that no step counts as one without an attitude
+ * measurement (the count that ends in SAFE), and it keeps its estimate; at night with the accelerometer
+ * out as well, each of 3 estimator steps counts.
+ */
+static void test_mekf_through_a_magnetometer_outage(void **state)
+{
+    static adcs_t a;
+    (void)state;
+    for (int night = 0; night < 2; night++) {
+        adcs_config_t cfg;
+        world_t w;
+        adcs_output_t out;
+        int k;
+        world_init(&w, adcs_vec3(0.0, 0.0, 0.0), 78U);
+        w.sun_hidden = (night == 1);
+        adcs_config_defaults(&cfg);
+        cfg.estimator = ADCS_EST_MEKF;
+        assert_status(adcs_init(&a, &cfg, NULL), ADCS_OK);
+        for (k = 0; (k < 40) && !a.mekf.started; k++) {
+            (void)loop_step(&w, &a, NULL);
+        }
+        assert_true(a.mekf.started);
+        for (k = 0; k < 50; k++) {
+            out = loop_step_with(&w, &a, true, true, false, true);
+            assert_int_equal(a.att_invalid_run, 0U);
+        }
+        assert_true(a.estimate_ok);
+        assert_true(adcs_quat_angle_between(w.plant.q_BN, out.q_BN) < (20.0 * DEG));
+        if (night == 1) {
+            /* with gravity gone too nothing measures it: each estimator step counts */
+            for (k = 0; k < 30; k++) {
+                (void)loop_step_with(&w, &a, true, false, false, true);
+            }
+            assert_int_equal(a.att_invalid_run, 3U);
+        }
+    }
+}
+
+/*
  * Corners of the executive in the closed loop, each a branch no other test takes: POINT with the
  * CoM feed-forward off still points; SAFE with safe_recover_s = 0 ends only by command; POINT
  * without an estimate damps the rates instead, on the gyro (it damped the estimator's rate, held at
@@ -2841,6 +2881,7 @@ int main(void)
         cmocka_unit_test(test_mekf_without_references_and_through_a_gyro_outage),
         cmocka_unit_test(test_night_start_and_tracker),
         cmocka_unit_test(test_night_heading_sigma_at_rest),
+        cmocka_unit_test(test_mekf_through_a_magnetometer_outage),
         cmocka_unit_test(test_executive_corners),
         cmocka_unit_test(test_estimator_corners),
         cmocka_unit_test(test_gyro_calibration_refused_when_the_field_moves),

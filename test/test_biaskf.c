@@ -189,6 +189,51 @@ static void test_correct_and_errors(void **state)
     assert_status(adcs_biaskf_update(&f, adcs_vec3(0.0, 0.0, 0.0), adcs_vec3(0.0, 0.0, 0.0), 0.0), ADCS_OK);
 }
 
+/*
+ * The filter's estimate weighted with another's by their covariances (adcs_biaskf_weighted): equal
+ * covariances give the midpoint, a far more certain other estimate gives it, a far less certain one
+ * the filter's own, each axis by its own variances; the statuses.
+ */
+static void test_weighted_with_another_estimate(void **state)
+{
+    adcs_biaskf_t f;
+    adcs_biaskf_t before;
+    adcs_vec3_t b = adcs_vec3(0.0, 0.0, 0.0);
+    adcs_mat3_t p_o = adcs_mat3_scale(adcs_mat3_identity(), 1e4);
+    const adcs_vec3_t other = adcs_vec3(300.0, -200.0, 50.0);
+    (void)state;
+    assert_status(adcs_biaskf_weighted(NULL, other, &p_o, &b), ADCS_ERR_NULL);
+    (void)memset(&f, 0, sizeof(f));
+    assert_status(adcs_biaskf_weighted(&f, other, &p_o, &b), ADCS_ERR_NOT_INIT);
+    assert_status(adcs_biaskf_init(&f, NULL), ADCS_OK);
+    f.bias_B_nT = adcs_vec3(100.0, 0.0, 10.0);
+    f.P_nT2 = adcs_mat3_scale(adcs_mat3_identity(), 1e4);
+    before = f;
+    assert_status(adcs_biaskf_weighted(&f, other, NULL, &b), ADCS_ERR_NULL);
+    assert_status(adcs_biaskf_weighted(&f, other, &p_o, NULL), ADCS_ERR_NULL);
+    assert_status(adcs_biaskf_weighted(&f, other, &p_o, &b), ADCS_OK);
+    assert_memory_equal(&f, &before, sizeof(f));
+    assert_true(fabs(b.v[0] - 200.0) < 1e-9);
+    assert_true(fabs(b.v[1] + 100.0) < 1e-9);
+    assert_true(fabs(b.v[2] - 30.0) < 1e-9);
+    /* the other estimate far more certain on x, far less on y, as certain on z */
+    p_o.m[0][0] = 1e-2;
+    p_o.m[1][1] = 1e10;
+    assert_status(adcs_biaskf_weighted(&f, other, &p_o, &b), ADCS_OK);
+    assert_true(fabs(b.v[0] - 300.0) < 1e-3);
+    assert_true(fabs(b.v[1] - 0.0) < 1e-3);
+    assert_true(fabs(b.v[2] - 30.0) < 1e-9);
+    /* statuses: non-finite inputs, a sum that cannot be inverted; the output untouched */
+    b = adcs_vec3(7.0, 7.0, 7.0);
+    assert_status(adcs_biaskf_weighted(&f, adcs_vec3(NAN, 0.0, 0.0), &p_o, &b), ADCS_ERR_NANINF);
+    p_o.m[2][2] = INFINITY;
+    assert_status(adcs_biaskf_weighted(&f, other, &p_o, &b), ADCS_ERR_NANINF);
+    f.P_nT2 = adcs_mat3_scale(adcs_mat3_identity(), 0.0);
+    p_o = adcs_mat3_scale(adcs_mat3_identity(), 0.0);
+    assert_status(adcs_biaskf_weighted(&f, other, &p_o, &b), ADCS_ERR_SINGULAR);
+    assert_true((b.v[0] == 7.0) && (b.v[1] == 7.0) && (b.v[2] == 7.0));
+}
+
 /* the prediction adds dt^2 Q_ub to P (the paper's bias random walk over the interval), in closed form per axis:
  * p = (p0 + dt^2 q) r / (p0 + dt^2 q + r) after one update, for intervals other than the 1 s of every other test */
 static void test_process_noise_grows_with_dt_squared(void **state)
@@ -475,6 +520,7 @@ int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_overflow_refused),
+        cmocka_unit_test(test_weighted_with_another_estimate),
         cmocka_unit_test(test_each_bad_argument_refused),
         cmocka_unit_test(test_every_config_bound_refused),
         cmocka_unit_test(test_table1_reproduced_with_the_papers_ratios),

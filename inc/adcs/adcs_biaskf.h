@@ -123,6 +123,20 @@ adcs_status_t adcs_biaskf_update_along(adcs_biaskf_t *self, adcs_vec3_t mag_meas
                                        double along_nT, double sigma_c_nT, double dt_s);
 
 /**
+ * @brief The filter's bias estimate weighted with another estimate of the same bias by their
+ *        covariances, as if the two were independent: b^ + P (P + P_o)^-1 (b_o - b^). A far more
+ *        certain other estimate gives it, a far less certain one gives the filter's own.
+ * @param[in]  self          filter state (not changed)
+ * @param[in]  other_B_nT    the other estimate, body frame [nT]
+ * @param[in]  P_other_nT2   its covariance [nT^2], symmetric positive semi-definite
+ * @param[out] bias_B_nT     the weighted estimate [nT]; untouched on failure
+ * @return ADCS_OK; ADCS_ERR_NULL; ADCS_ERR_NOT_INIT; ADCS_ERR_NANINF; ADCS_ERR_SINGULAR for a
+ *         P + P_o that cannot be inverted
+ */
+adcs_status_t adcs_biaskf_weighted(const adcs_biaskf_t *self, adcs_vec3_t other_B_nT, const adcs_mat3_t *P_other_nT2,
+                                   adcs_vec3_t *bias_B_nT);
+
+/**
  * @brief The measurement corrected for the estimated bias: B_m - b^.
  * @param[in]  self          filter state
  * @param[in]  mag_meas_B_nT magnetometer measurement [nT]
