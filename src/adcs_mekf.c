@@ -487,11 +487,7 @@ static void mag_second_order(const adcs_mekf_t *self, adcs_vec3_t a_r, adcs_vec3
     adcs_mat3_t mp[3]; /* M_i P_t for each component i */
     double tr;
 
-    for (size_t i = 0U; i < 3U; i++) {
-        for (size_t j = 0U; j < 3U; j++) {
-            pt.m[i][j] = self->P_upper[(i <= j) ? upper_index(i, j) : upper_index(j, i)];
-        }
-    }
+    (void)adcs_mekf_covariance_block(self, 0U, &pt); /* the attitude block: a valid first state */
     tr = (pt.m[0][0] + pt.m[1][1]) + pt.m[2][2];
     for (size_t i = 0U; i < 3U; i++) {
         w[i] = ((pt.m[i][0] * a_r.v[0]) + (pt.m[i][1] * a_r.v[1])) + (pt.m[i][2] * a_r.v[2]);

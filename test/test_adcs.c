@@ -1690,6 +1690,16 @@ static void test_mekf_without_references_and_through_a_gyro_outage(void **state)
     assert_true(adcs_quat_angle_between(w.plant.q_BN, out.q_BN) < 1.0 * DEG);
 }
 
+/** adcs_init with cfg, then closed-loop steps (at most max_steps) until the MEKF has started. */
+static void run_until_mekf_started(world_t *w, adcs_t *a, const adcs_config_t *cfg, int max_steps)
+{
+    assert_status(adcs_init(a, cfg, NULL), ADCS_OK);
+    for (int k = 0; (k < max_steps) && !a->mekf.started; k++) {
+        (void)loop_step(w, a, NULL);
+    }
+    assert_true(a->mekf.started);
+}
+
 /*
  * The night's path (no Sun): the MEKF's start takes the bias's prior over the field's strength into its
  * attitude covariance (the heading comes from a magnetometer whose bias is not yet known); beside the
@@ -1713,11 +1723,7 @@ static void test_night_start_and_tracker(void **state)
     w.sun_hidden = true;
     adcs_config_defaults(&cfg);
     cfg.estimator = ADCS_EST_MEKF;
-    assert_status(adcs_init(&a, &cfg, NULL), ADCS_OK);
-    for (k = 0; (k < 30) && !a.mekf.started; k++) {
-        (void)loop_step(&w, &a, NULL);
-    }
-    assert_true(a.mekf.started);
+    run_until_mekf_started(&w, &a, &cfg, 30);
     assert_status(adcs_mekf_covariance(&a.mekf, p), ADCS_OK);
     k2 = pow(cfg.mekf.sigma_mag_bias0_nT / adcs_vec3_norm(w.mag_N_nT), 2.0);
     for (k = 0; k < 3; k++) {
@@ -1785,11 +1791,7 @@ static void test_night_heading_sigma_at_rest(void **state)
             world_field(&w);
             cfg.site = cape_town;
         }
-        assert_status(adcs_init(&a, &cfg, NULL), ADCS_OK);
-        for (k = 0; (k < 30) && !a.mekf.started; k++) {
-            (void)loop_step(&w, &a, NULL);
-        }
-        assert_true(a.mekf.started);
+        run_until_mekf_started(&w, &a, &cfg, 30);
         horizontal = sqrt((w.mag_N_nT.v[0] * w.mag_N_nT.v[0]) + (w.mag_N_nT.v[1] * w.mag_N_nT.v[1]));
         start = mekf_heading_variance(&a);
         assert_true(start >= pow(cfg.mekf.sigma_mag_bias0_nT / horizontal, 2.0));
@@ -1809,17 +1811,12 @@ static void test_night_heading_sigma_at_rest(void **state)
         adcs_config_t cfg;
         world_t w;
         double k;
-        int n;
         world_init(&w, adcs_vec3(0.0, 0.0, 0.0), 77U);
         w.sun_hidden = true;
         adcs_config_defaults(&cfg);
         cfg.estimator = ADCS_EST_MEKF;
         cfg.mekf.sigma_mag_bias0_nT = 50000.0;
-        assert_status(adcs_init(&a, &cfg, NULL), ADCS_OK);
-        for (n = 0; (n < 30) && !a.mekf.started; n++) {
-            (void)loop_step(&w, &a, NULL);
-        }
-        assert_true(a.mekf.started);
+        run_until_mekf_started(&w, &a, &cfg, 30);
         k = cfg.mekf.sigma_mag_bias0_nT / adcs_vec3_norm(w.mag_N_nT);
         assert_true(mekf_heading_variance(&a) >= (k * k));
         assert_true(mekf_heading_variance(&a) < (1.05 * k * k));
@@ -1845,11 +1842,7 @@ static void test_mekf_through_a_magnetometer_outage(void **state)
         w.sun_hidden = (night == 1);
         adcs_config_defaults(&cfg);
         cfg.estimator = ADCS_EST_MEKF;
-        assert_status(adcs_init(&a, &cfg, NULL), ADCS_OK);
-        for (k = 0; (k < 40) && !a.mekf.started; k++) {
-            (void)loop_step(&w, &a, NULL);
-        }
-        assert_true(a.mekf.started);
+        run_until_mekf_started(&w, &a, &cfg, 40);
         for (k = 0; k < 50; k++) {
             out = loop_step_with(&w, &a, true, true, false, true);
             assert_int_equal(a.att_invalid_run, 0U);
