@@ -200,7 +200,7 @@ adcs_status_t adcs_biaskf_update_along(adcs_biaskf_t *self, adcs_vec3_t mag_meas
 }
 
 adcs_status_t adcs_biaskf_weighted(const adcs_biaskf_t *self, adcs_vec3_t other_B_nT, const adcs_mat3_t *P_other_nT2,
-                                   adcs_vec3_t *bias_B_nT)
+                                   double chi2_max, adcs_vec3_t *bias_B_nT)
 {
     adcs_status_t st = ADCS_OK;
     adcs_mat3_t inv;
@@ -209,15 +209,22 @@ adcs_status_t adcs_biaskf_weighted(const adcs_biaskf_t *self, adcs_vec3_t other_
         st = ADCS_ERR_NULL;
     } else if (!self->ready) {
         st = ADCS_ERR_NOT_INIT;
-    } else if (!adcs_vec3_isfinite(other_B_nT) || !adcs_mat3_isfinite(*P_other_nT2)) {
+    } else if (!adcs_vec3_isfinite(other_B_nT) || !adcs_mat3_isfinite(*P_other_nT2) || !adcs_isfinite(chi2_max)) {
         st = ADCS_ERR_NANINF;
+    } else if (chi2_max <= 0.0) {
+        st = ADCS_ERR_RANGE;
     } else {
         st = adcs_mat3_inverse(adcs_mat3_add(self->P_nT2, *P_other_nT2), &inv);
     }
     if (st == ADCS_OK) {
-        /* b^ + P ((P + P_o)^-1 (b_o - b^)) */
-        adcs_vec3_t w = adcs_mat3_mul_vec(inv, adcs_vec3_sub(other_B_nT, self->bias_B_nT));
-        *bias_B_nT = adcs_vec3_add(self->bias_B_nT, adcs_mat3_mul_vec(self->P_nT2, w));
+        /* b^ + P ((P + P_o)^-1 d), d = b_o - b^, once d' (P + P_o)^-1 d is within the gate */
+        adcs_vec3_t d = adcs_vec3_sub(other_B_nT, self->bias_B_nT);
+        adcs_vec3_t w = adcs_mat3_mul_vec(inv, d);
+        if (adcs_vec3_dot(d, w) > chi2_max) {
+            st = ADCS_ERR_RANGE;
+        } else {
+            *bias_B_nT = adcs_vec3_add(self->bias_B_nT, adcs_mat3_mul_vec(self->P_nT2, w));
+        }
     }
     return st;
 }

@@ -16,6 +16,12 @@
  *  heading at all (near a dip pole the bias over the field's horizontal component is far beyond it). */
 #define ADCS_NIGHT_HEADING_SIGMA_MAX_RAD 1.0
 
+/** The night's two magnetometer-bias estimates (the bias KF's, the gyro-bias tracker's) are weighted only
+ *  while they agree within their covariances, d' (P_K + P_T)^-1 d at most this. Wider than the 0.999
+ *  quantile of a chi-square of 3 degrees of freedom (16.27): both filters are overconfident at night,
+ *  and that gate refused pairs that were right (doc/validation.md, McMurdo's seed 9). */
+#define ADCS_NIGHT_BIAS_GATE_CHI2 50.0
+
 /**
  * Re-initialise the estimators (SAFE entry, estimator switch, a new time base). Beside an
  * Euler-angle EKF the gyro-bias tracker keeps its bias while its state is finite: a fault of
@@ -328,7 +334,8 @@ adcs_vec3_t adcs_estimate_gyro_bias(const adcs_t *s)
  * field's magnitude. Without the Sun, beside the Euler-angle EKFs, *mag is corrected instead by the
  * bias KF's estimate and the gyro-bias tracker's weighted by their covariances (as if independent,
  * b_K + P_K (P_K + P_T)^-1 (b_T - b_K)): at night the tracker runs as the MEKF, whose samples the gyro
- * ties together, which the bias KF's attitude-free updates do not (doc/validation.md, night).
+ * ties together, which the bias KF's attitude-free updates do not (doc/validation.md, night). While
+ * the two disagree beyond their covariances (ADCS_NIGHT_BIAS_GATE_CHI2) the bias KF's alone corrects it.
  */
 static void mag_bias_step(adcs_t *s, const adcs_input_t *in, bool sun_usable, const adcs_wahba_result_t *cal,
                           const adcs_vec3_t *up_B, double dt, adcs_vec3_t *mag)
@@ -356,7 +363,8 @@ static void mag_bias_step(adcs_t *s, const adcs_input_t *in, bool sun_usable, co
         adcs_mat3_t p_tracker;
         adcs_vec3_t bias;
         (void)adcs_mekf_covariance_block(&s->mekf, 6U, &p_tracker);
-        if (adcs_biaskf_weighted(&s->biaskf, s->mekf.bias_mag_nT, &p_tracker, &bias) == ADCS_OK) {
+        if (adcs_biaskf_weighted(&s->biaskf, s->mekf.bias_mag_nT, &p_tracker, ADCS_NIGHT_BIAS_GATE_CHI2, &bias) ==
+            ADCS_OK) {
             *mag = adcs_vec3_sub(in->mag_B_nT, bias);
         }
     }

@@ -192,45 +192,60 @@ static void test_correct_and_errors(void **state)
 /*
  * The filter's estimate weighted with another's by their covariances (adcs_biaskf_weighted): equal
  * covariances give the midpoint, a far more certain other estimate gives it, a far less certain one
- * the filter's own, each axis by its own variances; the statuses.
+ * the filter's own, each axis by its own variances; two estimates further apart than their covariances
+ * allow are not weighted (the gate on d' (P + P_o)^-1 d); the statuses.
  */
 static void test_weighted_with_another_estimate(void **state)
 {
+    const double GATE = 16.27; /* the executive's: chi-square, 3 degrees of freedom, 0.999 */
     adcs_biaskf_t f;
     adcs_biaskf_t before;
     adcs_vec3_t b = adcs_vec3(0.0, 0.0, 0.0);
     adcs_mat3_t p_o = adcs_mat3_scale(adcs_mat3_identity(), 1e4);
     const adcs_vec3_t other = adcs_vec3(300.0, -200.0, 50.0);
     (void)state;
-    assert_status(adcs_biaskf_weighted(NULL, other, &p_o, &b), ADCS_ERR_NULL);
+    assert_status(adcs_biaskf_weighted(NULL, other, &p_o, GATE, &b), ADCS_ERR_NULL);
     (void)memset(&f, 0, sizeof(f));
-    assert_status(adcs_biaskf_weighted(&f, other, &p_o, &b), ADCS_ERR_NOT_INIT);
+    assert_status(adcs_biaskf_weighted(&f, other, &p_o, GATE, &b), ADCS_ERR_NOT_INIT);
     assert_status(adcs_biaskf_init(&f, NULL), ADCS_OK);
     f.bias_B_nT = adcs_vec3(100.0, 0.0, 10.0);
     f.P_nT2 = adcs_mat3_scale(adcs_mat3_identity(), 1e4);
     before = f;
-    assert_status(adcs_biaskf_weighted(&f, other, NULL, &b), ADCS_ERR_NULL);
-    assert_status(adcs_biaskf_weighted(&f, other, &p_o, NULL), ADCS_ERR_NULL);
-    assert_status(adcs_biaskf_weighted(&f, other, &p_o, &b), ADCS_OK);
+    assert_status(adcs_biaskf_weighted(&f, other, NULL, GATE, &b), ADCS_ERR_NULL);
+    assert_status(adcs_biaskf_weighted(&f, other, &p_o, GATE, NULL), ADCS_ERR_NULL);
+    assert_status(adcs_biaskf_weighted(&f, other, &p_o, GATE, &b), ADCS_OK);
     assert_memory_equal(&f, &before, sizeof(f));
     assert_true(fabs(b.v[0] - 200.0) < 1e-9);
     assert_true(fabs(b.v[1] + 100.0) < 1e-9);
     assert_true(fabs(b.v[2] - 30.0) < 1e-9);
+    /* the gate: d = (200, -200, 40) nT against P + P_o = 2e4 I nT^2 is d' (P + P_o)^-1 d = 4.08; a gate
+     * just below refuses it and leaves the output as it was, one just above takes it */
+    b = adcs_vec3(7.0, 7.0, 7.0);
+    assert_status(adcs_biaskf_weighted(&f, other, &p_o, 4.07, &b), ADCS_ERR_RANGE);
+    assert_true((b.v[0] == 7.0) && (b.v[1] == 7.0) && (b.v[2] == 7.0));
+    assert_status(adcs_biaskf_weighted(&f, other, &p_o, 4.09, &b), ADCS_OK);
+    assert_true(fabs(b.v[0] - 200.0) < 1e-9);
+    b = adcs_vec3(7.0, 7.0, 7.0);
+    assert_status(adcs_biaskf_weighted(&f, other, &p_o, 0.0, &b), ADCS_ERR_RANGE);
+    assert_status(adcs_biaskf_weighted(&f, f.bias_B_nT, &p_o, 0.0, &b), ADCS_ERR_RANGE); /* even at d = 0 */
+    assert_status(adcs_biaskf_weighted(&f, other, &p_o, -1.0, &b), ADCS_ERR_RANGE);
+    assert_status(adcs_biaskf_weighted(&f, other, &p_o, NAN, &b), ADCS_ERR_NANINF);
+    assert_true((b.v[0] == 7.0) && (b.v[1] == 7.0) && (b.v[2] == 7.0));
     /* the other estimate far more certain on x, far less on y, as certain on z */
     p_o.m[0][0] = 1e-2;
     p_o.m[1][1] = 1e10;
-    assert_status(adcs_biaskf_weighted(&f, other, &p_o, &b), ADCS_OK);
+    assert_status(adcs_biaskf_weighted(&f, other, &p_o, GATE, &b), ADCS_OK);
     assert_true(fabs(b.v[0] - 300.0) < 1e-3);
     assert_true(fabs(b.v[1] - 0.0) < 1e-3);
     assert_true(fabs(b.v[2] - 30.0) < 1e-9);
     /* statuses: non-finite inputs, a sum that cannot be inverted; the output untouched */
     b = adcs_vec3(7.0, 7.0, 7.0);
-    assert_status(adcs_biaskf_weighted(&f, adcs_vec3(NAN, 0.0, 0.0), &p_o, &b), ADCS_ERR_NANINF);
+    assert_status(adcs_biaskf_weighted(&f, adcs_vec3(NAN, 0.0, 0.0), &p_o, GATE, &b), ADCS_ERR_NANINF);
     p_o.m[2][2] = INFINITY;
-    assert_status(adcs_biaskf_weighted(&f, other, &p_o, &b), ADCS_ERR_NANINF);
+    assert_status(adcs_biaskf_weighted(&f, other, &p_o, GATE, &b), ADCS_ERR_NANINF);
     f.P_nT2 = adcs_mat3_scale(adcs_mat3_identity(), 0.0);
     p_o = adcs_mat3_scale(adcs_mat3_identity(), 0.0);
-    assert_status(adcs_biaskf_weighted(&f, other, &p_o, &b), ADCS_ERR_SINGULAR);
+    assert_status(adcs_biaskf_weighted(&f, other, &p_o, GATE, &b), ADCS_ERR_SINGULAR);
     assert_true((b.v[0] == 7.0) && (b.v[1] == 7.0) && (b.v[2] == 7.0));
 }
 

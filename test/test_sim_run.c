@@ -629,6 +629,31 @@ static void test_night_variants(void **state)
 }
 
 /*
+ * McMurdo's polar night (doc/validation.md), the maneuver with seed 9 and the SVD-aided EKF: the
+ * gyro-bias tracker's magnetometer bias runs away to about 5,000 nT in a field within 10 deg of the
+ * vertical, while the bias KF's stays within 500 nT. Weighted with it regardless, the Wahba solution's
+ * magnetometer took the runaway: 28.7 deg from 60 s. The weighting now waits for the two to agree within
+ * their covariances (adcs_biaskf_weighted's gate): 5.94 deg. Not the 1 deg of a
+ * variant (a horizontal field of 10,500 nT and the bias left to its noise), but not the runaway.
+ */
+static void test_night_weak_field_tracker_gated(void **state)
+{
+    char err[256];
+    sim_summary_t sum;
+    (void)state;
+    load_realistic("maneuver", "svd_ekf");
+    assert_int_equal(sim_scenario_set(&sc, "site_lat_deg", "-77.85", err, sizeof(err)), 0);
+    assert_int_equal(sim_scenario_set(&sc, "site_lon_deg", "166.67", err, sizeof(err)), 0);
+    assert_int_equal(sim_scenario_set(&sc, "start_utc", "2024-06-21T12:00:00", err, sizeof(err)), 0);
+    assert_int_equal(sim_scenario_set(&sc, "seed", "9", err, sizeof(err)), 0);
+    assert_int_equal(sim_run(&sc, NULL, &sum, err, sizeof(err)), 0);
+    print_message("McMurdo, seed 9, SVD-aided EKF: pointing <= %.3f deg from 60 s, estimate RMS %.3f deg\n",
+                  sum.max_point_err_deg, sum.rms_att_err_est_deg);
+    assert_true(sum.max_point_err_deg <= 8.0);
+    assert_int_equal(sum.touched_down, 0);
+}
+
+/*
  * The night Monte Carlo's runs in which the MEKF's heading ran away (seeds 94, 231 and 796 of
  * 1,000: 4.8, 6.1 and 4.4 deg from 60 s before): its own magnetometer-bias states and the
  * heading learnt together settled on a wrong pair while the bias KF's attitude-independent
@@ -729,6 +754,7 @@ int main(void)
         cmocka_unit_test(test_night_mekf_heading_holds),
         cmocka_unit_test(test_night_svd_tracks_the_gyro_bias),
         cmocka_unit_test(test_night_variants),
+        cmocka_unit_test(test_night_weak_field_tracker_gated),
         cmocka_unit_test(test_deterministic_and_seeded),
         cmocka_unit_test(test_csv_log),
     };

@@ -125,16 +125,22 @@ adcs_status_t adcs_biaskf_update_along(adcs_biaskf_t *self, adcs_vec3_t mag_meas
 /**
  * @brief The filter's bias estimate weighted with another estimate of the same bias by their
  *        covariances, as if the two were independent: b^ + P (P + P_o)^-1 (b_o - b^). A far more
- *        certain other estimate gives it, a far less certain one gives the filter's own.
+ *        certain other estimate gives it, a far less certain one gives the filter's own. Two
+ *        estimates that differ by more than their covariances allow, d' (P + P_o)^-1 d > chi2_max
+ *        with d = b_o - b^, are not both right, and are not weighted (ADCS_ERR_RANGE): one of them
+ *        has gone wrong, and which is not known here.
  * @param[in]  self          filter state (not changed)
  * @param[in]  other_B_nT    the other estimate, body frame [nT]
  * @param[in]  P_other_nT2   its covariance [nT^2], symmetric positive semi-definite
+ * @param[in]  chi2_max      the largest d' (P + P_o)^-1 d accepted, > 0 (a chi-square quantile of
+ *                           3 degrees of freedom: 16.27 is its 0.999)
  * @param[out] bias_B_nT     the weighted estimate [nT]; untouched on failure
  * @return ADCS_OK; ADCS_ERR_NULL; ADCS_ERR_NOT_INIT; ADCS_ERR_NANINF; ADCS_ERR_SINGULAR for a
- *         P + P_o that cannot be inverted
+ *         P + P_o that cannot be inverted; ADCS_ERR_RANGE for a chi2_max that is not positive, or
+ *         two estimates further apart than it
  */
 adcs_status_t adcs_biaskf_weighted(const adcs_biaskf_t *self, adcs_vec3_t other_B_nT, const adcs_mat3_t *P_other_nT2,
-                                   adcs_vec3_t *bias_B_nT);
+                                   double chi2_max, adcs_vec3_t *bias_B_nT);
 
 /**
  * @brief The measurement corrected for the estimated bias: B_m - b^.
