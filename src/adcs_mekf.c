@@ -10,6 +10,8 @@
 
 #define NX ADCS_MEKF_NX
 #define NX2 (ADCS_MEKF_NX * ADCS_MEKF_NX)
+/** The leading states, the attitude and the gyro bias; the magnetometer bias's follow. */
+#define NL ((size_t)6U)
 
 const adcs_mekf_config_t adcs_mekf_config_default = {
     100.0,   /* sigma_mag_nT */
@@ -165,6 +167,100 @@ static void phi_p_phi_t(const double *p_in, adcs_mat3_t a, double dt_s, double *
     }
 }
 
+/** P_ij of the stored triangle, in either order. */
+static double p_at(const double *upper, size_t i, size_t j)
+{
+    return (i <= j) ? upper[upper_index(i, j)] : upper[upper_index(j, i)];
+}
+
+/** The bias block P_bb of the stored triangle. */
+static adcs_mat3_t bias_block(const double *upper)
+{
+    adcs_mat3_t p_bb;
+
+    for (size_t i = 0U; i < 3U; i++) {
+        for (size_t j = 0U; j < 3U; j++) {
+            p_bb.m[i][j] = p_at(upper, NL + i, NL + j);
+        }
+    }
+    return p_bb;
+}
+
+/** G = P_rb P_bb^-1 (NL x 3) and G P_o, from the stored triangle and P_bb^-1. */
+static void bias_regression(const double *upper, const adcs_mat3_t *inv, const adcs_mat3_t *p_o, double g[NL][3],
+                            double gp[NL][3])
+{
+    for (size_t i = 0U; i < NL; i++) {
+        for (size_t j = 0U; j < 3U; j++) {
+            g[i][j] = ((p_at(upper, i, NL) * inv->m[0][j]) + (p_at(upper, i, NL + 1U) * inv->m[1][j])) +
+                      (p_at(upper, i, NL + 2U) * inv->m[2][j]);
+        }
+    }
+    for (size_t i = 0U; i < NL; i++) {
+        for (size_t j = 0U; j < 3U; j++) {
+            gp[i][j] = ((g[i][0] * p_o->m[0][j]) + (g[i][1] * p_o->m[1][j])) + (g[i][2] * p_o->m[2][j]);
+        }
+    }
+}
+
+/** The conditional's covariance into the stored triangle: P_rr - G P_br + G P_o G^T, G P_o, P_o. */
+static void condition_covariance(double *upper, double g[NL][3], double gp[NL][3], const adcs_mat3_t *p_o)
+{
+    /* P_rr first: it reads P_br, which is written after it */
+    for (size_t i = 0U; i < NL; i++) {
+        for (size_t j = i; j < NL; j++) {
+            double v = upper[upper_index(i, j)];
+            for (size_t k = 0U; k < 3U; k++) {
+                v = (v - (g[i][k] * p_at(upper, NL + k, j))) + (gp[i][k] * g[j][k]);
+            }
+            upper[upper_index(i, j)] = v;
+        }
+    }
+    for (size_t i = 0U; i < NL; i++) {
+        for (size_t j = 0U; j < 3U; j++) {
+            upper[upper_index(i, NL + j)] = gp[i][j];
+        }
+    }
+    for (size_t i = 0U; i < 3U; i++) {
+        for (size_t j = i; j < 3U; j++) {
+            upper[upper_index(NL + i, NL + j)] = 0.5 * (p_o->m[i][j] + p_o->m[j][i]);
+        }
+    }
+}
+
+/**
+ * The magnetometer bias's marginal replaced by N(b_o, P_o), the leading states' distribution given the
+ * bias kept (a Gaussian's conditional): with G = P_rb P_bb^-1 (6 x 3, their regression on the bias),
+ * x_r += G (b_o - b^), P_rr <- P_rr - G P_br + G P_o G^T, P_rb <- G P_o, P_bb <- P_o. A heading learnt
+ * together with the filter's own bias moves with the new one; with no correlation (G = 0) only the
+ * bias's states change. Nothing changes on failure (a P_bb that cannot be inverted: ADCS_ERR_SINGULAR).
+ */
+static adcs_status_t take_bias_marginal(adcs_mekf_t *self, adcs_vec3_t bias_nT, const adcs_mat3_t *p_o)
+{
+    adcs_mat3_t inv;
+    adcs_status_t st = adcs_mat3_inverse(bias_block(self->P_upper), &inv);
+
+    if (st == ADCS_OK) {
+        double g[NL][3];  /* G = P_rb P_bb^-1 */
+        double gp[NL][3]; /* G P_o */
+        double dx[NL];    /* G (b_o - b^) */
+        const adcs_vec3_t d = adcs_vec3_sub(bias_nT, self->bias_mag_nT);
+        adcs_quat_t q;
+        bias_regression(self->P_upper, &inv, p_o, g, gp);
+        for (size_t i = 0U; i < NL; i++) {
+            dx[i] = ((g[i][0] * d.v[0]) + (g[i][1] * d.v[1])) + (g[i][2] * d.v[2]);
+        }
+        st = adcs_quat_normalise(adcs_quat_mul(adcs_quat_from_rotvec(adcs_vec3(dx[0], dx[1], dx[2])), self->q_BN), &q);
+        if (st == ADCS_OK) {
+            condition_covariance(self->P_upper, g, gp, p_o);
+            self->q_BN = q;
+            self->bias_gyro_radps = adcs_vec3_add(self->bias_gyro_radps, adcs_vec3(dx[3], dx[4], dx[5]));
+            self->bias_mag_nT = bias_nT;
+        }
+    }
+    return st;
+}
+
 adcs_status_t adcs_mekf_set_mag_bias(adcs_mekf_t *self, adcs_vec3_t bias_nT, adcs_mat3_t P_b_nT2)
 {
     adcs_status_t st = ADCS_OK;
@@ -183,14 +279,7 @@ adcs_status_t adcs_mekf_set_mag_bias(adcs_mekf_t *self, adcs_vec3_t bias_nT, adc
         (((P_b_nT2.m[0][0] + P_b_nT2.m[1][1]) + P_b_nT2.m[2][2]) <
          ((self->P_upper[upper_index(6U, 6U)] + self->P_upper[upper_index(7U, 7U)]) +
           self->P_upper[upper_index(8U, 8U)]))) {
-        self->bias_mag_nT = bias_nT;
-        for (size_t j = 6U; j < NX; j++) { /* the bias columns of the stored upper triangle */
-            for (size_t i = 0U; i <= j; i++) {
-                self->P_upper[upper_index(i, j)] =
-                    (i < 6U) ? 0.0 /* no correlation with the rest */
-                             : (0.5 * (P_b_nT2.m[i - 6U][j - 6U] + P_b_nT2.m[j - 6U][i - 6U]));
-            }
-        }
+        st = take_bias_marginal(self, bias_nT, &P_b_nT2);
     }
     return st;
 }
@@ -283,9 +372,6 @@ static adcs_status_t apply_correction(adcs_mekf_t *self, const double *k, const 
     }
     return st;
 }
-
-/** The leading states, the attitude and the gyro bias; the magnetometer bias's follow. */
-#define NL ((size_t)6U)
 
 /**
  * Whether an update leaves the magnetometer-bias states apart: H's columns of them zero, and P's

@@ -522,7 +522,10 @@ static void test_gate_at_its_chi2(void **state)
 
 /*
  * An outside magnetometer-bias estimate is taken over only when it is the more certain; then the
- * bias states are it, their covariance its own and their correlation with the rest zero.
+ * bias states are it with its covariance, and the attitude and the gyro bias their distribution given
+ * the bias as it was (a Gaussian's conditional): against the same formulas through the generic matrix
+ * functions on the whole covariance, x_r + G d and P_rr - G P_br + G P_o G^T, P_rb = G P_o, with
+ * G = P_rb P_bb^-1 and d the new bias less the old.
  */
 static void test_set_mag_bias_takes_the_more_certain(void **state)
 {
@@ -531,6 +534,14 @@ static void test_set_mag_bias_takes_the_more_certain(void **state)
     adcs_quat_t q = adcs_euler321_to_quat((adcs_euler321_t){0.2, -0.1, 1.0});
     adcs_vec3_t b = adcs_vec3(1200.0, -800.0, 300.0);
     adcs_mat3_t pb = {{{400.0, 50.0, 0.0}, {50.0, 900.0, -20.0}, {0.0, -20.0, 100.0}}};
+    double p0[81];
+    double p_rb[18]; /* P_rb, 6 x 3 */
+    double p_bb[9];
+    double inv[9];
+    double g[18];    /* G = P_rb P_bb^-1 */
+    double gp[18];   /* G P_o */
+    double d[3];
+    double dx[6];
     bool ok = false;
     (void)state;
     assert_status(adcs_mekf_init(&f, NULL), ADCS_OK);
@@ -554,17 +565,86 @@ static void test_set_mag_bias_takes_the_more_certain(void **state)
         assert_status(adcs_mekf_set_mag_bias(&f, b, lopsided), ADCS_OK);
         assert_memory_equal(&f, &before, sizeof(f));
     }
+    /* the expected state, through the generic functions */
+    assert_status(adcs_mekf_covariance(&before, p0), ADCS_OK);
+    for (size_t i = 0U; i < 3U; i++) {
+        d[i] = b.v[i] - before.bias_mag_nT.v[i];
+        for (size_t j = 0U; j < 3U; j++) {
+            p_bb[(i * 3U) + j] = p0[((6U + i) * 9U) + 6U + j];
+        }
+    }
+    for (size_t i = 0U; i < 6U; i++) {
+        for (size_t j = 0U; j < 3U; j++) {
+            p_rb[(i * 3U) + j] = p0[(i * 9U) + 6U + j];
+        }
+    }
+    assert_status(adcs_matn_spd_inverse(p_bb, 3U, inv), ADCS_OK);
+    assert_status(adcs_matn_mul(p_rb, inv, 6U, 3U, 3U, g), ADCS_OK);
+    assert_status(adcs_matn_mul(g, d, 6U, 3U, 1U, dx), ADCS_OK);
+    assert_status(adcs_matn_mul(g, &pb.m[0][0], 6U, 3U, 3U, gp), ADCS_OK);
     assert_status(adcs_mekf_set_mag_bias(&f, b, pb), ADCS_OK);
+    {
+        adcs_quat_t q_expected = adcs_quat_mul(adcs_quat_from_rotvec(adcs_vec3(dx[0], dx[1], dx[2])), before.q_BN);
+        double gpbr[36]; /* G P_br */
+        double gpgt[36]; /* G P_o G^T */
+        assert_true(adcs_vec3_norm(adcs_vec3(dx[0], dx[1], dx[2])) > 1e-4); /* the attitude moves */
+        assert_true(adcs_quat_angle_between(f.q_BN, q_expected) < 1e-12);
+        for (size_t i = 0U; i < 3U; i++) {
+            assert_close(f.bias_gyro_radps.v[i], before.bias_gyro_radps.v[i] + dx[3U + i], 1e-15);
+        }
+        assert_status(adcs_matn_mul_bt(g, p_rb, 6U, 3U, 6U, gpbr), ADCS_OK); /* G (P_rb)^T = G P_br */
+        assert_status(adcs_matn_mul_bt(gp, g, 6U, 3U, 6U, gpgt), ADCS_OK);
+        for (size_t i = 0U; i < 6U; i++) {
+            for (size_t j = 0U; j < 6U; j++) {
+                double expected = (p0[(i * 9U) + j] - gpbr[(i * 6U) + j]) + gpgt[(i * 6U) + j];
+                assert_close(cov(&f, i, j), expected, 1e-9 * fabs(p0[(i * 9U) + i]));
+            }
+            for (size_t j = 0U; j < 3U; j++) {
+                assert_close(cov(&f, i, 6U + j), gp[(i * 3U) + j], 1e-9 * fabs(gp[(i * 3U) + j]) + 1e-300);
+            }
+        }
+    }
     for (size_t i = 0U; i < 3U; i++) {
         assert_close(f.bias_mag_nT.v[i], b.v[i], 0.0);
         for (size_t j = 0U; j < 3U; j++) {
             assert_close(cov(&f, 6U + i, 6U + j), pb.m[i][j], 0.0);
-            assert_close(cov(&f, i, 6U + j), 0.0, 0.0);      /* attitude */
-            assert_close(cov(&f, 3U + i, 6U + j), 0.0, 0.0); /* gyro bias */
-            assert_close(cov(&f, i, j), cov(&before, i, j), 0.0);
         }
     }
-    assert_true(adcs_quat_angle_between(f.q_BN, before.q_BN) == 0.0);
+}
+
+/*
+ * What the conditional is for: at rest at night the magnetometer and gravity leave the heading and the
+ * bias's horizontal part on one ridge (the heading the biased field gives): started 6 deg off, 20 s at
+ * rest leave the filter 2.7 deg off, its prior on the bias holding it there. Told the true bias, it moves
+ * its heading with it, to 0.002 deg; a replacement of the bias alone would leave it 2.7 deg off.
+ */
+static void test_set_mag_bias_moves_the_heading_with_it(void **state)
+{
+    adcs_mekf_t f;
+    adcs_mekf_config_t c = adcs_mekf_config_default;
+    const adcs_quat_t q_true = adcs_euler321_to_quat((adcs_euler321_t){0.02, -0.03, 0.7});
+    const adcs_mat3_t a_true = adcs_quat_to_dcm(q_true);
+    const adcs_vec3_t b_true = adcs_vec3(1500.0, -2000.0, 800.0);
+    const adcs_vec3_t mag_B = adcs_vec3_add(adcs_mat3_mul_vec(a_true, mag_n()), b_true);
+    const adcs_vec3_t up_B = adcs_mat3_mul_vec(a_true, adcs_vec3(0.0, 0.0, -1.0));
+    const adcs_quat_t q_start = adcs_quat_mul(adcs_quat_from_rotvec(adcs_vec3_scale(up_B, 6.0 * DEG)), q_true);
+    bool ok = false;
+    double err_before;
+    (void)state;
+    c.sigma_mag_nT = 20.0;
+    assert_status(adcs_mekf_init(&f, &c), ADCS_OK);
+    assert_status(adcs_mekf_start(&f, q_start, adcs_mat3_scale(adcs_mat3_identity(), 0.04)), ADCS_OK);
+    for (size_t k = 0U; k < 20U; k++) {
+        assert_status(adcs_mekf_predict(&f, adcs_vec3(0.0, 0.0, 0.0), 1.0), ADCS_OK);
+        assert_status(adcs_mekf_update_gravity(&f, up_B, 1e-3, &ok), ADCS_OK);
+        assert_status(adcs_mekf_update_mag(&f, mag_B, mag_n(), &ok), ADCS_OK);
+    }
+    err_before = adcs_quat_angle_between(f.q_BN, q_true);
+    print_message("heading ridge at rest: %.3f deg off before the true bias, ", err_before / DEG);
+    assert_true(err_before > 1.0 * DEG); /* the data alone have not resolved it */
+    assert_status(adcs_mekf_set_mag_bias(&f, b_true, adcs_mat3_scale(adcs_mat3_identity(), 1.0)), ADCS_OK);
+    print_message("%.3f deg after\n", adcs_quat_angle_between(f.q_BN, q_true) / DEG);
+    assert_true(adcs_quat_angle_between(f.q_BN, q_true) < 0.1 * DEG);
 }
 
 static void test_mekf_statuses(void **state)
@@ -881,6 +961,7 @@ int main(void)
         cmocka_unit_test(test_attitude_measurement_learns_the_gyro_bias),
         cmocka_unit_test(test_attitude_measurement_gate_and_statuses),
         cmocka_unit_test(test_set_mag_bias_takes_the_more_certain),
+        cmocka_unit_test(test_set_mag_bias_moves_the_heading_with_it),
         cmocka_unit_test(test_mekf_statuses),
         cmocka_unit_test(test_restart_keeps_the_bias_covariance),
         cmocka_unit_test(test_covariance_block_is_the_whole_ones),

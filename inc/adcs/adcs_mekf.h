@@ -113,14 +113,19 @@ adcs_status_t adcs_mekf_start(adcs_mekf_t *self, adcs_quat_t q_BN, adcs_mat3_t P
 /**
  * @brief Take over an outside magnetometer-bias estimate (for example an attitude-independent
  *        calibration's) when it is the more certain: the trace of its covariance below that of
- *        the filter's own bias block. The bias states become it, their covariance P_b and their
- *        correlation with the attitude and the gyro bias zero.
+ *        the filter's own bias block. The bias states become it with the covariance P_b, and the
+ *        attitude and the gyro bias keep their distribution given the bias (a Gaussian's
+ *        conditional): with G = P_rb P_bb^-1 their regression on the bias and d the new bias less
+ *        the old, they move by G d, their covariance becomes P_rr - G P_br + G P_b G^T and their
+ *        correlation with the bias G P_b. A heading learnt together with the filter's own bias
+ *        moves with the new one.
  * @param[in,out] self    started filter; untouched on failure or when its own estimate is the
  *                        more certain
  * @param[in]     bias_nT the estimate [nT]
  * @param[in]     P_b_nT2 its covariance [nT^2], SPD
  * @return ADCS_OK (also when not taken); ADCS_ERR_NULL; ADCS_ERR_NOT_INIT (also before the
- *         start); ADCS_ERR_NANINF; ADCS_ERR_SINGULAR for a P_b that is not SPD
+ *         start); ADCS_ERR_NANINF; ADCS_ERR_SINGULAR for a P_b that is not SPD, or a filter whose own
+ *         bias block cannot be inverted
  */
 adcs_status_t adcs_mekf_set_mag_bias(adcs_mekf_t *self, adcs_vec3_t bias_nT, adcs_mat3_t P_b_nT2);
 
