@@ -173,19 +173,6 @@ static double p_at(const double *upper, size_t i, size_t j)
     return (i <= j) ? upper[upper_index(i, j)] : upper[upper_index(j, i)];
 }
 
-/** The bias block P_bb of the stored triangle. */
-static adcs_mat3_t bias_block(const double *upper)
-{
-    adcs_mat3_t p_bb;
-
-    for (size_t i = 0U; i < 3U; i++) {
-        for (size_t j = 0U; j < 3U; j++) {
-            p_bb.m[i][j] = p_at(upper, NL + i, NL + j);
-        }
-    }
-    return p_bb;
-}
-
 /** G = P_rb P_bb^-1 (NL x 3) and G P_o, from the stored triangle and P_bb^-1. */
 static void bias_regression(const double *upper, const adcs_mat3_t *inv, const adcs_mat3_t *p_o, double g[NL][3],
                             double gp[NL][3])
@@ -237,9 +224,12 @@ static void condition_covariance(double *upper, double g[NL][3], double gp[NL][3
  */
 static adcs_status_t take_bias_marginal(adcs_mekf_t *self, adcs_vec3_t bias_nT, const adcs_mat3_t *p_o)
 {
+    adcs_mat3_t p_bb;
     adcs_mat3_t inv;
-    adcs_status_t st = adcs_mat3_inverse(bias_block(self->P_upper), &inv);
+    adcs_status_t st;
 
+    (void)adcs_mekf_covariance_block(self, NL, &p_bb); /* the bias block: a valid first state */
+    st = adcs_mat3_inverse(p_bb, &inv);
     if (st == ADCS_OK) {
         double g[NL][3];  /* G = P_rb P_bb^-1 */
         double gp[NL][3]; /* G P_o */
